@@ -1,0 +1,2 @@
+# The study pipelines are shell scripts composing the CLIs; their quick modes run as ctests
+# (registered in tests/ when present).

@@ -1,0 +1,64 @@
+#pragma once
+/// \file transient.hpp
+/// Transient SPH diffusion of METHOD.md section 3: C = 1 on the open fluid particles at t = 0,
+/// boundary particles held at C = 0, integrated with Heun's predictor-corrector; slice-averaged
+/// profiles recorded at the requested time factors T_v = D_e t / L^2.
+///
+/// \code
+///   poresph::TransientSettings s;
+///   s.output_tv = {0.05, 0.1, 0.2};
+///   poresph::TransientResult r = poresph::runTransient(particles, s);
+///   for (const auto& p : r.profiles) use(p.tv, p.X, p.C);
+/// \endcode
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "poresph/particle_set.hpp"
+
+namespace poresph {
+
+/// Slice-averaged concentration at one output time: one entry per lattice slice normal to the
+/// gradient axis that holds at least one open fluid particle.
+struct Profile {
+  double tv = 0.0;           ///< time factor reached
+  std::vector<double> X;     ///< slice centre / L
+  std::vector<double> C;     ///< mean C / C_0 over the slice's open fluid particles
+  std::vector<int> count;    ///< particles averaged in each slice
+};
+
+struct TransientProgress {
+  long step = 0, total_steps = 0;
+  double tv = 0.0;
+  double elapsed_seconds = 0.0;
+};
+
+struct TransientSettings {
+  double D_e = 1e-9;         ///< free-solution diffusivity [m^2/s]
+  double h_factor = 1.0;     ///< smoothing length h = h_factor * dx
+  double beta = 0.0;         ///< dt = beta h^2 / D_max; 0 = default (0.125 in 3-D, 0.1 in 2-D)
+  bool force_beta = false;   ///< allow beta >= 0.15 (unstable territory)
+  std::vector<double> output_tv;    ///< output times, ascending, > 0
+  std::vector<double> snapshot_tv;  ///< times at which to keep every particle's C (subset of output_tv)
+  int threads = 0;                  ///< 0 = all cores
+  std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
+};
+
+struct TransientResult {
+  std::vector<Profile> profiles;              ///< one per output time
+  std::vector<std::vector<double>> snapshots; ///< per snapshot time: C of every particle (input order)
+  std::vector<bool> open;                     ///< per particle: fluid connected to a boundary
+  double dt = 0.0, beta = 0.0, h = 0.0;
+  long steps = 0;
+  std::size_t n_fluid_open = 0, n_fluid_closed = 0, n_boundary = 0;
+  std::size_t n_interactions = 0;             ///< interacting ordered pairs in the operator
+  double wall_seconds = 0.0;
+};
+
+/// Throws std::invalid_argument with a one-line message naming the bad setting or particle data.
+TransientResult runTransient(const ParticleSet& particles, const TransientSettings& settings);
+
+/// Default beta for the dimension: 0.125 in 3-D, 0.1 in 2-D (the paper's choices).
+double defaultBeta(int dim);
+
+}  // namespace poresph
