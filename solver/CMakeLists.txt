@@ -10,8 +10,15 @@ target_include_directories(poresph_medium PUBLIC
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(poresph_medium PRIVATE OpenVDB::openvdb)
+install(TARGETS poresph_medium EXPORT poresphTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/poresph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 file(GLOB solver_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+if(NOT solver_sources)
+  return()  # nothing to build yet
+endif()
 add_library(poresph_solver ${solver_sources})
 add_library(poresph::solver ALIAS poresph_solver)
 set_target_properties(poresph_solver PROPERTIES EXPORT_NAME solver)
@@ -19,7 +26,6 @@ target_link_libraries(poresph_solver
   PUBLIC poresph_medium
   PRIVATE Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX)
 
-install(TARGETS poresph_medium poresph_solver EXPORT poresphTargets
+install(TARGETS poresph_solver EXPORT poresphTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/poresph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,0 +1,299 @@
+// medium.vdb reader and writer. The schema is docs/MEDIUM_FORMAT.md; every rule there is checked
+// in readMedium() so that the solver can trust what it gets.
+#include "poresph/medium_file.hpp"
+
+#include <openvdb/openvdb.h>
+#include <openvdb/points/PointAttribute.h>
+#include <openvdb/points/PointConversion.h>
+#include <openvdb/points/PointCount.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <unistd.h>
+
+namespace poresph {
+namespace {
+
+namespace vdb = openvdb;
+namespace vp = openvdb::points;
+
+constexpr const char* kSolidGrid = "solid";
+constexpr const char* kParticleGrid = "particles";
+
+void initialiseOpenVdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { vdb::initialize(); });
+}
+
+[[noreturn]] void fail(const std::string& path, const std::string& what) {
+  throw MediumError(path + ": " + what);
+}
+
+// Lattice site (i, j, k) sits at the centre of voxel (i, j, k): index space is the lattice.
+vdb::math::Transform::Ptr latticeTransform(double dx, const Vec3& origin) {
+  auto t = vdb::math::Transform::createLinearTransform(dx);
+  t->postTranslate(vdb::Vec3d(origin[0] + 0.5 * dx, origin[1] + 0.5 * dx, origin[2] + 0.5 * dx));
+  return t;
+}
+
+bool allEqual(const std::vector<double>& v, double value) {
+  for (double x : v)
+    if (x != value) return false;
+  return true;
+}
+
+vdb::BoolGrid::Ptr solidGrid(const SolidMask& mask, const vdb::math::Transform::Ptr& transform) {
+  auto grid = vdb::BoolGrid::create(false);
+  grid->setName(kSolidGrid);
+  grid->setTransform(transform);
+  auto acc = grid->getAccessor();
+  for (int k = 0; k < mask.dims[2]; ++k)
+    for (int j = 0; j < mask.dims[1]; ++j)
+      for (int i = 0; i < mask.dims[0]; ++i)
+        if (mask.solid[mask.index(i, j, k)]) acc.setValueOn(vdb::Coord(i, j, k), true);
+  return grid;
+}
+
+template <typename T>
+void addAttribute(vp::PointDataGrid& grid, const vdb::tools::PointIndexGrid& index, const char* name,
+                  const std::vector<T>& values) {
+  vp::appendAttribute<T>(grid.tree(), name);
+  vp::populateAttribute(grid.tree(), index.tree(), name, vp::PointAttributeVector<T>(values));
+}
+
+vp::PointDataGrid::Ptr particleGrid(const ParticleSet& set, const vdb::math::Transform::Ptr& transform) {
+  std::vector<vdb::Vec3R> positions;
+  positions.reserve(set.size());
+  for (const Vec3& p : set.position) positions.emplace_back(p[0], p[1], p[2]);
+  const vp::PointAttributeVector<vdb::Vec3R> wrapper(positions);
+  auto index = vdb::tools::createPointIndexGrid<vdb::tools::PointIndexGrid>(wrapper, *transform);
+  auto grid = vp::createPointDataGrid<vp::NullCodec, vp::PointDataGrid>(*index, wrapper, *transform);
+  grid->setName(kParticleGrid);
+
+  std::vector<std::int32_t> kind(set.kind.size());
+  for (std::size_t i = 0; i < kind.size(); ++i) kind[i] = static_cast<std::int32_t>(set.kind[i]);
+  addAttribute(*grid, *index, "kind", kind);
+  // D and V are written only where they vary from their defaults (1 and dx^dim), as the schema says.
+  if (!allEqual(set.diffusivity, 1.0))
+    addAttribute(*grid, *index, "D", std::vector<float>(set.diffusivity.begin(), set.diffusivity.end()));
+  if (!allEqual(set.volume, std::pow(set.dx, set.dim)))
+    addAttribute(*grid, *index, "V", std::vector<float>(set.volume.begin(), set.volume.end()));
+  return grid;
+}
+
+vdb::MetaMap fileMetadata(const Medium& m) {
+  const ParticleSet& p = m.particles;
+  const MediumInfo& info = m.info;
+  vdb::MetaMap meta;
+  meta.insertMeta("poresph_schema_version", vdb::Int32Metadata(info.schema_version));
+  meta.insertMeta("dimension", vdb::Int32Metadata(p.dim));
+  meta.insertMeta("gradient_axis", vdb::Int32Metadata(p.axis));
+  meta.insertMeta("dx", vdb::DoubleMetadata(p.dx));
+  meta.insertMeta("column_length", vdb::DoubleMetadata(p.length()));
+  meta.insertMeta("column_lo", vdb::Vec3DMetadata(vdb::Vec3d(p.lo[0], p.lo[1], p.lo[2])));
+  meta.insertMeta("column_hi", vdb::Vec3DMetadata(vdb::Vec3d(p.hi[0], p.hi[1], p.hi[2])));
+  meta.insertMeta("lattice_dims", vdb::Vec3IMetadata(vdb::Vec3i(m.solid.dims[0], m.solid.dims[1], m.solid.dims[2])));
+  meta.insertMeta("porosity", vdb::DoubleMetadata(info.porosity));
+  meta.insertMeta("porosity_open", vdb::DoubleMetadata(info.porosity_open));
+  meta.insertMeta("closed_pore_fraction", vdb::DoubleMetadata(info.closed_pore_fraction));
+  meta.insertMeta("closed_pore_count", vdb::Int64Metadata(info.closed_pore_count));
+  meta.insertMeta("flood_filled", vdb::BoolMetadata(info.flood_filled));
+  meta.insertMeta("generator", vdb::StringMetadata(info.generator));
+  meta.insertMeta("generator_version", vdb::StringMetadata(info.generator_version));
+  meta.insertMeta("generator_params", vdb::StringMetadata(info.generator_params));
+  // A string keeps the full unsigned 64-bit range, which Int64Metadata would not.
+  meta.insertMeta("seed", vdb::StringMetadata(std::to_string(info.seed)));
+  return meta;
+}
+
+template <typename MetaT>
+auto requireMeta(const vdb::MetaMap& meta, const std::string& path, const std::string& key) {
+  auto value = meta.getMetadata<MetaT>(key);
+  if (!value) {
+    if (meta[key]) fail(path, "metadata '" + key + "' has type " + meta[key]->typeName() + ", expected " + MetaT::staticTypeName());
+    fail(path, "metadata '" + key + "' is missing");
+  }
+  return value->value();
+}
+
+void checkParticleSet(const ParticleSet& p, const std::string& path) {
+  if (p.dim != 2 && p.dim != 3) fail(path, "dimension = " + std::to_string(p.dim) + ", expected 2 or 3");
+  if (p.axis < 0 || p.axis >= p.dim) fail(path, "gradient_axis = " + std::to_string(p.axis) + " is not an axis of a " + std::to_string(p.dim) + "-D medium");
+  if (!(p.dx > 0) || !std::isfinite(p.dx)) fail(path, "dx must be a positive length, got " + std::to_string(p.dx));
+  for (int a = 0; a < p.dim; ++a)
+    if (!(p.hi[a] > p.lo[a])) fail(path, "column box is empty along axis " + std::to_string(a));
+}
+
+void checkMask(const SolidMask& mask, const std::string& path) {
+  for (int a = 0; a < 3; ++a)
+    if (mask.dims[a] < 1) fail(path, "lattice_dims must be positive");
+  if (mask.solid.size() != mask.sites()) fail(path, "solid mask size does not match lattice_dims");
+}
+
+SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
+  SolidMask mask;
+  mask.dims = {dims[0], dims[1], dims[2]};
+  mask.dx = p.dx;
+  mask.origin = p.lo;
+  for (int a = 0; a < 3; ++a)
+    if (mask.dims[a] < 1) fail(path, "lattice_dims must be positive");
+  mask.solid.assign(mask.sites(), 0);
+  for (auto it = grid.cbeginValueOn(); it; ++it) {
+    if (!it.isVoxelValue()) fail(path, "grid 'solid' has tile values; expected voxels only");
+    const vdb::Coord c = it.getCoord();
+    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
+      fail(path, "grid 'solid' has a voxel outside lattice_dims");
+    mask.solid[mask.index(c.x(), c.y(), c.z())] = 1;
+  }
+  return mask;
+}
+
+void requireAttributeType(const vp::AttributeSet::Descriptor& d, const std::string& path, const char* name,
+                          const std::string& expected, bool required) {
+  const std::size_t pos = d.find(name);
+  if (pos == vp::AttributeSet::INVALID_POS) {
+    if (required) fail(path, std::string("particle attribute '") + name + "' is missing");
+    return;
+  }
+  const std::string type = d.valueType(pos);
+  if (type != expected)
+    fail(path, std::string("particle attribute '") + name + "' has type " + type + ", expected " + expected);
+}
+
+void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::string& path) {
+  const auto leaf0 = grid.tree().cbeginLeaf();
+  if (!leaf0 || vp::pointCount(grid.tree()) == 0) fail(path, "grid 'particles' holds no particles");
+  const auto& desc = leaf0->attributeSet().descriptor();
+  requireAttributeType(desc, path, "kind", "int32", true);
+  requireAttributeType(desc, path, "D", "float", false);
+  requireAttributeType(desc, path, "V", "float", false);
+  const bool hasD = desc.find("D") != vp::AttributeSet::INVALID_POS;
+  const bool hasV = desc.find("V") != vp::AttributeSet::INVALID_POS;
+  const double defaultVolume = std::pow(p.dx, p.dim);
+
+  p.reserve(vp::pointCount(grid.tree()));
+  const auto& xform = grid.transform();
+  for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
+    vp::AttributeHandle<vdb::Vec3f> pos(leaf->constAttributeArray("P"));
+    vp::AttributeHandle<std::int32_t> kind(leaf->constAttributeArray("kind"));
+    std::unique_ptr<vp::AttributeHandle<float>> diff, vol;
+    if (hasD) diff = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("D"));
+    if (hasV) vol = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("V"));
+    for (auto idx = leaf->beginIndexOn(); idx; ++idx) {
+      const vdb::Vec3d w = xform.indexToWorld(idx.getCoord().asVec3d() + vdb::Vec3d(pos.get(*idx)));
+      const std::int32_t k = kind.get(*idx);
+      if (k < 0 || k > 2) fail(path, "particle kind " + std::to_string(k) + " is not 0 (fluid), 1 (inlet) or 2 (outlet)");
+      const double d = diff ? diff->get(*idx) : 1.0;
+      if (!std::isfinite(d) || d < 0) fail(path, "particle diffusivity D = " + std::to_string(d) + " must be finite and >= 0");
+      const double v = vol ? vol->get(*idx) : defaultVolume;
+      if (!std::isfinite(v) || v <= 0) fail(path, "particle volume V = " + std::to_string(v) + " must be positive");
+      p.add({w.x(), w.y(), p.dim == 2 ? 0.0 : w.z()}, v, d, static_cast<Kind>(k));
+    }
+  }
+}
+
+}  // namespace
+
+void writeMedium(const std::string& path, const Medium& m) {
+  initialiseOpenVdb();
+  checkParticleSet(m.particles, path);
+  checkMask(m.solid, path);
+  if (m.particles.size() == 0) fail(path, "refusing to write a medium with no particles");
+
+  const auto transform = latticeTransform(m.particles.dx, m.particles.lo);
+  vdb::GridPtrVec grids{solidGrid(m.solid, transform), particleGrid(m.particles, transform)};
+
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  try {
+    vdb::io::File file(temp.string());
+    file.write(grids, fileMetadata(m));
+    file.close();
+  } catch (const std::exception& e) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    fail(path, std::string("cannot write: ") + e.what());
+  }
+  std::error_code ec;
+  fs::rename(temp, target, ec);
+  if (ec) {
+    fs::remove(temp, ec);
+    fail(path, "cannot write: " + ec.message());
+  }
+}
+
+static Medium readValidated(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
+  vdb::io::File file(path);
+  try {
+    file.open(false);
+  } catch (const std::exception& e) {
+    fail(path, std::string("not a readable OpenVDB file (") + e.what() + ")");
+  }
+  const vdb::MetaMap::Ptr meta = file.getMetadata();
+  if (!meta->getMetadata<vdb::Int32Metadata>("poresph_schema_version"))
+    fail(path, "not a poresph medium (metadata 'poresph_schema_version' is missing)");
+
+  Medium m;
+  m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
+  if (m.info.schema_version != kMediumSchemaVersion)
+    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads version " +
+                   std::to_string(kMediumSchemaVersion) + ")");
+  ParticleSet& p = m.particles;
+  p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
+  p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
+  p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");
+  const vdb::Vec3d lo = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_lo");
+  const vdb::Vec3d hi = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_hi");
+  p.lo = {lo[0], lo[1], lo[2]};
+  p.hi = {hi[0], hi[1], hi[2]};
+  checkParticleSet(p, path);
+  const double length = requireMeta<vdb::DoubleMetadata>(*meta, path, "column_length");
+  if (std::abs(length - p.length()) > 1e-9 * length) fail(path, "column_length disagrees with column_lo/column_hi");
+
+  MediumInfo& info = m.info;
+  info.porosity = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity");
+  info.porosity_open = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity_open");
+  info.closed_pore_fraction = requireMeta<vdb::DoubleMetadata>(*meta, path, "closed_pore_fraction");
+  info.closed_pore_count = requireMeta<vdb::Int64Metadata>(*meta, path, "closed_pore_count");
+  info.flood_filled = requireMeta<vdb::BoolMetadata>(*meta, path, "flood_filled");
+  info.generator = requireMeta<vdb::StringMetadata>(*meta, path, "generator");
+  info.generator_version = requireMeta<vdb::StringMetadata>(*meta, path, "generator_version");
+  info.generator_params = requireMeta<vdb::StringMetadata>(*meta, path, "generator_params");
+  const std::string seed = requireMeta<vdb::StringMetadata>(*meta, path, "seed");
+  try {
+    info.seed = std::stoull(seed);
+  } catch (const std::exception&) {
+    fail(path, "metadata 'seed' = '" + seed + "' is not an unsigned integer");
+  }
+  if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
+
+  if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
+  if (!file.hasGrid(kParticleGrid)) fail(path, "grid 'particles' is missing");
+  const auto solid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kSolidGrid));
+  if (!solid) fail(path, "grid 'solid' is not a BoolGrid");
+  const auto particles = vdb::gridPtrCast<vp::PointDataGrid>(file.readGrid(kParticleGrid));
+  if (!particles) fail(path, "grid 'particles' is not a PointDataGrid");
+  file.close();
+  if (std::abs(solid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'solid' voxel size disagrees with dx");
+
+  m.solid = readSolid(*solid, requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims"), p, path);
+  readParticles(*particles, p, path);
+  return m;
+}
+
+Medium readMedium(const std::string& path) {
+  initialiseOpenVdb();
+  try {
+    return readValidated(path);
+  } catch (const MediumError&) {
+    throw;
+  } catch (const std::exception& e) {  // OpenVDB's own exceptions on a damaged file
+    fail(path, e.what());
+  }
+}
+
+}  // namespace poresph

@@ -1,0 +1,212 @@
+// The medium.vdb contract: what writeMedium writes, readMedium gives back; what breaks the schema,
+// readMedium refuses with one line naming the file.
+#include "poresph/medium_file.hpp"
+
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/points/PointAttribute.h>
+#include <openvdb/points/PointDataGrid.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <tuple>
+
+namespace fs = std::filesystem;
+using namespace poresph;
+
+namespace {
+
+std::string tmpPath(const std::string& name) { return std::string(PORESPH_TEST_TMPDIR) + "/" + name; }
+
+// A 4x3x5 column with one solid site, its fluid particles and three boundary layers at each end.
+Medium smallMedium(bool varyD) {
+  Medium m;
+  ParticleSet& p = m.particles;
+  p.dim = 3;
+  p.axis = 2;
+  p.dx = 2e-4;
+  p.lo = {0, 0, 0};
+  p.hi = {4 * p.dx, 3 * p.dx, 5 * p.dx};
+  m.solid.dims = {4, 3, 5};
+  m.solid.dx = p.dx;
+  m.solid.solid.assign(m.solid.sites(), 0);
+  m.solid.solid[m.solid.index(1, 1, 2)] = 1;
+  const double v = p.dx * p.dx * p.dx;
+  for (int k = -3; k < 8; ++k)
+    for (int j = 0; j < 3; ++j)
+      for (int i = 0; i < 4; ++i) {
+        if (k >= 0 && k < 5 && m.solid.solid[m.solid.index(i, j, k)]) continue;
+        const Kind kind = k < 0 ? Kind::Inlet : k >= 5 ? Kind::Outlet : Kind::Fluid;
+        const double d = varyD && kind == Kind::Fluid && k < 2 ? 0.25 : 1.0;
+        p.add({(i + 0.5) * p.dx, (j + 0.5) * p.dx, (k + 0.5) * p.dx}, v, d, kind);
+      }
+  m.info.porosity = 59.0 / 60.0;
+  m.info.porosity_open = 59.0 / 60.0;
+  m.info.flood_filled = true;
+  m.info.generator = "test";
+  m.info.generator_version = "0";
+  m.info.generator_params = R"({"a":1})";
+  m.info.seed = 18446744073709551615ull;
+  return m;
+}
+
+using Row = std::tuple<Vec3, double, double, int>;
+std::vector<Row> sortedRows(const ParticleSet& p) {
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    rows.emplace_back(p.position[i], p.volume[i], p.diffusivity[i], static_cast<int>(p.kind[i]));
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+void expectSameParticles(const ParticleSet& a, const ParticleSet& b) {
+  ASSERT_EQ(a.size(), b.size());
+  const auto ra = sortedRows(a), rb = sortedRows(b);
+  for (std::size_t i = 0; i < ra.size(); ++i) {
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(std::get<0>(ra[i])[c], std::get<0>(rb[i])[c], 1e-12);
+    EXPECT_NEAR(std::get<1>(ra[i]), std::get<1>(rb[i]), 1e-7 * std::get<1>(ra[i]));
+    EXPECT_FLOAT_EQ(std::get<2>(ra[i]), std::get<2>(rb[i]));
+    EXPECT_EQ(std::get<3>(ra[i]), std::get<3>(rb[i]));
+  }
+}
+
+// Rewrites the file's metadata and grids through a caller's edit, bypassing writeMedium's checks.
+template <typename Edit>
+std::string tampered(const std::string& name, Edit edit) {
+  const std::string good = tmpPath("good_" + name + ".vdb");
+  writeMedium(good, smallMedium(false));
+  openvdb::io::File in(good);
+  in.open();
+  openvdb::GridPtrVec grids = *in.getGrids();
+  openvdb::MetaMap meta = *in.getMetadata();
+  in.close();
+  edit(grids, meta);
+  const std::string bad = tmpPath(name + ".vdb");
+  openvdb::io::File out(bad);
+  out.write(grids, meta);
+  out.close();
+  return bad;
+}
+
+void dropGrid(openvdb::GridPtrVec& grids, const std::string& name) {
+  grids.erase(std::remove_if(grids.begin(), grids.end(), [&](const auto& g) { return g->getName() == name; }), grids.end());
+}
+
+void expectRefused(const std::string& path, const std::string& needle) {
+  try {
+    readMedium(path);
+    FAIL() << "accepted " << path;
+  } catch (const MediumError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path), std::string::npos) << msg;
+    EXPECT_NE(msg.find(needle), std::string::npos) << msg;
+    EXPECT_EQ(msg.find('\n'), std::string::npos) << msg;
+  }
+}
+
+}  // namespace
+
+TEST(MediumFile, RoundTripKeepsEverything) {
+  for (bool varyD : {false, true}) {
+    const Medium m = smallMedium(varyD);
+    const std::string path = tmpPath(varyD ? "round_trip_d.vdb" : "round_trip.vdb");
+    writeMedium(path, m);
+    const Medium r = readMedium(path);
+    EXPECT_EQ(r.particles.dim, 3);
+    EXPECT_EQ(r.particles.axis, 2);
+    EXPECT_DOUBLE_EQ(r.particles.dx, m.particles.dx);
+    EXPECT_EQ(r.particles.hi, m.particles.hi);
+    EXPECT_EQ(r.solid.dims, m.solid.dims);
+    EXPECT_EQ(r.solid.solid, m.solid.solid);
+    EXPECT_EQ(r.info.seed, m.info.seed);
+    EXPECT_EQ(r.info.generator_params, m.info.generator_params);
+    EXPECT_TRUE(r.info.flood_filled);
+    EXPECT_DOUBLE_EQ(r.info.porosity, m.info.porosity);
+    expectSameParticles(m.particles, r.particles);
+  }
+}
+
+TEST(MediumFile, TwoDimensionalMediumKeepsZeroThirdCoordinate) {
+  Medium m;
+  m.particles.dim = 2;
+  m.particles.axis = 1;
+  m.particles.dx = 1e-4;
+  m.particles.hi = {3e-4, 2e-4, 0};
+  m.solid.dims = {3, 2, 1};
+  m.solid.solid.assign(6, 0);
+  for (int j = -3; j < 5; ++j)
+    for (int i = 0; i < 3; ++i)
+      m.particles.add({(i + 0.5) * 1e-4, (j + 0.5) * 1e-4, 0}, 1e-8, 1.0,
+                      j < 0 ? Kind::Inlet : j >= 2 ? Kind::Outlet : Kind::Fluid);
+  const std::string path = tmpPath("two_d.vdb");
+  writeMedium(path, m);
+  const Medium r = readMedium(path);
+  expectSameParticles(m.particles, r.particles);
+  for (const Vec3& x : r.particles.position) EXPECT_EQ(x[2], 0.0);
+}
+
+TEST(MediumFile, WriteFailureLeavesNothingBehind) {
+  const std::string dir = tmpPath("no_such_dir");
+  EXPECT_THROW(writeMedium(dir + "/m.vdb", smallMedium(false)), MediumError);
+  EXPECT_FALSE(fs::exists(dir));
+  Medium empty = smallMedium(false);
+  empty.particles = ParticleSet{empty.particles.dim, empty.particles.axis, empty.particles.dx,
+                                empty.particles.lo, empty.particles.hi};
+  const std::string path = tmpPath("empty.vdb");
+  fs::remove(path);
+  EXPECT_THROW(writeMedium(path, empty), MediumError);
+  EXPECT_FALSE(fs::exists(path));
+}
+
+TEST(MediumFile, RefusesMissingAndForeignFiles) {
+  expectRefused(tmpPath("does_not_exist.vdb"), "no such file");
+  const std::string junk = tmpPath("junk.vdb");
+  { std::FILE* f = std::fopen(junk.c_str(), "w"); std::fputs("not a vdb", f); std::fclose(f); }
+  expectRefused(junk, "not a readable OpenVDB file");
+  const std::string foreign = tmpPath("foreign.vdb");
+  openvdb::io::File(foreign).write(openvdb::GridPtrVec{openvdb::FloatGrid::create()});
+  expectRefused(foreign, "not a poresph medium");
+}
+
+TEST(MediumFile, RefusesSchemaViolations) {
+  expectRefused(tampered("schema99", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("poresph_schema_version");
+                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(99));
+                }), "schema version 99");
+  expectRefused(tampered("no_solid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "solid"); }), "grid 'solid' is missing");
+  expectRefused(tampered("no_particles_grid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "particles"); }), "grid 'particles' is missing");
+  expectRefused(tampered("no_dx", [](auto&, openvdb::MetaMap& m) { m.removeMeta("dx"); }), "'dx' is missing");
+  expectRefused(tampered("dx_string", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("dx");
+                  m.insertMeta("dx", openvdb::StringMetadata("0.2mm"));
+                }), "'dx' has type string");
+}
+
+TEST(MediumFile, RefusesBadParticleAttributes) {
+  namespace vp = openvdb::points;
+  auto particles = [](openvdb::GridPtrVec& g) {
+    for (auto& grid : g)
+      if (grid->getName() == "particles") return openvdb::gridPtrCast<vp::PointDataGrid>(grid);
+    return vp::PointDataGrid::Ptr();
+  };
+  expectRefused(tampered("kind_float", [&](openvdb::GridPtrVec& g, auto&) {
+                  auto grid = particles(g);
+                  vp::dropAttribute(grid->tree(), "kind");
+                  vp::appendAttribute<float>(grid->tree(), "kind");
+                }), "'kind' has type float, expected int32");
+  expectRefused(tampered("bad_kind", [&](openvdb::GridPtrVec& g, auto&) {
+                  vp::appendAttribute<float>(particles(g)->tree(), "D", 1.0f);
+                  vp::dropAttribute(particles(g)->tree(), "kind");
+                  vp::appendAttribute<int32_t>(particles(g)->tree(), "kind", 7);
+                }), "kind 7");
+  expectRefused(tampered("nan_d", [&](openvdb::GridPtrVec& g, auto&) {
+                  vp::appendAttribute<float>(particles(g)->tree(), "D", std::nanf(""));
+                }), "diffusivity");
+  expectRefused(tampered("negative_d", [&](openvdb::GridPtrVec& g, auto&) {
+                  vp::appendAttribute<float>(particles(g)->tree(), "D", -1.0f);
+                }), "diffusivity");
+  expectRefused(tampered("zero_points", [&](openvdb::GridPtrVec& g, auto&) {
+                  auto grid = particles(g);
+                  grid->tree().clear();
+                }), "no particles");
+}
