@@ -1,0 +1,99 @@
+// Breadth-first flood fill of the pore lattice with the solver's stencil; see flood_fill.hpp.
+#include "poresph/geom/flood_fill.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace poresph::geom {
+namespace {
+
+/// Breadth-first search from the sites already in `queue`, marking reached pore sites in `mark`
+/// with `bit`. Sites enter the queue only once per bit.
+void spread(const SolidMask& m, const std::vector<std::array<int, 3>>& stencil, std::vector<std::uint8_t>& mark,
+            std::uint8_t bit, std::vector<std::size_t>& queue) {
+  const int nx = m.dims[0], ny = m.dims[1], nz = m.dims[2];
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const std::size_t idx = queue[head];
+    const int i = int(idx % nx), j = int((idx / nx) % ny), k = int(idx / (std::size_t(nx) * ny));
+    for (const auto& o : stencil) {
+      const int a = i + o[0], b = j + o[1], c = k + o[2];
+      if (a < 0 || a >= nx || b < 0 || b >= ny || c < 0 || c >= nz) continue;
+      const std::size_t n = m.index(a, b, c);
+      if (m.solid[n] || (mark[n] & bit)) continue;
+      mark[n] |= bit;
+      queue.push_back(n);
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::array<int, 3>> interactionStencil(int dim, double h_factor) {
+  const double reach2 = 4.0 * h_factor * h_factor;  // (2h/dx)^2
+  const int span = int(std::ceil(2.0 * h_factor));
+  std::vector<std::array<int, 3>> out;
+  const int cz = dim == 3 ? span : 0;
+  for (int c = -cz; c <= cz; ++c)
+    for (int b = -span; b <= span; ++b)
+      for (int a = -span; a <= span; ++a) {
+        const int d2 = a * a + b * b + c * c;
+        if (d2 > 0 && double(d2) < reach2) out.push_back({a, b, c});
+      }
+  return out;
+}
+
+FloodFill floodFill(const SolidMask& m, int dim, int axis, double h_factor) {
+  if (dim != 2 && dim != 3) throw std::invalid_argument("dim: must be 2 or 3, got " + std::to_string(dim));
+  if (axis < 0 || axis >= dim) throw std::invalid_argument("axis: must lie in [0, dim), got " + std::to_string(axis));
+  if (!(h_factor > 0.0) || h_factor > 8.0) throw std::invalid_argument("h-factor: must lie in (0, 8]");
+  if (m.solid.size() != m.sites() || (dim == 2 && m.dims[2] != 1))
+    throw std::invalid_argument("mask: solid vector does not match the lattice dimensions");
+
+  const auto stencil = interactionStencil(dim, h_factor);
+  const double reach2 = 4.0 * h_factor * h_factor;
+  const int N = m.dims[axis];
+  FloodFill f;
+  f.reach.assign(m.sites(), 0);
+
+  // Seeds: pore sites of the slices that interact with the first boundary layer.
+  std::vector<std::size_t> queue;
+  auto seed = [&](std::uint8_t bit, auto touches) {
+    queue.clear();
+    for (int k = 0; k < m.dims[2]; ++k)
+      for (int j = 0; j < m.dims[1]; ++j)
+        for (int i = 0; i < m.dims[0]; ++i) {
+          const int slice = axis == 0 ? i : axis == 1 ? j : k;
+          const std::size_t idx = m.index(i, j, k);
+          if (!m.solid[idx] && touches(slice)) {
+            f.reach[idx] |= bit;
+            queue.push_back(idx);
+          }
+        }
+    spread(m, stencil, f.reach, bit, queue);
+  };
+  seed(FloodFill::kFromInlet, [&](int s) { return double(s + 1) * (s + 1) < reach2; });
+  seed(FloodFill::kFromOutlet, [&](int s) { return double(N - s) * (N - s) < reach2; });
+
+  // Closed components: label the unreached pore space with the same stencil.
+  std::vector<std::uint8_t> closed(m.sites(), 0);
+  for (std::size_t idx = 0; idx < m.sites(); ++idx) {
+    if (m.solid[idx]) continue;
+    ++f.pore_sites;
+    const std::uint8_t r = f.reach[idx];
+    if (r) {
+      ++f.open_sites;
+      if (r == (FloodFill::kFromInlet | FloodFill::kFromOutlet)) f.spans = true;
+      continue;
+    }
+    ++f.closed_sites;
+    if (closed[idx]) continue;
+    ++f.closed_components;
+    closed[idx] = 1;
+    queue.assign(1, idx);
+    spread(m, stencil, closed, 1, queue);
+  }
+  return f;
+}
+
+}  // namespace poresph::geom

@@ -1,0 +1,199 @@
+// mkmedium: the three generators, from parsed options to a voxelised column and its parameters.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "options.hpp"
+#include "poresph/geom/inline_array.hpp"
+#include "poresph/geom/voxelise.hpp"
+
+namespace mkmedium {
+namespace {
+
+using nlohmann::json;
+namespace g = poresph::geom;
+
+std::string fmt(const char* f, double a) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, a);
+  return buf;
+}
+
+json range(const g::LengthRange& r) { return json{{"min", r.min}, {"max", r.max}}; }
+
+/// Fills in the mode's defaults and checks the shared options.
+void complete(Options& o) {
+  if (o.mode != Mode::Inline) o.dim = 3;
+  if (o.dim != 2 && o.dim != 3) throw std::invalid_argument("dim: must be 2 or 3");
+  if (o.dx == 0.0) o.dx = o.dim == 2 ? 0.1e-3 : 0.2e-3;
+  if (!(o.dx > 0.0)) throw std::invalid_argument("dx: must be a positive length");
+  if (o.size.empty()) {
+    if (o.mode == Mode::Inline) o.size = o.dim == 2 ? std::vector<double>{12e-3, 12e-3}
+                                                     : std::vector<double>{12e-3, 12e-3, 12e-3};
+    else o.size = {12e-3, 12e-3, 17.5e-3};
+  }
+  if (int(o.size.size()) != o.dim)
+    throw std::invalid_argument("size: give " + std::to_string(o.dim) + " comma-separated lengths for a " +
+                                std::to_string(o.dim) + "-D medium");
+  for (double s : o.size)
+    if (!(s > 0.0)) throw std::invalid_argument("size: every column extent must be a positive length");
+  if (o.porosity && !(*o.porosity > 0.0 && *o.porosity < 1.0))
+    throw std::invalid_argument("porosity: must lie in (0, 1), got " + std::to_string(*o.porosity));
+  if (!(o.h_factor > 0.0 && o.h_factor <= 8.0)) throw std::invalid_argument("h-factor: must lie in (0, 8]");
+}
+
+poresph::Vec3 vec(const std::vector<double>& v) { return {v[0], v[1], v.size() > 2 ? v[2] : 0.0}; }
+
+void plates(Options& o, Built& b) {
+  g::PlateSettings& s = o.plates;
+  s.size = vec(o.size);
+  s.dx = o.dx;
+  s.seed = o.seed;
+  if (o.porosity) s.target_porosity = *o.porosity;
+  if (o.porosity && s.count > 0) throw std::invalid_argument("count: give --count or --porosity, not both");
+  g::PlateMedium m = g::makePlateMedium(s);
+  if (!m.warning.empty()) b.warnings.push_back(m.warning);
+  b.mask = std::move(m.mask);
+  b.params["plates"] = {
+      {"angle_deg", s.angle_deg},
+      {"azimuth_deg", s.random_azimuth ? json("random") : json(s.azimuth_deg)},
+      {"spin_deg", s.random_spin ? json("random") : json(s.spin_deg)},
+      {"length", range(s.length)},
+      {"width", range(s.width)},
+      {"thickness", range(s.thickness)},
+      {"centres", s.centres == g::CentreRegion::Dilated ? "dilated" : "column"},
+      {"target_porosity", s.count > 0 ? json(nullptr) : json(s.target_porosity)},
+      {"count_requested", s.count},
+      {"max_count", s.max_count},
+      {"plates_drawn", m.plates.size()},
+      {"plates_in_column", m.plates_in_column},
+      {"porosity_voxel", m.porosity}};
+  std::ostringstream t;
+  t << m.plates.size() << " plates drawn (" << m.plates_in_column << " reach into the column), tilt "
+    << s.angle_deg << " deg, centres in the " << (s.centres == g::CentreRegion::Dilated ? "dilated " : "")
+    << "column";
+  if (s.count == 0) t << "; target porosity " << s.target_porosity;
+  b.summary = t.str();
+}
+
+void spheres(Options& o, Built& b) {
+  g::PackSettings& s = o.pack;
+  b.mask = g::makeLattice(3, vec(o.size), o.dx);
+  // The DEM box and sampled column are exactly the lattice's, so that its porosity target and
+  // the voxel porosity refer to the same volume.
+  s.box_x = b.mask.dims[0] * o.dx;
+  s.box_y = b.mask.dims[1] * o.dx;
+  s.column_height = b.mask.dims[2] * o.dx;
+  s.seed = o.seed;
+  if (o.porosity) s.target_porosity = *o.porosity;
+  const std::string warn = g::checkResolution(s.d_min, o.dx, "sphere diameter");
+  if (!warn.empty()) b.warnings.push_back(warn);
+  auto progress = [&](const std::string& m) {
+    if (!o.quiet) std::cerr << "mkmedium: " << m << '\n';
+  };
+  g::PackResult r = g::packSpheres(s, progress);
+  std::vector<g::Sphere> moved = r.spheres;
+  for (auto& sp : moved)
+    for (int a = 0; a < 3; ++a) sp.centre[a] -= r.column_lo[a];  // column lo -> lattice origin
+  g::addSpheres(b.mask, 3, moved);
+  const double nvox = g::porosity(b.mask);
+  b.params["spheres"] = {
+      {"count", s.count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
+      {"lognormal_sigma", s.lognormal_sigma}, {"box_x", s.box_x}, {"box_y", s.box_y},
+      {"column_z0", s.column_z0}, {"column_height", s.column_height},
+      {"target_porosity", s.target_porosity}, {"porosity_tolerance", s.porosity_tolerance},
+      {"density", s.density}, {"gravity", s.gravity}, {"normal_stiffness", r.normal_stiffness},
+      {"impact_overlap", s.impact_overlap}, {"tangential_ratio", s.tangential_ratio},
+      {"friction", s.friction}, {"wall_friction", s.wall_friction},
+      {"compression_friction", s.compression_friction}, {"restitution", s.restitution},
+      {"time_step_fraction", s.time_step_fraction}, {"time_step", r.time_step},
+      {"cloud_fraction", s.cloud_fraction}, {"settle_threshold", s.settle_threshold},
+      {"plate_speed", s.plate_speed}, {"max_overlap_limit", s.max_overlap_limit}, {"max_time", s.max_time},
+      {"column_lo", r.column_lo}, {"column_hi", r.column_hi},
+      {"offset_to_lattice", {-r.column_lo[0], -r.column_lo[1], -r.column_lo[2]}},
+      {"porosity_column", r.porosity_column}, {"porosity_settled", r.porosity_settled},
+      {"porosity_voxel", nvox}, {"mean_overlap", r.mean_overlap}, {"max_overlap", r.max_overlap},
+      {"coordination", r.coordination}, {"kinetic_energy_ratio", r.kinetic_energy_ratio},
+      {"plate_z", r.plate_z}, {"plate_pressure", r.plate_pressure}, {"steps", r.steps},
+      {"dem_seconds", r.wall_seconds}};
+  std::ostringstream t;
+  t << s.count << " spheres packed by DEM in " << fmt("%.1f", r.wall_seconds) << " s: column porosity "
+    << fmt("%.4f", r.porosity_column) << " (exact; voxelised " << fmt("%.4f", nvox) << ", target "
+    << s.target_porosity << "), overlap mean " << fmt("%.2e", r.mean_overlap) << " max "
+    << fmt("%.2e", r.max_overlap) << " of the radius, coordination " << fmt("%.2f", r.coordination);
+  b.summary = t.str();
+  b.pack = std::move(r);
+}
+
+void inlineArray(Options& o, Built& b) {
+  if (o.radius && o.porosity) throw std::invalid_argument("radius: give --radius or --porosity, not both");
+  const double r = o.radius ? *o.radius
+                 : o.porosity ? g::inlineRadiusForPorosity(o.dim, o.pitch, *o.porosity)
+                              : 1.0e-3;
+  b.mask = g::makeLattice(o.dim, vec(o.size), o.dx);
+  g::InlineSettings s;
+  s.dim = o.dim;
+  s.radius = r;
+  s.pitch = o.pitch;
+  for (int a = 0; a < o.dim; ++a) s.size[a] = b.mask.dims[a] * o.dx;
+  const std::string warn = g::checkResolution(2.0 * r, o.dx, o.dim == 2 ? "circle diameter" : "sphere diameter");
+  if (!warn.empty()) b.warnings.push_back(warn);
+  const auto bodies = g::inlineArray(s);
+  g::addSpheres(b.mask, o.dim, bodies);
+  const double n_cont = g::inlinePorosity(o.dim, r, o.pitch);
+  b.params["inline"] = {{"dim", o.dim},
+                        {"radius", r},
+                        {"pitch", o.pitch},
+                        {"porosity_requested", o.porosity ? json(*o.porosity) : json(nullptr)},
+                        {"porosity_continuum", n_cont},
+                        {"bodies", bodies.size()},
+                        {"porosity_voxel", g::porosity(b.mask)}};
+  std::ostringstream t;
+  t << bodies.size() << (o.dim == 2 ? " circles" : " spheres") << " of radius " << r * 1e3 << " mm on a "
+    << o.pitch * 1e3 << " mm pitch (continuum porosity " << fmt("%.4f", n_cont) << ")";
+  b.summary = t.str();
+}
+
+}  // namespace
+
+Built buildColumn(Options& o) {
+  complete(o);
+  Built b;
+  if (o.mode == Mode::Plates) plates(o, b);
+  else if (o.mode == Mode::Spheres) spheres(o, b);
+  else inlineArray(o, b);
+
+  std::vector<double> actual;
+  bool differs = false;
+  for (int a = 0; a < o.dim; ++a) {
+    actual.push_back(b.mask.dims[a] * o.dx);
+    if (std::abs(actual[a] - o.size[a]) > 1e-9 * o.size[a]) differs = true;
+  }
+  if (differs) {
+    std::ostringstream w;
+    w << "note: the column is";
+    for (int a = 0; a < o.dim; ++a) w << (a ? " x " : " ") << actual[a] * 1e3;
+    w << " mm (a whole number of dx = " << o.dx * 1e3 << " mm sites), not the requested";
+    for (int a = 0; a < o.dim; ++a) w << (a ? " x " : " ") << o.size[a] * 1e3;
+    w << " mm";
+    b.warnings.push_back(w.str());
+  }
+  const char* names[] = {"spheres", "plates", "inline"};
+  b.params["mode"] = names[int(o.mode)];
+  b.params["seed"] = o.seed;
+  b.params["dim"] = o.dim;
+  b.params["dx"] = o.dx;
+  b.params["size_requested"] = o.size;
+  b.params["size"] = actual;
+  b.params["sites"] = {b.mask.dims[0], b.mask.dims[1], b.mask.dims[2]};
+  b.params["porosity_target"] = o.porosity ? json(*o.porosity) : json(nullptr);
+  b.params["h_factor"] = o.h_factor;
+  b.params["keep_closed"] = o.keep_closed;
+  b.params["boundary_layers"] = 3;
+  b.params["gradient_axis"] = o.dim - 1;
+  return b;
+}
+
+}  // namespace mkmedium

@@ -1,0 +1,247 @@
+// mkmedium: makes a porous medium (DEM sphere packing, Monte-Carlo plates, in-line array),
+// voxelises it at the lattice-site centres, removes closed pores and writes medium.vdb.
+// Bad input: one line on stderr, exit 2, nothing written. See docs/GEOMETRY.md.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <stdexcept>
+
+#include "options.hpp"
+#include "poresph/geom/emit_particles.hpp"
+#include "poresph/geom/mesh_export.hpp"
+#include "poresph/geom/preview.hpp"
+#include "poresph/version.hpp"
+#include "units.hpp"
+
+namespace {
+
+using mkmedium::Mode;
+using mkmedium::Options;
+namespace g = poresph::geom;
+namespace fs = std::filesystem;
+
+/// A bad command line or unreachable settings: exit 2.
+struct BadInput : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+g::LengthRange parseRange(const std::string& text, const std::string& flag) {
+  const auto colon = text.find(':');
+  g::LengthRange r;
+  r.min = poresph::cli::parseLength(text.substr(0, colon), flag);
+  r.max = colon == std::string::npos ? r.min : poresph::cli::parseLength(text.substr(colon + 1), flag);
+  if (!(r.min > 0.0)) throw BadInput(flag + ": lengths must be positive");
+  if (r.min > r.max) throw BadInput(flag + ": min '" + text.substr(0, colon) + "' exceeds max '" + text.substr(colon + 1) + "'");
+  return r;
+}
+
+std::vector<double> parseSize(const std::string& text) {
+  std::vector<double> out;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) out.push_back(poresph::cli::parseLength(item, "--size"));
+  return out;
+}
+
+/// "random" or an angle in degrees.
+void parseAngle(const std::string& text, const std::string& flag, double& value, bool& random) {
+  random = text == "random";
+  if (random) return;
+  try {
+    std::size_t used = 0;
+    value = std::stod(text, &used);
+    if (used != text.size()) throw std::invalid_argument(text);
+  } catch (const std::exception&) {
+    throw BadInput(flag + ": '" + text + "' is neither an angle in degrees nor 'random'");
+  }
+}
+
+/// The directory must exist and be writable, the path must not be a directory.
+void checkWritable(const std::string& path, const std::string& flag) {
+  if (path.empty()) throw BadInput(flag + ": empty path");
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw BadInput(flag + ": directory '" + dir.string() + "' does not exist");
+  if (::access(dir.c_str(), W_OK) != 0) throw BadInput(flag + ": directory '" + dir.string() + "' is not writable");
+  if (fs::is_directory(path, ec)) throw BadInput(flag + ": '" + path + "' is a directory");
+}
+
+std::string thousands(std::size_t n) {
+  std::string s = std::to_string(n);
+  for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(std::size_t(i), ",");
+  return s;
+}
+
+int run(int argc, char** argv) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CLI::App app{"mkmedium: make a porous medium for sphdiff (poresph " + std::string(poresph::kVersion) + ")"};
+  Options o;
+  bool spheres = false, plates = false, inline_ = false;
+  std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
+              pthk = "0.4mm:0.8mm", diameter = "1mm:2.5mm", column_z0 = "0", radius = "", pitch = "3mm",
+              centres = "dilated";
+  double porosity = 0.0;
+  app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
+  app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
+  app.add_flag("--inline", inline_, "in-line array: circles on a square (2-D) or spheres on a cubic (3-D) lattice");
+  app.add_option("-o,--output", o.output, "output medium file (medium.vdb)")->required();
+  app.add_option("--seed", o.seed, "random seed (recorded in the file)")->capture_default_str();
+  app.add_option("--dx", dx, "lattice spacing (default 0.2mm in 3-D, 0.1mm in 2-D)");
+  app.add_option("--size", size, "column X,Y[,Z] (default 12mm,12mm,17.5mm; inline 12mm square or cube)");
+  auto* por = app.add_option("--porosity", porosity, "target porosity in (0, 1) (default 0.45; inline: sets the radius)");
+  app.add_option("--h-factor", o.h_factor, "flood-fill connectivity: sites joined when r < 2 h, h = h-factor dx")
+      ->capture_default_str();
+  app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
+  app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
+  app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
+  app.add_option("--preview", o.preview, "also write three orthogonal mid-slices as PNG");
+  app.add_flag("-q,--quiet", o.quiet, "no progress or summary (warnings still go to stderr)");
+
+  std::vector<CLI::Option*> plate_opts = {
+      app.add_option("--angle", o.plates.angle_deg, "plate tilt from the gradient axis [deg]: 0 vertical, 90 horizontal"),
+      app.add_option("--azimuth", azimuth, "plate strike direction from x [deg], or 'random'"),
+      app.add_option("--spin", spin, "in-plane rotation of the plate's length axis [deg], or 'random'"),
+      app.add_option("--count", o.plates.count, "fixed number of plates (instead of a target porosity)"),
+      app.add_option("--max-count", o.plates.max_count, "give up after this many plates"),
+      app.add_option("--plate-length", plen, "plate length range min:max"),
+      app.add_option("--plate-width", pwid, "plate width range min:max"),
+      app.add_option("--plate-thickness", pthk, "plate thickness range min:max"),
+      app.add_option("--centres", centres, "plate centres in the 'dilated' column (homogeneous) or the 'column'")};
+  std::vector<CLI::Option*> sphere_opts = {
+      app.add_option("--sphere-count", o.pack.count, "number of spheres"),
+      app.add_option("--diameter", diameter, "sphere diameter range min:max"),
+      app.add_option("--distribution", o.pack.distribution, "uniform | volume-uniform | lognormal"),
+      app.add_option("--friction", o.pack.friction, "sphere-sphere Coulomb friction"),
+      app.add_option("--restitution", o.pack.restitution, "normal coefficient of restitution"),
+      app.add_option("--column-z0", column_z0, "bottom of the sampled column above the floor")};
+  std::vector<CLI::Option*> inline_opts = {
+      app.add_option("--dim", o.dim, "2 (circles) or 3 (spheres)"),
+      app.add_option("--radius", radius, "body radius (default 1mm)"),
+      app.add_option("--pitch", pitch, "centre-to-centre distance (default 3mm)")};
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    throw BadInput(e.what());
+  }
+
+  if (int(spheres) + int(plates) + int(inline_) != 1)
+    throw BadInput("mode: give exactly one of --spheres, --plates, --inline");
+  o.mode = spheres ? Mode::Spheres : plates ? Mode::Plates : Mode::Inline;
+  auto only = [&](const std::vector<CLI::Option*>& opts, Mode m, const char* flag) {
+    for (auto* opt : opts)
+      if (opt->count() && o.mode != m) throw BadInput(opt->get_name() + ": applies to " + flag + " only");
+  };
+  only(plate_opts, Mode::Plates, "--plates");
+  only(sphere_opts, Mode::Spheres, "--spheres");
+  only(inline_opts, Mode::Inline, "--inline");
+
+  if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
+  if (!size.empty()) o.size = parseSize(size);
+  if (*por) o.porosity = porosity;
+  parseAngle(azimuth, "--azimuth", o.plates.azimuth_deg, o.plates.random_azimuth);
+  parseAngle(spin, "--spin", o.plates.spin_deg, o.plates.random_spin);
+  o.plates.length = parseRange(plen, "--plate-length");
+  o.plates.width = parseRange(pwid, "--plate-width");
+  o.plates.thickness = parseRange(pthk, "--plate-thickness");
+  if (centres != "dilated" && centres != "column") throw BadInput("--centres: must be 'dilated' or 'column'");
+  o.plates.centres = centres == "dilated" ? g::CentreRegion::Dilated : g::CentreRegion::Column;
+  const g::LengthRange d = parseRange(diameter, "--diameter");
+  o.pack.d_min = d.min;
+  o.pack.d_max = d.max;
+  o.pack.column_z0 = poresph::cli::parseLength(column_z0, "--column-z0");
+  if (!radius.empty()) o.radius = poresph::cli::parseLength(radius, "--radius");
+  o.pitch = poresph::cli::parseLength(pitch, "--pitch");
+
+  checkWritable(o.output, "--output");
+  if (!o.stl.empty()) checkWritable(o.stl, "--stl");
+  if (!o.preview.empty()) checkWritable(o.preview, "--preview");
+  const std::string csv = fs::path(o.output).replace_extension(".spheres.csv").string();
+
+  mkmedium::Built b = mkmedium::buildColumn(o);
+  for (const auto& w : b.warnings) std::cerr << "mkmedium: " << w << '\n';
+
+  const g::FloodFill fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor);
+  if (fill.pore_sites == 0) throw BadInput("porosity: the voxelised column has no pore space at all");
+  if (fill.open_sites == 0 && !o.keep_closed)
+    throw BadInput("porosity: no pore space is connected to either end face (use --keep-closed to write it anyway)");
+  if (!fill.spans) std::cerr << "mkmedium: warning: no pore path joins inlet and outlet (tau is infinite)\n";
+
+  g::EmitSettings es;
+  es.dim = o.dim;
+  es.axis = o.dim - 1;
+  es.keep_closed = o.keep_closed;
+  poresph::Medium m = g::makeMedium(b.mask, fill, es);
+  m.info.generator = "mkmedium";
+  m.info.generator_version = poresph::kVersion;
+  m.info.generator_params = b.params.dump();
+  m.info.seed = o.seed;
+  poresph::writeMedium(o.output, m);
+
+  std::string extras;
+  if (b.pack) {
+    g::writeSpheresCsv(csv, *b.pack, o.pack);
+    extras += ", " + csv;
+  }
+  if (!o.stl.empty()) {
+    g::writeSolidStl(o.stl, b.mask, o.stl_ascii);
+    extras += ", " + o.stl;
+  }
+  if (!o.preview.empty()) {
+    const g::RgbImage img = g::renderMidSlices(b.mask, &fill, 3);
+    mkmedium::writePng(o.preview, img.width, img.height, img.rgb);
+    extras += ", " + o.preview;
+  }
+
+  if (!o.quiet) {
+    const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::size_t boundary = 0;
+    for (auto k : m.particles.kind) boundary += k != poresph::Kind::Fluid;
+    char buf[512];
+    std::snprintf(buf, sizeof buf,
+                  "Lattice %d x %d%s sites at dx = %g mm. Porosity %.4f, open porosity %.4f, closed pores %.2f%% "
+                  "of the pore space in %zu piece%s (%s); %s fluid and %s boundary particles",
+                  b.mask.dims[0], b.mask.dims[1],
+                  o.dim == 3 ? (" x " + std::to_string(b.mask.dims[2])).c_str() : "", o.dx * 1e3, m.info.porosity,
+                  m.info.porosity_open, 100.0 * m.info.closed_pore_fraction, fill.closed_components,
+                  fill.closed_components == 1 ? "" : "s", o.keep_closed ? "kept" : "removed",
+                  thousands(m.particles.size() - boundary).c_str(), thousands(boundary).c_str());
+    std::cout << "mkmedium: " << b.summary << ". " << buf << "; wrote " << o.output << extras << " in "
+              << std::fixed;
+    std::cout.precision(2);
+    std::cout << secs << " s.\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+/// Error messages are one line whatever the library put in them.
+std::string oneLine(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::invalid_argument& e) {  // BadInput and the libraries' parameter errors
+    std::cerr << "mkmedium: " << oneLine(e.what()) << '\n';
+    return 2;
+  } catch (const g::PackError& e) {  // unreachable packing target
+    std::cerr << "mkmedium: " << oneLine(e.what()) << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "mkmedium: error: " << oneLine(e.what()) << '\n';
+    return 1;
+  }
+}
