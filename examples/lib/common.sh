@@ -1,0 +1,197 @@
+# Shared by the study pipelines (sourced, not run). Parses the common flags, finds the tools,
+# records provenance, and runs a list of independent cases in parallel.
+#
+#   source "$(dirname "$0")/lib/common.sh"
+#   parse_common "$@"            # --quick --out DIR --jobs N --threads N --mkmedium P --sphdiff P ...
+#   add_case ID "tags,csv" "mkmedium args" "sphdiff args"   # queue one medium + solve
+#   run_cases                    # xargs -P $JOBS over the queue; each case in $OUT/cases/ID
+#   collect_runs runs.csv        # one row per case: tags, report fields, times
+#
+# Cases are independent processes, so the pipeline runs JOBS of them at once with THREADS solver
+# threads each (default: one per core, one thread each). A case whose medium.vdb and report.json
+# already exist is not re-run (delete them, or use --fresh, to redo it).
+
+set -euo pipefail
+
+EXAMPLES_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+ROOT_DIR=$(cd "$EXAMPLES_DIR/.." && pwd)
+PIPELINE=$(basename "$0" .sh)
+PIPELINE_ARGS=("$@")
+
+QUICK=0
+OUT=""
+JOBS=""
+THREADS=""
+FRESH=0
+KEEP_MEDIA=0
+BUILD_DIR=${PORESPH_BUILD_DIR:-$ROOT_DIR/build}
+MKMEDIUM=${MKMEDIUM:-}
+SPHDIFF=${SPHDIFF:-}
+REPORT_FIELD=${REPORT_FIELD:-}
+POWERFIT=${POWERFIT:-}
+
+common_usage() {
+  cat <<EOF
+Common options:
+  --quick            small media and few output times (minutes; what ctest runs)
+  --out DIR          output directory (default: ./$PIPELINE or ./${PIPELINE}-quick)
+  --jobs N           cases run at once (default: number of cores)
+  --threads N        solver threads per case (default: 1)
+  --fresh            re-run cases whose results already exist in DIR
+  --keep-media       keep every medium.vdb (default: only those the figures need)
+  --build DIR        build tree holding the tools (default: \$PORESPH_BUILD_DIR or ./build)
+  --mkmedium P, --sphdiff P, --report-field P, --powerfit P
+                     explicit tool paths (default: from the build tree, else PATH)
+EOF
+}
+
+parse_common() {
+  EXTRA_ARGS=()
+  while (($#)); do
+    case "$1" in
+      --quick) QUICK=1 ;;
+      --out) OUT=$2; shift ;;
+      --jobs) JOBS=$2; shift ;;
+      --threads) THREADS=$2; shift ;;
+      --fresh) FRESH=1 ;;
+      --keep-media) KEEP_MEDIA=1 ;;
+      --build) BUILD_DIR=$2; shift ;;
+      --mkmedium) MKMEDIUM=$2; shift ;;
+      --sphdiff) SPHDIFF=$2; shift ;;
+      --report-field) REPORT_FIELD=$2; shift ;;
+      --powerfit) POWERFIT=$2; shift ;;
+      -h|--help) usage; common_usage; exit 0 ;;
+      *) EXTRA_ARGS+=("$1") ;;
+    esac
+    shift
+  done
+  if ((${#EXTRA_ARGS[@]})); then
+    echo "$PIPELINE: unknown option '${EXTRA_ARGS[0]}' (see --help)" >&2
+    exit 2
+  fi
+  [[ -n $OUT ]] || OUT=$PWD/$PIPELINE$( ((QUICK)) && echo -quick)
+  mkdir -p "$OUT"
+  OUT=$(cd "$OUT" && pwd)
+  [[ -n $JOBS ]] || JOBS=$(nproc)
+  [[ -n $THREADS ]] || THREADS=1
+  MKMEDIUM=$(find_tool mkmedium "$MKMEDIUM" "$BUILD_DIR/tools/mkmedium/mkmedium")
+  SPHDIFF=$(find_tool sphdiff "$SPHDIFF" "$BUILD_DIR/tools/sphdiff/sphdiff")
+  REPORT_FIELD=$(find_tool report_field "$REPORT_FIELD" "$BUILD_DIR/examples/report_field")
+  POWERFIT=$(find_tool tau_powerfit "$POWERFIT" "$BUILD_DIR/examples/tau_powerfit")
+  command -v gnuplot >/dev/null || { echo "$PIPELINE: gnuplot not found (tools/install-deps.sh installs it)" >&2; exit 2; }
+  export MKMEDIUM SPHDIFF REPORT_FIELD OUT THREADS FRESH KEEP_MEDIA
+  : >"$OUT/cases.list"
+  write_provenance
+}
+
+# find_tool NAME EXPLICIT DEFAULT: the explicit path, else the build tree's, else PATH.
+find_tool() {
+  local name=$1 explicit=$2 default=$3
+  if [[ -n $explicit ]]; then
+    [[ -x $explicit ]] || { echo "$PIPELINE: --$name '$explicit' is not an executable" >&2; exit 2; }
+    echo "$explicit"
+  elif [[ -x $default ]]; then
+    echo "$default"
+  elif command -v "$name" >/dev/null; then
+    command -v "$name"
+  else
+    echo "$PIPELINE: $name not found; build it (cmake --build build --target $name) or pass its path" >&2
+    exit 2
+  fi
+}
+
+# The machine, the source revision, the tools and the exact pipeline command.
+write_provenance() {
+  {
+    echo "pipeline: $PIPELINE $(printf '%q ' "${PIPELINE_ARGS[@]}")"
+    echo "started: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
+    echo "host: $(uname -srm), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
+    echo "source: $(git -C "$ROOT_DIR" rev-parse HEAD 2>/dev/null || echo unknown)$(git -C "$ROOT_DIR" diff --quiet HEAD -- 2>/dev/null || echo ' (modified)')"
+    echo "mkmedium: $MKMEDIUM: $("$MKMEDIUM" --help 2>&1 | head -1)"
+    echo "sphdiff: $SPHDIFF: $("$SPHDIFF" --help 2>&1 | head -1)"
+    echo "gnuplot: $(gnuplot --version)"
+    echo "jobs: $JOBS at once, $THREADS solver thread(s) each; mode: $( ((QUICK)) && echo quick || echo full)"
+  } >"$OUT/provenance.txt"
+}
+
+# add_case ID TAGS MKMEDIUM_ARGS SPHDIFF_ARGS [keep]: "keep" keeps the case's medium.vdb. TAGS is the case's leading CSV columns (no commas
+# inside values); the argument strings are split on spaces (no value contains one).
+add_case() {
+  printf '%s|%s|%s|%s|%s\n' "$1" "$2" "$3" "$4" "${5:-}" >>"$OUT/cases.list"
+}
+
+run_cases() {
+  local n t0
+  n=$(wc -l <"$OUT/cases.list")
+  t0=$(date +%s)
+  echo "$PIPELINE: $n case(s), $JOBS at once, $THREADS thread(s) each -> $OUT" >&2
+  local rc=0
+  tr '\n' '\0' <"$OUT/cases.list" | xargs -0 -r -P "$JOBS" -n 1 "$EXAMPLES_DIR/lib/run_case.sh" || rc=$?
+  echo "pipeline_cases_seconds: $(($(date +%s) - t0))" >>"$OUT/provenance.txt"
+  # Every command that ran, in case order, for the record.
+  cut -d'|' -f1 "$OUT/cases.list" | while read -r id; do cat "$OUT/cases/$id/commands.sh"; done >"$OUT/commands.sh"
+  return $rc
+}
+
+# The report fields every runs table carries, in this order, then the times.
+RUN_FIELDS="porosity porosity_open tau r2 tv_chosen tau_steady d_p d_eff_total n_particles"
+
+# collect_runs FILE TAGS_HEADER: one row per case (tags, closed-pore %, report fields, tau at every
+# output time, runtimes, status) and a long table FILE%.csv-series.csv (tags, tv, tau, r2).
+collect_runs() {
+  local file=$1 header=$2 series=${1%.csv}-series.csv first id tags rest tvs
+  first=$(head -1 "$OUT/cases.list" | cut -d'|' -f1)
+  tvs=$(cut -d, -f1 "$OUT/cases/$first/series.csv" 2>/dev/null | tr '\n' ' ')
+  {
+    printf '%s,closed_percent,%s' "$header" "${RUN_FIELDS// /,}"
+    for tv in $tvs; do printf ',tau_tv%s' "$tv"; done
+    echo ",mkmedium_s,sphdiff_s,sphdiff_wall_s,status"
+  } >"$file.tmp"
+  echo "$header,tv,tau,r2" >"$series.tmp"
+  while IFS='|' read -r id tags rest; do
+    local dir=$OUT/cases/$id
+    local status=missing
+    [[ -f $dir/status ]] && status=$(cat "$dir/status")
+    local closed=nan fields times=",nan,nan,nan" taus=""
+    [[ -f $dir/mkmedium.log ]] && closed=$(sed -n 's/.*closed pores \([0-9.]*\)%.*/\1/p' "$dir/mkmedium.log" | head -1)
+    if [[ -f $dir/report.json ]]; then
+      fields=$("$REPORT_FIELD" "$dir/report.json" $RUN_FIELDS)
+      times=",$(cat "$dir/times"),$("$REPORT_FIELD" "$dir/report.json" wall_seconds)"
+      for tv in $tvs; do
+        taus+=,$(awk -F, -v tv="$tv" '$1 == tv { print $2; found = 1 } END { if (!found) print "nan" }' "$dir/series.csv")
+      done
+      sed "s/^/$tags,/" "$dir/series.csv" >>"$series.tmp"
+    else
+      fields=$(echo "$RUN_FIELDS" | sed 's/[^ ]*/nan/g; s/ /,/g')
+      for tv in $tvs; do taus+=,nan; done
+    fi
+    echo "$tags,${closed:-nan},$fields$taus$times,$status"
+  done <"$OUT/cases.list" >>"$file.tmp"
+  mv "$file.tmp" "$file"
+  mv "$series.tmp" "$series"
+}
+
+# Exit non-zero when a case failed for a reason other than "no open path" (which is a result).
+check_cases() {
+  local bad
+  bad=$(cut -d'|' -f1 "$OUT/cases.list" | while read -r id; do
+    s=$(cat "$OUT/cases/$id/status" 2>/dev/null || echo missing)
+    [[ $s == ok || $s == unconnected ]] || echo "$id:$s"
+  done)
+  if [[ -n $bad ]]; then
+    echo "$PIPELINE: failed cases: $bad (see $OUT/cases/<id>/*.log)" >&2
+    return 1
+  fi
+}
+
+# plot FIGURE_SCRIPT DATA_DIR FIG_DIR [extra gnuplot -e assignments]: PNG + SVG from one script.
+plot() {
+  local script=$1 data=$2 figs=$3
+  mkdir -p "$figs"
+  gnuplot -e "datadir='$data'; figdir='$figs'; ${4:-}" "$EXAMPLES_DIR/plots/common.gp" "$EXAMPLES_DIR/plots/$script"
+}
+
+finish() {
+  echo "finished: $(date -u +%Y-%m-%dT%H:%M:%SZ), $SECONDS s wall" >>"$OUT/provenance.txt"
+  echo "$PIPELINE: done in $SECONDS s; results in $OUT" >&2
+}
