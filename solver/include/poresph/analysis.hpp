@@ -1,0 +1,85 @@
+#pragma once
+/// \file analysis.hpp
+/// The whole measurement in one call: connectivity check, transient SPH run (runTransient), the
+/// eq. 12 fit at every output time (fitTau), the reported tau by the paper's rule (applyTauRule),
+/// the steady-state estimate on the same operator (solveSteady) and the derived quantities
+/// D_p = D_e / tau, D_eff,total = n_open D_e / tau and F = D_e / D_eff,total (METHOD.md 1, 5, 7).
+///
+/// A medium with no open path from inlet to outlet is not an error: the result says
+/// connected = false, tau = +infinity, D_p = D_eff,total = 0, and nothing is simulated.
+/// Bad particle data or settings throw std::invalid_argument (one line) before any work is done.
+///
+/// \code
+///   poresph::AnalysisSettings s;
+///   s.transient.output_tv = poresph::tvRange(0.02, 0.6, 0.02);
+///   poresph::AnalysisResult r = poresph::analyse(particles, s);
+///   if (r.connected) std::cout << "tau = " << r.tau << " (steady " << r.steady->tau << ")\n";
+/// \endcode
+#include <cstddef>
+#include <optional>
+#include <vector>
+
+#include "poresph/fit.hpp"
+#include "poresph/medium_file.hpp"
+#include "poresph/particle_set.hpp"
+#include "poresph/steady.hpp"
+#include "poresph/tau_rule.hpp"
+#include "poresph/transient.hpp"
+
+namespace poresph {
+
+struct AnalysisSettings {
+  TransientSettings transient;  ///< D_e, h_factor, beta, output and snapshot times, threads, progress
+  FitSettings fit;              ///< series terms of eq. 12
+  TauRuleSettings rule;         ///< |d tau/d T_v| and R^2 thresholds of the reported tau
+  bool steady = true;           ///< also run solveSteady
+  double steady_tolerance = 1e-10;
+  /// Refuse fluid particles that are not connected to either end (closed pores): set when the
+  /// medium file claims it was flood-filled, so a broken generator is caught, not silently fixed.
+  bool refuse_closed = false;
+};
+
+/// One output time: the profile, its fit and the quantities derived from that fit.
+struct TimePoint {
+  Profile profile;
+  FitResult fit;
+  double d_p = 0.0;          ///< D_e / tau [m^2/s]
+  double d_eff_total = 0.0;  ///< n_open D_e / tau [m^2/s]
+};
+
+struct AnalysisResult {
+  bool connected = false;            ///< an open path joins inlet and outlet
+  std::size_t n_particles = 0, n_fluid = 0, n_fluid_open = 0, n_fluid_closed = 0, n_boundary = 0;
+  double porosity_fluid = 0.0;       ///< volume of all fluid particles / column volume
+  double porosity_open = 0.0;        ///< volume of the open fluid particles / column volume
+
+  std::vector<TimePoint> series;     ///< one per output time (empty when not connected)
+  TauRuleResult rule;                ///< how the reported tau was chosen, with the rule's inputs
+  double tau = 0.0;                  ///< reported tau; +infinity when not connected
+  double r2 = 0.0, tv_chosen = 0.0;  ///< at the reported tau (0 when not connected)
+  double d_p = 0.0, d_eff_total = 0.0;
+  double formation_factor = 0.0;     ///< D_e / D_eff,total; +infinity when not connected
+
+  std::optional<SteadyResult> steady;             ///< when settings.steady and connected
+  std::optional<double> steady_relative_difference; ///< (tau - tau_steady) / tau_steady
+
+  TransientResult transient;         ///< dt, beta, h, steps, snapshots, ... (default when not connected)
+  double wall_seconds = 0.0;
+};
+
+/// Runs the measurement. Throws std::invalid_argument on bad particles or settings, or when
+/// settings.refuse_closed and closed fluid particles are found.
+AnalysisResult analyse(const ParticleSet& particles, const AnalysisSettings& settings);
+
+/// The same for a medium read from a file: refuse_closed is set from info.flood_filled.
+AnalysisResult analyse(const Medium& medium, AnalysisSettings settings);
+
+/// Checks every setting (and the particles) the way analyse() does, without running anything.
+void validateAnalysis(const ParticleSet& particles, const AnalysisSettings& settings);
+
+/// START, START + STEP, ... up to STOP (included when it falls on the grid, to 1e-9 of a step);
+/// each value rounded to 12 significant digits so that 0.2 is 0.2. Throws std::invalid_argument
+/// unless 0 < START <= STOP and STEP > 0, all finite.
+std::vector<double> tvRange(double start, double stop, double step);
+
+}  // namespace poresph

@@ -1,0 +1,144 @@
+// analyse(): connectivity, transient run, fits, the tau rule, the steady estimate (see analysis.hpp).
+#include "poresph/analysis.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "poresph/connectivity.hpp"
+#include "validate.hpp"
+
+namespace poresph {
+namespace {
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& m) { throw std::invalid_argument(m); }
+
+}  // namespace
+
+std::vector<double> tvRange(double start, double stop, double step) {
+  if (!std::isfinite(start) || !std::isfinite(stop) || !std::isfinite(step) || !(start > 0.0) || stop < start ||
+      !(step > 0.0))
+    fail("T_v range " + num(start) + ":" + num(stop) + ":" + num(step) + " needs 0 < START <= STOP and STEP > 0");
+  const double count = std::floor((stop - start) / step + 1e-9);
+  if (count > 1e6) fail("T_v range " + num(start) + ":" + num(stop) + ":" + num(step) + " has over 10^6 times");
+  std::vector<double> tv;
+  for (long k = 0; k <= long(count); ++k) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.12g", start + double(k) * step);
+    tv.push_back(std::stod(text));
+  }
+  return tv;
+}
+
+void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
+  detail::validateParticles(p);
+  bool inlet = false, outlet = false;
+  for (Kind k : p.kind) inlet = inlet || k == Kind::Inlet, outlet = outlet || k == Kind::Outlet;
+  if (!inlet || !outlet) fail(std::string("particle set has no ") + (inlet ? "outlet" : "inlet") + " boundary particle");
+
+  // The transient's own checks, repeated here so that they come before the connectivity search
+  // (a bad beta must not be hidden behind a "not connected" result).
+  const TransientSettings& t = s.transient;
+  detail::requirePositive(t.D_e, "D_e");
+  detail::requirePositive(t.h_factor, "h_factor");
+  const double beta = t.beta == 0.0 ? defaultBeta(p.dim) : t.beta;
+  if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !t.force_beta))
+    fail("beta = " + num(beta) + " must be in (0, 0.15) for a stable explicit step (force it to run >= 0.15)");
+  if (t.output_tv.empty()) fail("no output times: give at least one T_v");
+  for (std::size_t k = 0; k < t.output_tv.size(); ++k)
+    if (!std::isfinite(t.output_tv[k]) || t.output_tv[k] <= 0.0 || (k > 0 && t.output_tv[k] <= t.output_tv[k - 1]))
+      fail("output T_v " + num(t.output_tv[k]) + " must be finite, > 0 and above the previous one");
+  for (double st : t.snapshot_tv) {
+    bool found = false;
+    for (double o : t.output_tv) found = found || std::abs(o - st) <= 1e-12 * o;
+    if (!found) fail("snapshot T_v " + num(st) + " is not one of the output times");
+  }
+  validateFitSettings(s.fit);
+  validateTauRuleSettings(s.rule);
+  if (s.steady) detail::requirePositive(s.steady_tolerance, "steady_tolerance");
+}
+
+AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
+  const auto start = std::chrono::steady_clock::now();
+  validateAnalysis(p, s);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double h = s.transient.h_factor * p.dx;
+
+  AnalysisResult r;
+  const Connectivity conn = findConnectivity(p, h);
+  r.n_particles = p.size();
+  double v_fluid = 0.0, v_open = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::Fluid) {
+      ++r.n_boundary;
+      continue;
+    }
+    ++r.n_fluid;
+    v_fluid += p.volume[i];
+    if (conn.open[i]) ++r.n_fluid_open, v_open += p.volume[i];
+  }
+  r.n_fluid_closed = r.n_fluid - r.n_fluid_open;
+  r.porosity_fluid = v_fluid / p.columnVolume();
+  r.porosity_open = v_open / p.columnVolume();
+  if (s.refuse_closed && r.n_fluid_closed > 0)
+    fail("medium claims flood_filled, but " + std::to_string(r.n_fluid_closed) +
+         " fluid particles are not connected to either end (closed pores left in the particle set)");
+
+  r.connected = conn.spans;
+  if (!r.connected) {
+    r.tau = inf;
+    r.formation_factor = inf;
+    r.rule.basis = "not connected: no open path from inlet to outlet, tau is infinite";
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
+
+  r.transient = runTransient(p, s.transient);
+  std::vector<TauSample> samples;
+  for (const Profile& prof : r.transient.profiles) {
+    TimePoint tp;
+    tp.profile = prof;
+    tp.fit = fitTau(prof, s.fit);
+    tp.d_p = s.transient.D_e / tp.fit.tau;
+    tp.d_eff_total = r.porosity_open * tp.d_p;
+    samples.push_back({prof.tv, tp.fit.tau, tp.fit.r2});
+    r.series.push_back(std::move(tp));
+  }
+  r.rule = applyTauRule(samples, s.rule);
+  r.tau = r.rule.tau;
+  r.r2 = r.rule.r2;
+  r.tv_chosen = r.rule.tv;
+  r.d_p = s.transient.D_e / r.tau;
+  r.d_eff_total = r.porosity_open * r.d_p;
+  r.formation_factor = s.transient.D_e / r.d_eff_total;
+
+  if (s.steady) {
+    SteadySettings ss;
+    ss.D_e = s.transient.D_e;
+    ss.h_factor = s.transient.h_factor;
+    ss.tolerance = s.steady_tolerance;
+    ss.threads = s.transient.threads;
+    r.steady = solveSteady(p, ss);
+    if (r.steady->connected && std::isfinite(r.steady->tau) && r.steady->tau > 0.0)
+      r.steady_relative_difference = (r.tau - r.steady->tau) / r.steady->tau;
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+AnalysisResult analyse(const Medium& medium, AnalysisSettings settings) {
+  settings.refuse_closed = medium.info.flood_filled;
+  return analyse(medium.particles, settings);
+}
+
+}  // namespace poresph
