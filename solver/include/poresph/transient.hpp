@@ -3,6 +3,9 @@
 /// Transient SPH diffusion of METHOD.md section 3: C = 1 on the open fluid particles at t = 0,
 /// boundary particles held at C = 0, integrated with Heun's predictor-corrector; slice-averaged
 /// profiles recorded at the requested time factors T_v = D_e t / L^2.
+/// Two implementations of the operator, chosen automatically: a fixed-weight stencil when every
+/// particle sits on the dx lattice with one volume and one diffusivity and h <= dx, else the general
+/// sparse operator over a cell-list neighbour search (any positions, per-particle D and V).
 ///
 /// \code
 ///   poresph::TransientSettings s;
@@ -39,15 +42,20 @@ struct TransientSettings {
   double beta = 0.0;         ///< dt = beta h^2 / D_max; 0 = default (0.125 in 3-D, 0.1 in 2-D)
   bool force_beta = false;   ///< allow beta >= 0.15 (unstable territory)
   std::vector<double> output_tv;    ///< output times, ascending, > 0
+  std::vector<double> initial;      ///< optional per-particle initial C / C_0 of the fluid particles (empty = 1)
   std::vector<double> snapshot_tv;  ///< times at which to keep every particle's C (subset of output_tv)
-  int threads = 0;                  ///< 0 = all cores
+  int threads = 0;                  ///< 0 = all cores; the result does not depend on it beyond round-off
+  bool exclude_closed = true;       ///< drop fluid not connected to a boundary; false: every fluid particle is
+                                    ///< dynamic (for sets without boundary particles, e.g. conservation checks)
+  bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice stencil applies
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
 };
 
 struct TransientResult {
   std::vector<Profile> profiles;              ///< one per output time
   std::vector<std::vector<double>> snapshots; ///< per snapshot time: C of every particle (input order)
-  std::vector<bool> open;                     ///< per particle: fluid connected to a boundary
+  std::vector<bool> open;                     ///< per particle: dynamic fluid (connected to a boundary)
+  bool lattice_path = false;                  ///< the lattice stencil ran (else the general sparse operator)
   double dt = 0.0, beta = 0.0, h = 0.0;
   long steps = 0;
   std::size_t n_fluid_open = 0, n_fluid_closed = 0, n_boundary = 0;
@@ -56,6 +64,9 @@ struct TransientResult {
 };
 
 /// Throws std::invalid_argument with a one-line message naming the bad setting or particle data.
+/// Snapshots hold 0 on boundary particles and C_0 = 1 on closed fluid particles. When no fluid
+/// particle is open, no step is taken and every profile is empty (X, C, count of size 0).
+/// Output times are hit exactly: the last step before each is shortened.
 TransientResult runTransient(const ParticleSet& particles, const TransientSettings& settings);
 
 /// Default beta for the dimension: 0.125 in 3-D, 0.1 in 2-D (the paper's choices).

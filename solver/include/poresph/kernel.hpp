@@ -1,0 +1,68 @@
+#pragma once
+/// \file kernel.hpp
+/// The cubic B-spline smoothing kernel of METHOD.md section 3 (support 2h) in 1, 2 and 3 dimensions:
+///   W(q) = sigma_d / h^d * { 1 - 1.5 q^2 + 0.75 q^3 (0 <= q < 1); 0.25 (2 - q)^3 (1 <= q < 2); 0 },
+///   q = r / h, sigma_1 = 2/3, sigma_2 = 10/(7 pi), sigma_3 = 1/pi.
+/// The diffusion operator uses F(r) = -(1/r) dW/dr >= 0, which the lattice second moment
+/// sum_j V_j F(r_j) (r_j)_a (r_j)_b = delta_ab (exact in the continuum) ties to D nabla^2 C.
+///
+/// \code
+///   poresph::CubicSpline k(3, 2e-4);   // 3-D, h = 0.2 mm
+///   double w = k.W(1e-4), g = k.dWdr(1e-4), f = k.F(1e-4);
+/// \endcode
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace poresph {
+
+/// sigma_d, the normalisation of the cubic spline in d = 1, 2, 3 dimensions.
+inline double cubicSplineSigma(int dim) {
+  const double pi = 3.14159265358979323846;
+  switch (dim) {
+    case 1: return 2.0 / 3.0;
+    case 2: return 10.0 / (7.0 * pi);
+    case 3: return 1.0 / pi;
+    default: throw std::invalid_argument("kernel dim = " + std::to_string(dim) + " must be 1, 2 or 3");
+  }
+}
+
+/// Pairs closer than 2h (1 - kSupportTolerance) interact. The margin keeps lattice pairs at exactly
+/// r = 2h (where dW/dr = 0) out of the interaction graph despite rounding in r.
+inline constexpr double kSupportTolerance = 1e-9;
+
+class CubicSpline {
+ public:
+  CubicSpline(int dim, double h) : dim_(dim), h_(h) {
+    if (!(h > 0.0) || !std::isfinite(h))
+      throw std::invalid_argument("kernel h must be positive and finite");
+    double hd = 1.0;
+    for (int a = 0; a < dim; ++a) hd *= h;
+    norm_ = cubicSplineSigma(dim) / hd;
+  }
+  int dim() const { return dim_; }
+  double h() const { return h_; }
+  double support() const { return 2.0 * h_; }
+
+  double W(double r) const {
+    const double q = r / h_;
+    if (q < 1.0) return norm_ * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+    if (q < 2.0) return norm_ * 0.25 * (2.0 - q) * (2.0 - q) * (2.0 - q);
+    return 0.0;
+  }
+  double dWdr(double r) const {
+    const double q = r / h_;
+    if (q < 1.0) return norm_ / h_ * (-3.0 * q + 2.25 * q * q);
+    if (q < 2.0) return norm_ / h_ * (-0.75 * (2.0 - q) * (2.0 - q));
+    return 0.0;
+  }
+  /// F(r) = -(1/r) dW/dr, for r > 0.
+  double F(double r) const { return -dWdr(r) / r; }
+
+ private:
+  int dim_;
+  double h_;
+  double norm_;
+};
+
+}  // namespace poresph

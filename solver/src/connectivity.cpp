@@ -1,0 +1,58 @@
+// Closed-pore detection: union-find over the interaction graph (pairs with 0 < r < 2h), then a
+// fluid particle is open when its component holds a boundary particle.
+#include "poresph/connectivity.hpp"
+
+#include <numeric>
+
+#include "neighbours.hpp"
+#include "validate.hpp"
+
+namespace poresph {
+
+namespace {
+struct DisjointSets {
+  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
+  std::size_t find(std::size_t i) {
+    while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
+    return i;
+  }
+  void unite(std::size_t a, std::size_t b) {
+    a = find(a);
+    b = find(b);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::size_t> parent;
+};
+}  // namespace
+
+Connectivity findConnectivity(const ParticleSet& particles, double h) {
+  detail::validateParticles(particles);
+  detail::requirePositive(h, "smoothing length h");
+  const std::size_t n = particles.size();
+  detail::CellList cells(particles.position, particles.dim, 2.0 * h);
+  DisjointSets sets(n);
+  for (std::size_t i = 0; i < n; ++i)
+    cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double) {
+      if (j > i) sets.unite(i, j);
+    });
+  std::vector<char> has_inlet(n, 0), has_outlet(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (particles.kind[i] == Kind::Inlet) has_inlet[sets.find(i)] = 1;
+    if (particles.kind[i] == Kind::Outlet) has_outlet[sets.find(i)] = 1;
+  }
+  Connectivity c;
+  c.open.assign(n, false);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (particles.kind[i] != Kind::Fluid) continue;
+    const std::size_t root = sets.find(i);
+    if (has_inlet[root] || has_outlet[root]) {
+      c.open[i] = true;
+      if (has_inlet[root] && has_outlet[root]) c.spans = true;
+    } else {
+      ++c.closed_count;
+    }
+  }
+  return c;
+}
+
+}  // namespace poresph

@@ -1,0 +1,39 @@
+#pragma once
+// One Heun predictor-corrector step (METHOD.md eqs. 8-9) of dC/dt = f(C) over the dynamic particles,
+//   C~ = C + dt f(C),   C(t + dt) = (C + C~ + dt f(C~)) / 2,
+// behind one interface with two implementations: the general sparse operator (any particle set) and
+// the lattice stencil (particles on the dx lattice with uniform volume and diffusivity).
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "poresph/particle_set.hpp"
+
+namespace poresph::detail {
+
+class Stepper {
+ public:
+  virtual ~Stepper() = default;
+  /// Advances the state by dt.
+  virtual void step(double dt) = 0;
+  /// Writes the current C of every dynamic particle into c (indexed by particle); other entries untouched.
+  virtual void gather(std::vector<double>& c) const = 0;
+  /// Ordered interacting pairs (i dynamic, j any) the operator sums over.
+  virtual std::size_t interactions() const = 0;
+};
+
+/// Both steppers start from c[i] on dynamic particles and hold every other particle at c[j].
+struct StepperInput {
+  const ParticleSet* particles = nullptr;
+  const std::vector<bool>* dynamic = nullptr;
+  const std::vector<double>* c = nullptr;
+  double D_e = 0.0, h = 0.0;
+  int threads = 1;
+};
+
+std::unique_ptr<Stepper> makeSparseStepper(const StepperInput& in);
+
+/// nullptr when the set is not a uniform lattice or the stencil does not apply (h > dx).
+std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in);
+
+}  // namespace poresph::detail

@@ -1,0 +1,185 @@
+// runTransient: validation, closed-pore exclusion, the time loop that lands on every output time,
+// slice-averaged profiles and snapshots. The operator itself lives behind detail::Stepper.
+#include "poresph/transient.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <stdexcept>
+
+#include "poresph/connectivity.hpp"
+#include "sph_operator.hpp"
+#include "stepper.hpp"
+#include "validate.hpp"
+
+namespace poresph {
+
+double defaultBeta(int dim) { return dim == 2 ? 0.1 : 0.125; }
+
+namespace {
+
+void validateSettings(const ParticleSet& p, const TransientSettings& s, double beta) {
+  detail::requirePositive(s.D_e, "D_e");
+  detail::requirePositive(s.h_factor, "h_factor");
+  if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !s.force_beta)) {
+    std::ostringstream m;
+    m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force_beta allows >= 0.15)";
+    throw std::invalid_argument(m.str());
+  }
+  if (s.output_tv.empty()) throw std::invalid_argument("output_tv is empty: give at least one output time");
+  for (std::size_t k = 0; k < s.output_tv.size(); ++k) {
+    const double tv = s.output_tv[k];
+    if (!std::isfinite(tv) || tv <= 0.0 || (k > 0 && tv <= s.output_tv[k - 1])) {
+      std::ostringstream m;
+      m << "output_tv[" << k << "] = " << tv << " must be finite, > 0 and above the previous output time";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  for (double tv : s.snapshot_tv) {
+    bool found = false;
+    for (double o : s.output_tv) found = found || std::abs(o - tv) <= 1e-12 * o;
+    if (!found) {
+      std::ostringstream m;
+      m << "snapshot_tv " << tv << " is not one of output_tv";
+      throw std::invalid_argument(m.str());
+    }
+  }
+  if (!s.initial.empty()) {
+    if (s.initial.size() != p.size())
+      throw std::invalid_argument("initial has " + std::to_string(s.initial.size()) + " values for " +
+                                  std::to_string(p.size()) + " particles");
+    for (double c : s.initial)
+      if (!std::isfinite(c)) throw std::invalid_argument("initial holds a non-finite concentration");
+  }
+}
+
+/// Slice index along the gradient axis: floor(x / dx), clamped to the column's N slices.
+std::vector<int> sliceOf(const ParticleSet& p, int& slices) {
+  slices = std::max(1, int(std::lround(p.length() / p.dx)));
+  std::vector<int> s(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int k = int(std::floor((p.position[i][p.axis] - p.lo[p.axis]) / p.dx));
+    s[i] = std::clamp(k, 0, slices - 1);
+  }
+  return s;
+}
+
+Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& dynamic, const std::vector<int>& slice,
+                    int slices, const std::vector<double>& c) {
+  std::vector<double> sum(std::size_t(slices), 0.0);
+  std::vector<int> count(std::size_t(slices), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (dynamic[i]) {
+      sum[std::size_t(slice[i])] += c[i];
+      ++count[std::size_t(slice[i])];
+    }
+  Profile pr;
+  pr.tv = tv;
+  for (int k = 0; k < slices; ++k)
+    if (count[std::size_t(k)] > 0) {
+      pr.X.push_back((k + 0.5) * p.dx / p.length());
+      pr.C.push_back(sum[std::size_t(k)] / count[std::size_t(k)]);
+      pr.count.push_back(count[std::size_t(k)]);
+    }
+  return pr;
+}
+
+}  // namespace
+
+TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
+  const auto start = std::chrono::steady_clock::now();
+  detail::validateParticles(p);
+  const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
+  validateSettings(p, s, beta);
+
+  TransientResult r;
+  r.beta = beta;
+  r.h = s.h_factor * p.dx;
+  const int threads = detail::resolveThreads(s.threads);
+
+  // Dynamic particles: fluid connected to a boundary (or every fluid particle when asked).
+  std::vector<bool> dynamic(p.size(), false);
+  if (s.exclude_closed) {
+    Connectivity conn = findConnectivity(p, r.h);
+    dynamic = conn.open;
+  } else {
+    for (std::size_t i = 0; i < p.size(); ++i) dynamic[i] = p.kind[i] == Kind::Fluid;
+  }
+  double d_max = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != Kind::Fluid) ++r.n_boundary;
+    else if (dynamic[i]) ++r.n_fluid_open;
+    else ++r.n_fluid_closed;
+    if (dynamic[i] || p.kind[i] != Kind::Fluid) d_max = std::max(d_max, s.D_e * p.diffusivity[i]);
+  }
+  r.open = dynamic;
+  r.dt = beta * r.h * r.h / d_max;
+
+  // Closed pores keep their initial C in snapshots (they never exchange mass); boundaries are held at 0.
+  std::vector<double> c(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Fluid) c[i] = s.initial.empty() ? 1.0 : s.initial[i];
+  int slices = 0;
+  const std::vector<int> slice = sliceOf(p, slices);
+
+  std::unique_ptr<detail::Stepper> stepper;
+  if (r.n_fluid_open > 0) {
+    const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads};
+    if (!s.general_path) stepper = detail::makeLatticeStepper(in);
+    r.lattice_path = stepper != nullptr;
+    if (!stepper) stepper = detail::makeSparseStepper(in);
+    r.n_interactions = stepper->interactions();
+  }
+
+  const double L = p.length();
+  const double t_scale = L * L / s.D_e;  // t = T_v L^2 / D_e
+  long total_steps = 0;
+  {
+    double t = 0.0;
+    for (double tv : s.output_tv) {
+      const double t_out = tv * t_scale;
+      total_steps += std::max(1L, long(std::ceil((t_out - t) / r.dt * (1.0 - 1e-12))));
+      t = t_out;
+    }
+  }
+  TransientProgress prog;
+  prog.total_steps = total_steps;
+  auto report = [&](double t) {
+    prog.step = r.steps;
+    prog.tv = t / t_scale;
+    prog.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (s.progress) s.progress(prog);
+  };
+  report(0.0);
+  auto last_report = std::chrono::steady_clock::now();
+
+  double t = 0.0;
+  for (double tv : s.output_tv) {
+    const double t_out = tv * t_scale;
+    // n steps of dt, the last one shortened so that the output time is hit exactly.
+    const long n = std::max(1L, long(std::ceil((t_out - t) / r.dt * (1.0 - 1e-12))));
+    if (stepper)
+      for (long k = 0; k < n; ++k) {
+        stepper->step(k + 1 < n ? r.dt : (t_out - t) - double(n - 1) * r.dt);
+        ++r.steps;
+        const auto now = std::chrono::steady_clock::now();
+        if (s.progress && now - last_report > std::chrono::milliseconds(500)) {
+          last_report = now;
+          report(t + double(k + 1) * r.dt);
+        }
+      }
+    t = t_out;
+    if (stepper) stepper->gather(c);
+    r.profiles.push_back(makeProfile(tv, p, dynamic, slice, slices, c));
+    for (double st : s.snapshot_tv)
+      if (std::abs(st - tv) <= 1e-12 * tv) r.snapshots.push_back(c);
+  }
+  report(t);
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace poresph

@@ -1,0 +1,54 @@
+#include "validate.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace poresph::detail {
+
+namespace {
+[[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+}  // namespace
+
+void requirePositive(double value, const char* what) {
+  if (!std::isfinite(value) || value <= 0.0) fail(std::string(what) + " = " + num(value) + " must be finite and > 0");
+}
+
+void validateParticles(const ParticleSet& p) {
+  if (p.dim != 2 && p.dim != 3) fail("particle set dim = " + std::to_string(p.dim) + " must be 2 or 3");
+  if (p.axis < 0 || p.axis >= p.dim)
+    fail("particle set axis = " + std::to_string(p.axis) + " must be in 0.." + std::to_string(p.dim - 1));
+  requirePositive(p.dx, "particle set dx");
+  for (int a = 0; a < p.dim; ++a)
+    if (!std::isfinite(p.lo[a]) || !std::isfinite(p.hi[a]) || !(p.hi[a] > p.lo[a]))
+      fail("particle set box: hi[" + std::to_string(a) + "] = " + num(p.hi[a]) + " must exceed lo[" +
+           std::to_string(a) + "] = " + num(p.lo[a]));
+  const std::size_t n = p.position.size();
+  if (n == 0) fail("particle set is empty");
+  if (p.volume.size() != n || p.diffusivity.size() != n || p.kind.size() != n)
+    fail("particle set: position, volume, diffusivity and kind must have the same length (" + std::to_string(n) +
+         ", " + std::to_string(p.volume.size()) + ", " + std::to_string(p.diffusivity.size()) + ", " +
+         std::to_string(p.kind.size()) + ")");
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string at = " of particle " + std::to_string(i);
+    const int k = int(p.kind[i]);
+    if (k < 0 || k > 2) fail("kind" + at + " = " + std::to_string(k) + " must be 0 (fluid), 1 (inlet) or 2 (outlet)");
+    for (int a = 0; a < p.dim; ++a)
+      if (!std::isfinite(p.position[i][a])) fail("position" + at + " is not finite");
+    if (!std::isfinite(p.volume[i]) || p.volume[i] <= 0.0) fail("volume" + at + " = " + num(p.volume[i]) + " must be > 0");
+    if (!std::isfinite(p.diffusivity[i]) || p.diffusivity[i] <= 0.0)
+      fail("diffusivity" + at + " = " + num(p.diffusivity[i]) + " must be finite and > 0");
+    if (p.kind[i] == Kind::Fluid) ++fluid;
+  }
+  if (fluid == 0) fail("particle set has no fluid particle");
+}
+
+}  // namespace poresph::detail
