@@ -1,0 +1,267 @@
+// sphdiff end to end: a good medium gives a report, CSVs and VTK; a blocked one exits 3 with
+// "connected": false; each kind of bad input gives one stderr line, exit 2 and no output file.
+// Bad files are made by writing a good medium with writeMedium and tampering with it in OpenVDB.
+#include <gtest/gtest.h>
+#include <openvdb/openvdb.h>
+#include <openvdb/points/PointAttribute.h>
+#include <openvdb/points/PointDataGrid.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "poresph/mask_particles.hpp"
+#include "poresph/medium_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+// A fresh directory per test, so "nothing written" can be checked by listing it.
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(PORESPH_TEST_TMPDIR) / ("cli_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+RunResult sphdiff(const fs::path& dir, const std::string& args) {
+  const std::string cmd = std::string(SPHDIFF_EXE) + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
+                          (dir / "stderr.txt").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(dir / "stdout.txt");
+  r.err = slurp(dir / "stderr.txt");
+  fs::remove(dir / "stdout.txt");
+  fs::remove(dir / "stderr.txt");
+  return r;
+}
+
+// The files in dir other than the given ones.
+std::vector<std::string> otherFiles(const fs::path& dir, const std::vector<std::string>& known) {
+  std::vector<std::string> extra;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    const std::string n = e.path().filename().string();
+    if (std::find(known.begin(), known.end(), n) == known.end()) extra.push_back(n);
+  }
+  return extra;
+}
+
+// 2-D column 20 x 40 at dx = 0.1 mm, gradient along y, a 3-site-radius solid disc in the middle;
+// `blocked` adds a solid wall across it; `cavity` a closed 2 x 2 pore inside a solid block.
+poresph::Medium smallMedium(bool blocked = false, bool cavity = false) {
+  poresph::Medium m;
+  m.solid = poresph::openMask({20, 40, 1}, 1e-4);
+  for (int j = 0; j < 40; ++j)
+    for (int i = 0; i < 20; ++i) {
+      const int u = 2 * i + 1 - 20, v = 2 * j + 1 - 40;
+      bool s = u * u + v * v <= 36;
+      if (blocked && (j == 30 || j == 31)) s = true;
+      if (cavity && i >= 2 && i < 8 && j >= 5 && j < 11) s = !(i >= 4 && i < 6 && j >= 7 && j < 9);
+      if (s) m.solid.solid[m.solid.index(i, j, 0)] = 1;
+    }
+  m.particles = poresph::particlesFromMask(m.solid, 2, 1);
+  std::size_t pore = 0;
+  for (auto s : m.solid.solid) pore += s == 0;
+  m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
+  m.info.generator = "test_sphdiff_cli";
+  m.info.generator_params = "{\"case\": \"small\"}";
+  m.info.seed = 42;
+  return m;
+}
+
+// Reads every grid and the file metadata, lets `edit` change them, writes the file back.
+void tamper(const fs::path& path, const std::function<void(openvdb::GridPtrVec&, openvdb::MetaMap&)>& edit) {
+  openvdb::initialize();
+  openvdb::io::File in(path.string());
+  in.open();
+  openvdb::GridPtrVecPtr grids = in.getGrids();
+  openvdb::MetaMap::Ptr meta = in.getMetadata();
+  in.close();
+  edit(*grids, *meta);
+  openvdb::io::File out(path.string());
+  out.write(*grids, *meta);
+  out.close();
+}
+
+openvdb::points::PointDataGrid::Ptr particleGrid(openvdb::GridPtrVec& grids) {
+  for (auto& g : grids)
+    if (g->getName() == "particles") return openvdb::gridPtrCast<openvdb::points::PointDataGrid>(g);
+  return nullptr;
+}
+
+void setFirstD(openvdb::GridPtrVec& grids, float value) {
+  auto grid = particleGrid(grids);
+  auto leaf = grid->tree().beginLeaf();
+  const std::size_t index = leaf->attributeSet().find("D");
+  ASSERT_NE(index, openvdb::points::AttributeSet::INVALID_POS) << "the medium has no D attribute";
+  openvdb::points::AttributeWriteHandle<float> d(leaf->attributeArray(index));
+  d.set(0, value);
+}
+
+}  // namespace
+
+TEST(SphdiffCli, GoodMediumWritesReportCsvsAndVtk) {
+  const fs::path dir = freshDir("good");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.02,0.05,0.1 --snapshot-tv 0.05 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  ASSERT_EQ(r.out.rfind("tau = ", 0), 0u) << r.out;
+
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "report.json"));
+  for (const char* key : {"tau", "r2", "tv_chosen", "tau_steady", "porosity", "porosity_open", "d_p", "d_eff_total",
+                          "n_particles", "series", "wall_seconds", "connected", "poresph_version", "command_line",
+                          "date", "host", "medium", "settings"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["connected"].get<bool>());
+  const double tau = j["tau"].get<double>();
+  EXPECT_GT(tau, 1.0);
+  EXPECT_LT(tau, 2.0);
+  EXPECT_NEAR(std::stod(r.out.substr(6)), tau, 1e-5 * tau);
+  EXPECT_EQ(j["series"].size(), 3u);
+  EXPECT_NEAR(j["d_p"].get<double>(), 1e-9 / tau, 1e-15);
+  EXPECT_NEAR(j["d_eff_total"].get<double>(), j["porosity_open"].get<double>() * 1e-9 / tau, 1e-15);
+  EXPECT_GT(j["tau_steady"].get<double>(), 1.0);
+  EXPECT_EQ(j["medium"]["seed"].get<std::uint64_t>(), 42u);
+  EXPECT_EQ(j["medium"]["generator_params"]["case"], "small");
+  EXPECT_EQ(j["n_particles"].get<std::size_t>(), smallMedium().particles.size());
+
+  // CSVs: header plus one row per output time; profiles: one row per slice per output time.
+  EXPECT_EQ(lines(slurp(dir / "report_series.csv")), 1 + 3);
+  EXPECT_EQ(lines(slurp(dir / "report_profiles.csv")), 1 + 3 * 40);
+  const std::string vtk = slurp(dir / "report_C_tv0.05.vtk");
+  EXPECT_EQ(vtk.rfind("# vtk DataFile Version 3.0", 0), 0u);
+  EXPECT_NE(vtk.find("POINTS " + std::to_string(smallMedium().particles.size()) + " double"), std::string::npos);
+  EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "report.json", "report_series.csv", "report_profiles.csv",
+                               "report_C_tv0.05.vtk"}).empty());  // no temporaries left
+}
+
+TEST(SphdiffCli, BlockedMediumReportsNotConnected) {
+  const fs::path dir = freshDir("blocked");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium(true));
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05 --report " + (dir / "out.json").string());
+  EXPECT_EQ(r.status, 3);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("no open path"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("tau = inf"), std::string::npos) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir / "out.json"));
+  EXPECT_FALSE(j["connected"].get<bool>());
+  EXPECT_TRUE(j["tau"].is_null());
+  EXPECT_TRUE(j["tau_steady"].is_null());
+  EXPECT_EQ(j["d_p"].get<double>(), 0.0);
+  EXPECT_TRUE(j["series"].empty());
+  EXPECT_EQ(slurp(dir / "out.json").find("NaN"), std::string::npos);
+}
+
+// Each case: how to spoil the medium (or the flags), and the word the error line must contain.
+struct BadCase {
+  std::string name, args, expect;
+  std::function<void(const fs::path&)> make;
+};
+
+TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
+  auto good = [](const fs::path& p) { poresph::writeMedium(p.string(), smallMedium()); };
+  auto heterogeneous = [](const fs::path& p) {
+    poresph::Medium m = smallMedium();
+    m.particles.diffusivity[5] = 0.5;  // makes the writer store the D attribute
+    poresph::writeMedium(p.string(), m);
+  };
+  const std::vector<BadCase> cases = {
+      {"missing", "", "no such file", [](const fs::path&) {}},
+      {"nogrids", "", "grid", [&](const fs::path& p) {
+         good(p);
+         tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) { g.clear(); });
+       }},
+      {"schema99", "", "schema version 99", [&](const fs::path& p) {
+         good(p);
+         tamper(p, [](openvdb::GridPtrVec&, openvdb::MetaMap& m) {
+           m.removeMeta("poresph_schema_version");
+           m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(99));
+         });
+       }},
+      {"kindfloat", "", "kind", [&](const fs::path& p) {
+         good(p);
+         tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) {
+           auto grid = particleGrid(g);
+           openvdb::points::dropAttribute(grid->tree(), "kind");
+           openvdb::points::appendAttribute<float>(grid->tree(), "kind");
+         });
+       }},
+      {"noparticles", "", "particles", [&](const fs::path& p) {
+         good(p);
+         tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) {
+           auto old = particleGrid(g);
+           auto empty = openvdb::points::PointDataGrid::create();
+           empty->setName("particles");
+           empty->setTransform(old->transform().copy());
+           for (auto& grid : g)
+             if (grid->getName() == "particles") grid = empty;
+         });
+       }},
+      {"nanD", "", "D", [&](const fs::path& p) {
+         heterogeneous(p);
+         tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) { setFirstD(g, std::nanf("")); });
+       }},
+      {"negativeD", "", "D", [&](const fs::path& p) {
+         heterogeneous(p);
+         tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) { setFirstD(g, -1.0f); });
+       }},
+      {"beta", "--beta 0.2", "beta", good},
+      {"De", "--De -1e-9", "D_e", good},
+      {"terms", "--terms 0", "terms", good},
+      {"tvrange", "--tv-range 0.2:0.1:0.02", "--tv-range", good},
+      {"tvlist", "--tv 0.1,abc", "--tv", good},
+      {"floodfilled", "", "flood_filled", [](const fs::path& p) {
+         poresph::Medium m = smallMedium(false, true);
+         m.info.flood_filled = true;
+         poresph::writeMedium(p.string(), m);
+       }},
+  };
+  for (const BadCase& c : cases) {
+    const fs::path dir = freshDir("bad_" + c.name);
+    const fs::path medium = dir / "medium.vdb";
+    c.make(medium);
+    const RunResult r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 " + c.args);
+    EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << c.name << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
+    EXPECT_EQ(r.out, "") << c.name;
+    EXPECT_TRUE(otherFiles(dir, {"medium.vdb"}).empty()) << c.name << ": wrote output";
+  }
+}
+
+TEST(SphdiffCli, N1CheckRunsTheControlColumn) {
+  const fs::path dir = freshDir("n1");
+  const RunResult r = sphdiff(dir, "--n1-check --dim 2");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("T_v = 0.005"), std::string::npos);
+  const std::string last = r.out.substr(r.out.rfind("tau = "));
+  EXPECT_NEAR(std::stod(last.substr(6)), 1.0, 0.015);
+}

@@ -1,0 +1,5 @@
+# sphdiff: tortuosity of a medium.vdb by pore-scale SPH (docs/SPHDIFF.md).
+file(GLOB sphdiff_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(sphdiff ${sphdiff_sources})
+target_link_libraries(sphdiff PRIVATE poresph::solver poresph_cli)
+install(TARGETS sphdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,175 @@
+// sphdiff: diffusive tortuosity of a medium.vdb by pore-scale SPH (docs/SPHDIFF.md).
+// A thin layer over poresph::analyse(): flags -> settings, medium file -> report, CSVs, VTK.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <stdexcept>
+#include <string>
+
+#include "options.hpp"
+#include "outputs.hpp"
+#include "poresph/medium_file.hpp"
+#include "poresph/version.hpp"
+
+namespace poresph::sphdiff {
+int runN1Check(const Options& o);  // n1_check.cpp
+
+namespace {
+namespace fs = std::filesystem;
+
+std::string oneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  return s;
+}
+
+int fail(int status, const std::string& message) {
+  std::fprintf(stderr, "sphdiff: error: %s\n", oneLine(message).c_str());
+  return status;
+}
+
+std::string joinCommandLine(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a.find_first_of(" \t\"'") != std::string::npos) a = "'" + a + "'";
+    s += (i ? " " : "") + a;
+  }
+  return s;
+}
+
+// Progress on stderr: one rewritten line, only on a terminal.
+void installProgress(Options& o) {
+  if (o.quiet || !isatty(STDERR_FILENO)) return;
+  o.analysis.transient.progress = [](const TransientProgress& p) {
+    const double left = p.step > 0 ? p.elapsed_seconds * double(p.total_steps - p.step) / double(p.step) : 0.0;
+    std::fprintf(stderr, "\rsphdiff: step %ld/%ld  T_v = %.4f  %.0f s elapsed, ~%.0f s left   ", p.step,
+                 p.total_steps, p.tv, p.elapsed_seconds, left);
+    if (p.step == p.total_steps) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
+  if (o.quiet) {
+    if (r.connected) std::printf("tau = %.6g\n", r.tau);
+    else std::printf("tau = inf\n");
+    return;
+  }
+  const ParticleSet& p = m.particles;
+  std::printf("sphdiff %s: %s\n", kVersion, o.medium.c_str());
+  std::printf("  %d-D, gradient along %c, L = %.4g mm, dx = %.4g mm, %zu particles (%zu fluid, %zu boundary)\n", p.dim,
+              "xyz"[p.axis], p.length() * 1e3, p.dx * 1e3, r.n_particles, r.n_fluid, r.n_boundary);
+  std::printf("  porosity %.4f (file), open %.4f; closed fluid particles excluded: %zu\n", m.info.porosity,
+              r.porosity_open, r.n_fluid_closed);
+  if (!r.connected) {
+    std::printf("  no open path from inlet to outlet: tau is infinite\n  report: %s\ntau = inf\n", o.report.c_str());
+    return;
+  }
+  std::printf("  transient: %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n", r.transient.steps,
+              r.transient.dt, r.transient.beta, r.series.size(), r.transient.wall_seconds);
+  std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2, r.rule.slope,
+              r.rule.basis.c_str());
+  if (r.steady && r.steady_relative_difference)
+    std::printf("  steady state: tau_ss = %.5g, transient - steady = %+.2f %%\n", r.steady->tau,
+                100.0 * *r.steady_relative_difference);
+  std::printf("  D_p = %.4g m^2/s, D_eff,total = %.4g m^2/s, formation factor F = %.4g\n", r.d_p, r.d_eff_total,
+              r.formation_factor);
+  std::printf("  report: %s\ntau = %.6g\n", o.report.c_str(), r.tau);
+}
+
+int runMedium(Options& o) {
+  // Everything that can be refused is refused before the run, so bad input writes nothing.
+  checkWritable(o.report, "--report");
+  checkWritable(o.prefix + "_series.csv", "--csv-prefix");
+  const Medium m = readMedium(o.medium);
+  AnalysisSettings& s = o.analysis;
+  s.refuse_closed = m.info.flood_filled;
+  validateAnalysis(m.particles, s);
+
+  const AnalysisResult r = analyse(m.particles, s);
+  const OutputPaths paths = outputPaths(o);
+  if (r.connected) {
+    writeAtomically(paths.series_csv, seriesCsv(r));
+    writeAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
+    for (std::size_t k = 0; k < paths.snapshots.size(); ++k)
+      writeAtomically(paths.snapshots[k], snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
+  }
+  writeAtomically(o.report, buildReport(o, m, r, paths).dump(2) + "\n");
+  printSummary(o, m, r);
+  if (!r.connected) {
+    std::fprintf(stderr, "sphdiff: %s: no open path from inlet to outlet, tau is infinite (report: %s)\n",
+                 o.medium.c_str(), o.report.c_str());
+    return kNotConnected;
+  }
+  return kOk;
+}
+
+}  // namespace
+}  // namespace poresph::sphdiff
+
+int main(int argc, char** argv) {
+  using namespace poresph::sphdiff;
+  Options o;
+  o.command_line = joinCommandLine(argc, argv);
+  poresph::AnalysisSettings& s = o.analysis;
+  std::string tv_list, tv_range, snapshot_list;
+
+  CLI::App app{"sphdiff: diffusive tortuosity of a medium.vdb by pore-scale SPH (docs/SPHDIFF.md)"};
+  app.set_version_flag("--version", std::string(poresph::kVersion));
+  app.add_option("medium", o.medium, "medium file (.vdb, docs/MEDIUM_FORMAT.md)");
+  app.add_option("--De", s.transient.D_e, "free-solution diffusivity D_e [m^2/s]")->capture_default_str();
+  app.add_option("--h-factor", s.transient.h_factor, "smoothing length h / dx")->capture_default_str();
+  app.add_option("--beta", s.transient.beta, "time-step factor, dt = beta h^2 / D_max (default 0.125 3-D, 0.1 2-D)");
+  app.add_flag("--force-beta", s.transient.force_beta, "allow beta >= 0.15 (unstable)");
+  auto* tv = app.add_option("--tv", tv_list, "output times T_v, comma list (default 0.02:0.6:0.02)");
+  app.add_option("--tv-range", tv_range, "output times START:STOP:STEP")->excludes(tv);
+  app.add_option("--terms", s.fit.terms, "series terms of eq. 12")->capture_default_str();
+  bool no_steady = false;
+  app.add_flag("--no-steady", no_steady, "skip the steady-state estimate");
+  app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
+  app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");
+  app.add_option("--csv-prefix", o.prefix, "path prefix of the CSV/VTK files (default: the report path without .json)");
+  app.add_option("--snapshot-tv", snapshot_list, "T_v list at which to write particle C as legacy VTK");
+  app.add_flag("--quiet", o.quiet, "no progress; print only the final tau line");
+  app.add_flag("--n1-check", o.n1_check, "run the paper's n = 1 control column built in code instead of a medium");
+  app.add_option("--dim", o.n1_dim, "dimension of the --n1-check column (2 or 3)")->capture_default_str();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    return fail(kBadInput, e.what());
+  }
+
+  try {
+    s.steady = !no_steady;
+    s.transient.output_tv = !tv_list.empty()    ? parseList(tv_list, "--tv")
+                            : !tv_range.empty() ? parseRange(tv_range, "--tv-range")
+                                                : poresph::tvRange(0.02, 0.6, 0.02);
+    if (!snapshot_list.empty())
+      s.transient.snapshot_tv = mergeSnapshots(s.transient.output_tv, parseList(snapshot_list, "--snapshot-tv"));
+    if (s.transient.threads < 0) throw std::invalid_argument("--threads must be >= 0");
+    installProgress(o);
+    if (o.n1_check) {
+      if (o.n1_dim != 2 && o.n1_dim != 3) throw std::invalid_argument("--dim must be 2 or 3");
+      return runN1Check(o);
+    }
+    if (o.medium.empty()) throw std::invalid_argument("no medium file given (usage: sphdiff medium.vdb [options])");
+    if (o.report.empty()) o.report = (std::filesystem::path(o.medium).parent_path() / "report.json").string();
+    if (o.prefix.empty()) {
+      std::filesystem::path r(o.report);
+      o.prefix = (r.extension() == ".json" ? r.parent_path() / r.stem() : r).string();
+    }
+    return runMedium(o);
+  } catch (const std::invalid_argument& e) {
+    return fail(kBadInput, e.what());
+  } catch (const poresph::MediumError& e) {
+    return fail(kBadInput, e.what());
+  } catch (const std::exception& e) {
+    return fail(kFailure, e.what());
+  }
+}

@@ -1,0 +1,34 @@
+#pragma once
+// sphdiff's settings as parsed from the command line, and the parsers of its list/range flags.
+#include <string>
+#include <vector>
+
+#include "poresph/analysis.hpp"
+
+namespace poresph::sphdiff {
+
+/// Exit statuses (docs/SPHDIFF.md).
+enum Exit : int { kOk = 0, kFailure = 1, kBadInput = 2, kNotConnected = 3, kCheckFailed = 4 };
+
+struct Options {
+  std::string medium;
+  AnalysisSettings analysis;     ///< everything the library needs
+  std::string report;            ///< JSON report path
+  std::string prefix;            ///< CSV / VTK path prefix
+  bool quiet = false;
+  bool n1_check = false;
+  int n1_dim = 2;
+  std::string command_line;
+};
+
+/// "0.05,0.1,0.2" -> values; throws std::invalid_argument naming `flag` on a bad entry.
+std::vector<double> parseList(const std::string& text, const std::string& flag);
+
+/// "START:STOP:STEP" -> poresph::tvRange(START, STOP, STEP).
+std::vector<double> parseRange(const std::string& text, const std::string& flag);
+
+/// Merges snapshot times into the output times (sorted, duplicates to 1e-9 relative dropped) and
+/// returns the snapshot times as the exact output values they matched.
+std::vector<double> mergeSnapshots(std::vector<double>& output_tv, const std::vector<double>& snapshot_tv);
+
+}  // namespace poresph::sphdiff

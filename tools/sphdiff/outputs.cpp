@@ -1,0 +1,243 @@
+// sphdiff's report, CSV and VTK writers (see outputs.hpp and docs/SPHDIFF.md).
+#include "outputs.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "poresph/slab_solution.hpp"
+#include "poresph/version.hpp"
+
+namespace poresph::sphdiff {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// Non-finite numbers become JSON null (JSON has no inf/NaN); docs/SPHDIFF.md says where.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+std::string g(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.10g", v);
+  return b;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char b[32];
+  std::strftime(b, sizeof b, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return b;
+}
+
+std::string hostName() {
+  char b[256] = {0};
+  if (gethostname(b, sizeof b - 1) != 0) return "";
+  return b;
+}
+
+std::string tvTag(double tv) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", tv);
+  return b;
+}
+
+}  // namespace
+
+OutputPaths outputPaths(const Options& o) {
+  OutputPaths p;
+  p.series_csv = o.prefix + "_series.csv";
+  p.profiles_csv = o.prefix + "_profiles.csv";
+  for (double tv : o.analysis.transient.snapshot_tv) p.snapshots.push_back(o.prefix + "_C_tv" + tvTag(tv) + ".vtk");
+  return p;
+}
+
+void checkWritable(const std::string& path, const std::string& what) {
+  fs::path dir = fs::path(path).parent_path();
+  if (dir.empty()) dir = ".";
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) throw std::invalid_argument(what + ": directory '" + dir.string() + "' does not exist");
+  if (access(dir.c_str(), W_OK) != 0)
+    throw std::invalid_argument(what + ": directory '" + dir.string() + "' is not writable");
+}
+
+void writeAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+  }
+}
+
+json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths) {
+  const TransientSettings& t = o.analysis.transient;
+  const ParticleSet& p = m.particles;
+  json j;
+  j["report_schema_version"] = 1;
+  j["poresph_version"] = kVersion;
+  j["command_line"] = o.command_line;
+  j["date"] = utcNow();
+  j["host"] = hostName();
+
+  json params;
+  try {
+    params = json::parse(m.info.generator_params);
+  } catch (const json::exception&) {
+    params = m.info.generator_params;  // not JSON: kept verbatim
+  }
+  j["medium"] = {{"path", o.medium},
+                 {"schema_version", m.info.schema_version},
+                 {"dimension", p.dim},
+                 {"gradient_axis", p.axis},
+                 {"dx", p.dx},
+                 {"column_length", p.length()},
+                 {"column_lo", {p.lo[0], p.lo[1], p.lo[2]}},
+                 {"column_hi", {p.hi[0], p.hi[1], p.hi[2]}},
+                 {"porosity", m.info.porosity},
+                 {"porosity_open", m.info.porosity_open},
+                 {"closed_pore_fraction", m.info.closed_pore_fraction},
+                 {"closed_pore_count", m.info.closed_pore_count},
+                 {"flood_filled", m.info.flood_filled},
+                 {"generator", m.info.generator},
+                 {"generator_version", m.info.generator_version},
+                 {"generator_params", params},
+                 {"seed", m.info.seed}};
+  j["settings"] = {{"D_e", t.D_e},
+                   {"h_factor", t.h_factor},
+                   {"beta", r.connected ? r.transient.beta : (t.beta == 0.0 ? defaultBeta(p.dim) : t.beta)},
+                   {"force_beta", t.force_beta},
+                   {"output_tv", t.output_tv},
+                   {"snapshot_tv", t.snapshot_tv},
+                   {"terms", o.analysis.fit.terms},
+                   {"steady", o.analysis.steady},
+                   {"threads", t.threads},
+                   {"rule", {{"max_slope", o.analysis.rule.max_slope},
+                             {"min_r2", o.analysis.rule.min_r2},
+                             {"window", o.analysis.rule.window}}}};
+
+  j["connected"] = r.connected;
+  j["tau"] = num(r.tau);
+  j["r2"] = r.connected ? num(r.r2) : json(nullptr);
+  j["tv_chosen"] = r.connected ? num(r.tv_chosen) : json(nullptr);
+  j["tau_rule"] = {{"met", r.rule.met}, {"basis", r.rule.basis}, {"index", r.connected ? json(r.rule.index) : json(nullptr)},
+                   {"dtau_dtv", r.connected ? num(r.rule.slope) : json(nullptr)}};
+  j["tau_steady"] = r.steady ? num(r.steady->tau) : json(nullptr);
+  j["steady_relative_difference"] = r.steady_relative_difference ? num(*r.steady_relative_difference) : json(nullptr);
+  if (r.steady)
+    j["steady"] = {{"connected", r.steady->connected},   {"flux", r.steady->flux},
+                   {"flux_open", r.steady->flux_open},   {"porosity_open", r.steady->porosity_open},
+                   {"iterations", r.steady->iterations}, {"residual", r.steady->residual},
+                   {"wall_seconds", r.steady->wall_seconds}};
+  else
+    j["steady"] = nullptr;
+
+  j["porosity"] = m.info.porosity;
+  j["porosity_open"] = r.porosity_open;
+  j["porosity_fluid"] = r.porosity_fluid;
+  j["d_e"] = t.D_e;
+  j["d_p"] = r.d_p;
+  j["d_eff_total"] = r.d_eff_total;
+  j["formation_factor"] = num(r.formation_factor);
+  j["n_particles"] = r.n_particles;
+  j["n_fluid"] = r.n_fluid;
+  j["n_fluid_open"] = r.n_fluid_open;
+  j["n_fluid_closed"] = r.n_fluid_closed;
+  j["n_boundary"] = r.n_boundary;
+
+  json series = json::array();
+  for (std::size_t i = 0; i < r.series.size(); ++i) {
+    const TimePoint& tp = r.series[i];
+    series.push_back({{"tv", tp.profile.tv},
+                      {"tau", num(tp.fit.tau)},
+                      {"r2", num(tp.fit.r2)},
+                      {"dtau_dtv", num(r.rule.slopes[i])},
+                      {"rule_holds", bool(r.rule.holds[i])},
+                      {"tau_stderr", num(tp.fit.tau_stderr)},
+                      {"fit_converged", tp.fit.converged},
+                      {"d_p", tp.d_p},
+                      {"d_eff_total", tp.d_eff_total}});
+  }
+  j["series"] = series;
+  if (r.connected)
+    j["transient"] = {{"dt", r.transient.dt},
+                      {"beta", r.transient.beta},
+                      {"h", r.transient.h},
+                      {"steps", r.transient.steps},
+                      {"n_interactions", r.transient.n_interactions},
+                      {"wall_seconds", r.transient.wall_seconds}};
+  else
+    j["transient"] = nullptr;
+  j["outputs"] = {{"series_csv", r.connected ? json(paths.series_csv) : json(nullptr)},
+                  {"profiles_csv", r.connected ? json(paths.profiles_csv) : json(nullptr)},
+                  {"snapshots", r.connected ? json(paths.snapshots) : json::array()}};
+  j["wall_seconds"] = r.wall_seconds;
+  return j;
+}
+
+std::string seriesCsv(const AnalysisResult& r) {
+  std::ostringstream s;
+  s << "tv,tau,r2,dtau_dtv,rule_holds,tau_stderr,d_p,d_eff_total\n";
+  for (std::size_t i = 0; i < r.series.size(); ++i) {
+    const TimePoint& tp = r.series[i];
+    s << g(tp.profile.tv) << ',' << g(tp.fit.tau) << ',' << g(tp.fit.r2) << ',' << g(r.rule.slopes[i]) << ','
+      << (r.rule.holds[i] ? 1 : 0) << ',' << g(tp.fit.tau_stderr) << ',' << g(tp.d_p) << ',' << g(tp.d_eff_total)
+      << '\n';
+  }
+  return s.str();
+}
+
+std::string profilesCsv(const AnalysisResult& r, int terms) {
+  std::ostringstream s;
+  s << "tv,X,C,C_fit,C_free,count\n";
+  for (const TimePoint& tp : r.series) {
+    const Profile& p = tp.profile;
+    for (std::size_t i = 0; i < p.X.size(); ++i)
+      s << g(p.tv) << ',' << g(p.X[i]) << ',' << g(p.C[i]) << ','
+        << g(slabConcentration(p.X[i], p.tv, tp.fit.tau, terms)) << ',' << g(slabConcentration(p.X[i], p.tv, 1.0, terms))
+        << ',' << p.count[i] << '\n';
+  }
+  return s.str();
+}
+
+std::string snapshotVtk(const ParticleSet& p, const AnalysisResult& r, std::size_t snapshot, double tv) {
+  const std::vector<double>& c = r.transient.snapshots.at(snapshot);
+  const std::size_t n = p.size();
+  std::ostringstream s;
+  s << "# vtk DataFile Version 3.0\n"
+    << "poresph sphdiff: C/C_0 at T_v = " << tv << "\nASCII\nDATASET POLYDATA\n"
+    << "POINTS " << n << " double\n";
+  for (const Vec3& x : p.position) s << g(x[0]) << ' ' << g(x[1]) << ' ' << g(x[2]) << '\n';
+  s << "VERTICES " << n << ' ' << 2 * n << '\n';
+  for (std::size_t i = 0; i < n; ++i) s << "1 " << i << '\n';
+  s << "POINT_DATA " << n << "\nSCALARS C double 1\nLOOKUP_TABLE default\n";
+  for (double v : c) s << g(v) << '\n';
+  s << "SCALARS kind int 1\nLOOKUP_TABLE default\n";
+  for (Kind k : p.kind) s << int(k) << '\n';
+  s << "SCALARS open int 1\nLOOKUP_TABLE default\n";
+  for (std::size_t i = 0; i < n; ++i) s << (r.transient.open.empty() ? 0 : int(r.transient.open[i])) << '\n';
+  s << "SCALARS D double 1\nLOOKUP_TABLE default\n";
+  for (double d : p.diffusivity) s << g(d) << '\n';
+  return s.str();
+}
+
+}  // namespace poresph::sphdiff

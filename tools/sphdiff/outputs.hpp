@@ -1,0 +1,34 @@
+#pragma once
+// sphdiff's output files: the JSON report, the CSVs of tau(T_v), R^2(T_v) and of the profiles
+// beside the fitted curve, and legacy-VTK point files of the concentration at snapshot times.
+// Every file is written to a temporary in the same directory and renamed (writeAtomically).
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "options.hpp"
+#include "poresph/analysis.hpp"
+#include "poresph/medium_file.hpp"
+
+namespace poresph::sphdiff {
+
+/// Paths of the files beside the report, derived from Options::prefix.
+struct OutputPaths {
+  std::string series_csv, profiles_csv;
+  std::vector<std::string> snapshots;  ///< one per snapshot time
+};
+OutputPaths outputPaths(const Options& o);
+
+/// Writes `content` to `path` through `path.tmp.<pid>` and a rename; throws std::runtime_error.
+void writeAtomically(const std::string& path, const std::string& content);
+
+/// Throws std::invalid_argument when the directory that would hold `path` is missing or not writable.
+void checkWritable(const std::string& path, const std::string& what);
+
+nlohmann::json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths);
+std::string seriesCsv(const AnalysisResult& r);
+std::string profilesCsv(const AnalysisResult& r, int terms);
+std::string snapshotVtk(const ParticleSet& p, const AnalysisResult& r, std::size_t snapshot, double tv);
+
+}  // namespace poresph::sphdiff
