@@ -1,16 +1,18 @@
 // The lattice fast path: when every particle sits on a site of the dx lattice and all share one
 // volume and one diffusivity, the operator is a fixed-weight stencil on a dense array,
-//   f_i = m_i (w1 S1_i + w2 S2_i + w3 S3_i - diag_i C_i),
+//   f_i = w1 S1_i + w2 S2_i + w3 S3_i - diag_i C_i   on dynamic sites, 0 elsewhere,
 // where S1, S2, S3 sum C over the face (r = dx), edge (sqrt 2 dx) and corner (sqrt 3 dx) neighbours,
-// empty sites (solid) hold C = 0, diag_i sums the weights of the particles present around site i, and
-// m_i = 1 on dynamic particles, 0 elsewhere (held particles keep their value). With h <= dx no pair
-// beyond the 3^d cube interacts. Rows (y, z) are split statically over the threads and each site's
-// sum has a fixed order, so the thread count does not change the result; x runs innermost, vectorised.
+// empty (solid) sites hold C = 0, held particles their fixed value, and diag_i sums the weights of
+// the particles present around site i. With h <= dx no pair beyond the 3^d cube interacts.
+// In 3-D the 26-neighbour sum is assembled from per-plane partial sums (4 in-plane faces, 4 in-plane
+// diagonals) shared by three output planes: about 12 additions and 12 loads per site instead of 26.
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
+
+#include <omp.h>
 
 #include "poresph/kernel.hpp"
 #include "sph_operator.hpp"
@@ -20,23 +22,94 @@ namespace poresph::detail {
 
 namespace {
 
+struct Weights {
+  double w1, w2, w3, dt;
+};
+
+// Row kernels over x in [x0, x1). Compiled for AVX-512, AVX2 and the baseline and chosen at load
+// time, so the portable build still runs the widest vectors the CPU has. ISO C++ mode does not
+// contract a * b + c into FMAs, so every clone gives bit-identical results. Held and empty sites
+// carry diag < 0 and keep their value.
+#if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
+#define PORESPH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define PORESPH_CLONES
+#endif
+
+// In-plane partial sums of one row: p1 = the 4 in-plane face neighbours, p2 = the 4 in-plane
+// diagonal ones; t holds c[x-1] + c[x+1] of rows y-1, y, y+1 (tn, t0, ts).
+PORESPH_CLONES
+void planeRow(const double* __restrict c, long py, const double* __restrict tn, const double* __restrict t0,
+              const double* __restrict ts, double* __restrict p1, double* __restrict p2, long x0, long x1) {
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) {
+    p1[x] = t0[x] + (c[x - py] + c[x + py]);
+    p2[x] = tn[x] + ts[x];
+  }
+}
+
+PORESPH_CLONES
+void pairRow(const double* __restrict c, double* __restrict t, long x0, long x1) {
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) t[x] = c[x - 1] + c[x + 1];
+}
+
+// 3-D site update from the plane sums of z-1 (b), z (m) and z+1 (t):
+//   face = P1(z) + C(z-1) + C(z+1), edge = P2(z) + P1(z-1) + P1(z+1), corner = P2(z-1) + P2(z+1).
+PORESPH_CLONES
+void updateRow3(const double* __restrict cb, const double* __restrict c, const double* __restrict ct,
+                const double* __restrict p1b, const double* __restrict p1, const double* __restrict p1t,
+                const double* __restrict p2b, const double* __restrict p2, const double* __restrict p2t,
+                const double* __restrict dg, double* __restrict out, Weights w, bool corrector, long x0, long x1) {
+  if (corrector) {
+#pragma omp simd
+    for (long x = x0; x < x1; ++x) {
+      const double face = p1[x] + (cb[x] + ct[x]);
+      const double edge = p2[x] + (p1b[x] + p1t[x]);
+      const double corner = p2b[x] + p2t[x];
+      const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x];
+      out[x] = 0.5 * (out[x] + c[x] + w.dt * f);
+    }
+  } else {
+#pragma omp simd
+    for (long x = x0; x < x1; ++x) {
+      const double face = p1[x] + (cb[x] + ct[x]);
+      const double edge = p2[x] + (p1b[x] + p1t[x]);
+      const double corner = p2b[x] + p2t[x];
+      const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x];
+      out[x] = c[x] + w.dt * f;
+    }
+  }
+}
+
+PORESPH_CLONES
+void updateRow2(const double* __restrict c, long py, const double* __restrict dg, double* __restrict out, Weights w,
+                bool corrector, long x0, long x1) {
+  const double *n = c - py, *s = c + py;
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) {
+    const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
+    const double diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
+    const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * diagonal - dg[x] * c[x];
+    out[x] = corrector ? 0.5 * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f;
+  }
+}
+
 class LatticeStepper final : public Stepper {
  public:
   LatticeStepper(const StepperInput& in, std::array<long, 3> dims, std::vector<long> site, std::array<double, 3> w,
                  int threads)
-      : dims_(dims), site_(std::move(site)), w_(w), threads_(threads) {
+      : dims_(dims), site_(std::move(site)), w_(w), threads_(threads), scratch_(std::size_t(threads)) {
     const ParticleSet& p = *in.particles;
     const std::size_t cells = std::size_t(dims[0] * dims[1] * dims[2]);
     c_.assign(cells, 0.0);
     ct_.assign(cells, 0.0);
-    diag_.assign(cells, 0.0);
-    mask_.assign(cells, 0.0);
+    diag_.assign(cells, -1.0);
     std::vector<std::uint8_t> present(cells, 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       c_[std::size_t(site_[i])] = (*in.c)[i];
       present[std::size_t(site_[i])] = 1;
       if ((*in.dynamic)[i]) {
-        mask_[std::size_t(site_[i])] = 1.0;
         dynamic_.push_back(i);
       }
     }
@@ -58,6 +131,19 @@ class LatticeStepper final : public Stepper {
           }
       diag_[std::size_t(s)] = d;
     }
+    // Per row (y, z), the x range holding dynamic sites; rows without any are skipped (their
+    // sites are held or empty and C~ = C there for good).
+    const long rows = dims[1] * dims[2];
+    xb_.assign(std::size_t(rows), 0);
+    xe_.assign(std::size_t(rows), 0);
+    for (std::size_t i : dynamic_) {
+      const long s = site_[i], x = s % dims[0], r = s / dims[0];
+      long& b = xb_[std::size_t(r)];
+      long& e = xe_[std::size_t(r)];
+      if (e == 0) b = x, e = x + 1;
+      b = std::min(b, x);
+      e = std::max(e, x + 1);
+    }
   }
 
   void step(double dt) override {
@@ -73,50 +159,59 @@ class LatticeStepper final : public Stepper {
 
  private:
   // Predictor: out = in + dt f(in) (in = C, out = C~). Corrector: out = (out + in + dt f(in)) / 2
-  // (in = C~, out = C).
+  // (in = C~, out = C). Threads take contiguous blocks of planes (3-D) or rows (2-D); each site's
+  // arithmetic is the same whichever thread computes it.
   void sweep(const double* in, double* out, double dt, bool corrector) {
-    const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
-    const bool three = nz > 1;
-    const long zlo = three ? 1 : 0, zhi = three ? nz - 1 : 1;
-    const long rows_y = ny - 2, rows = rows_y * (zhi - zlo);
-    const double w1 = w_[0], w2 = w_[1], w3 = w_[2];
-    const double* diag = diag_.data();
-    const double* mask = mask_.data();
+    const Weights w{w_[0], w_[1], w_[2], dt};
+    if (dims_[2] > 1)
+      sweep3(in, out, w, corrector);
+    else
+      sweep2(in, out, w, corrector);
+  }
+
+  void sweep2(const double* in, double* out, Weights w, bool corrector) {
+    const long nx = dims_[0], ny = dims_[1];
+    const double* dg = diag_.data();
 #pragma omp parallel for num_threads(threads_) schedule(static)
-    for (long row = 0; row < rows; ++row) {
-      const long y = 1 + row % rows_y, z = zlo + row / rows_y;
-      const long o = nx * (y + ny * z);
-      const double* c = in + o;
-      const double* n = in + o - nx;  // y - 1
-      const double* s = in + o + nx;  // y + 1
-      const double* dg = diag + o;
-      const double* m = mask + o;
-      double* out_row = out + o;
-      if (three) {
-        const long pz = nx * ny;
-        const double* b = c - pz;  // z - 1
-        const double* t = c + pz;  // z + 1
-        const double* bn = b - nx;
-        const double* bs = b + nx;
-        const double* tn = t - nx;
-        const double* ts = t + nx;
-#pragma omp simd
-        for (long x = 1; x < nx - 1; ++x) {
-          const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
-          const double edge = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]) + (b[x - 1] + b[x + 1]) +
-                              (t[x - 1] + t[x + 1]) + (bn[x] + bs[x]) + (tn[x] + ts[x]);
-          const double corner = (bn[x - 1] + bn[x + 1]) + (bs[x - 1] + bs[x + 1]) + (tn[x - 1] + tn[x + 1]) +
-                                (ts[x - 1] + ts[x + 1]);
-          const double f = m[x] * (w1 * face + w2 * edge + w3 * corner - dg[x] * c[x]);
-          out_row[x] = corrector ? 0.5 * (out_row[x] + c[x] + dt * f) : c[x] + dt * f;
-        }
-      } else {
-#pragma omp simd
-        for (long x = 1; x < nx - 1; ++x) {
-          const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
-          const double diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
-          const double f = m[x] * (w1 * face + w2 * diagonal - dg[x] * c[x]);
-          out_row[x] = corrector ? 0.5 * (out_row[x] + c[x] + dt * f) : c[x] + dt * f;
+    for (long y = 1; y < ny - 1; ++y) {
+      const long o = nx * y;
+      if (xe_[std::size_t(y)] > 0)
+        updateRow2(in + o, nx, dg + o, out + o, w, corrector, xb_[std::size_t(y)], xe_[std::size_t(y)]);
+    }
+  }
+
+  void sweep3(const double* in, double* out, Weights w, bool corrector) {
+    const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
+    const double* dg = diag_.data();
+#pragma omp parallel num_threads(threads_)
+    {
+      const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+      const long planes = nz - 2, z0 = 1 + planes * id / nt, z1 = 1 + planes * (id + 1) / nt;
+      std::vector<double>& buf = scratch_[std::size_t(id)];
+      buf.resize(std::size_t(7 * plane));
+      double* tbuf = buf.data();  // pair sums t of one plane
+      auto p1 = [&](long z) { return buf.data() + plane * (1 + z % 3); };
+      auto p2 = [&](long z) { return buf.data() + plane * (4 + z % 3); };
+      // Plane sums P1, P2 of plane z over the interior sites.
+      auto planeSums = [&](long z) {
+        const double* c = in + plane * z;
+        for (long y = 0; y < ny; ++y) pairRow(c + nx * y, tbuf + nx * y, 1, nx - 1);
+        for (long y = 1; y < ny - 1; ++y)
+          planeRow(c + nx * y, nx, tbuf + nx * (y - 1), tbuf + nx * y, tbuf + nx * (y + 1), p1(z) + nx * y,
+                   p2(z) + nx * y, 1, nx - 1);
+      };
+      if (z0 < z1) {
+        planeSums(z0 - 1);
+        planeSums(z0);
+      }
+      for (long z = z0; z < z1; ++z) {
+        planeSums(z + 1);
+        for (long y = 1; y < ny - 1; ++y) {
+          const std::size_t r = std::size_t(y + ny * z);
+          if (xe_[r] == 0) continue;
+          const long o = nx * y, oz = plane * z + o;
+          updateRow3(in + oz - plane, in + oz, in + oz + plane, p1(z - 1) + o, p1(z) + o, p1(z + 1) + o, p2(z - 1) + o,
+                     p2(z) + o, p2(z + 1) + o, dg + oz, out + oz, w, corrector, xb_[r], xe_[r]);
         }
       }
     }
@@ -127,7 +222,9 @@ class LatticeStepper final : public Stepper {
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;
   int threads_;
-  std::vector<double> c_, ct_, diag_, mask_;
+  std::vector<double> c_, ct_, diag_;          // dense sites; diag < 0 marks held and empty sites
+  std::vector<long> xb_, xe_;                    // per row: x range of dynamic sites
+  std::vector<std::vector<double>> scratch_;     // per thread: pair sums and 3 planes of P1, P2
   std::size_t interactions_ = 0;
 };
 

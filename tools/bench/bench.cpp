@@ -1,0 +1,177 @@
+// bench: speed of the SPH diffusion operator and of full transient runs (docs/PERFORMANCE.md).
+//
+//   bench ops particles=1e5 path=lattice|general threads=2 steps=200
+//       builds a 3-D porous lattice column (random overlapping spheres, n ~ 0.45) with about
+//       `particles` open fluid particles, times `steps` Heun steps (2 operator evaluations each)
+//       and prints particle-neighbour interactions per second and seconds per 1,000 steps.
+//   bench paper threads=2 path=lattice tv=0.2
+//       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
+//       a full runTransient to T_v = 0.2 (12,250 Heun steps).
+// Every run also prints its peak resident memory per open particle.
+#include <gsl/gsl_rng.h>
+#include <sys/resource.h>
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "poresph/connectivity.hpp"
+#include "poresph/transient.hpp"
+#include "stepper.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+double cpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+double peakRssBytes() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_maxrss) * 1024.0;
+}
+
+/// Column of nx x ny x nz sites of dx with random overlapping spheres (Boolean model, radii
+/// 2.5 - 6.25 sites, the paper's 1.0 - 2.5 mm at 0.2 mm) until the solid fraction reaches 1 - n,
+/// plus three boundary layers at each end of z. Solid sites are dropped.
+poresph::ParticleSet porousColumn(int nx, int ny, int nz, double porosity, unsigned long seed) {
+  const double dx = 2e-4;
+  std::vector<char> solid(std::size_t(nx) * ny * nz, 0);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  std::size_t n_solid = 0;
+  while (double(n_solid) < (1.0 - porosity) * double(solid.size())) {
+    const double cx = gsl_rng_uniform(rng) * nx, cy = gsl_rng_uniform(rng) * ny, cz = gsl_rng_uniform(rng) * nz;
+    const double r = 2.5 + 3.75 * gsl_rng_uniform(rng);
+    for (int k = std::max(0, int(cz - r)); k < std::min(nz, int(cz + r) + 1); ++k)
+      for (int j = std::max(0, int(cy - r)); j < std::min(ny, int(cy + r) + 1); ++j)
+        for (int i = std::max(0, int(cx - r)); i < std::min(nx, int(cx + r) + 1); ++i) {
+          const double d2 = std::pow(i + 0.5 - cx, 2) + std::pow(j + 0.5 - cy, 2) + std::pow(k + 0.5 - cz, 2);
+          char& s = solid[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)];
+          if (d2 < r * r && !s) {
+            s = 1;
+            ++n_solid;
+          }
+        }
+  }
+  gsl_rng_free(rng);
+  poresph::ParticleSet p;
+  p.dim = 3;
+  p.axis = 2;
+  p.dx = dx;
+  p.hi = {nx * dx, ny * dx, nz * dx};
+  const double v = dx * dx * dx;
+  for (int k = -3; k < nz + 3; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const bool fluid = k >= 0 && k < nz;
+        if (fluid && solid[std::size_t(i) + std::size_t(nx) * (j + std::size_t(ny) * k)]) continue;
+        const poresph::Kind kind = k < 0 ? poresph::Kind::Inlet : k >= nz ? poresph::Kind::Outlet : poresph::Kind::Fluid;
+        p.add({(i + 0.5) * dx, (j + 0.5) * dx, (k + 0.5) * dx}, v, 1.0, kind);
+      }
+  return p;
+}
+
+std::map<std::string, std::string> parseArgs(int argc, char** argv, int first) {
+  std::map<std::string, std::string> a;
+  for (int i = first; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto eq = s.find('=');
+    if (eq == std::string::npos) throw std::invalid_argument("argument '" + s + "' is not key=value");
+    a[s.substr(0, eq)] = s.substr(eq + 1);
+  }
+  return a;
+}
+
+double get(const std::map<std::string, std::string>& a, const std::string& key, double fallback) {
+  const auto it = a.find(key);
+  return it == a.end() ? fallback : std::stod(it->second);
+}
+
+int runOps(const std::map<std::string, std::string>& a) {
+  const double target = get(a, "particles", 1e5);
+  const int threads = int(get(a, "threads", 2));
+  const long steps = long(get(a, "steps", 200));
+  const bool general = a.count("path") && a.at("path") == "general";
+  // Cross-section : length = 60 : 88 like the paper's column; sites = open particles / porosity.
+  const double sites = target / 0.45;
+  const int n = int(std::round(std::cbrt(sites / (88.0 / 60.0))));
+  const auto set = porousColumn(n, n, int(std::round(n * 88.0 / 60.0)), 0.45, 7);
+
+  auto t0 = Clock::now();
+  const poresph::Connectivity conn = poresph::findConnectivity(set, set.dx);
+  const double t_conn = seconds(t0);
+  std::size_t open = 0;
+  for (bool o : conn.open) open += o;
+  std::vector<double> c(set.size(), 0.0);
+  for (std::size_t i = 0; i < set.size(); ++i) c[i] = conn.open[i] ? 1.0 : 0.0;
+  const poresph::detail::StepperInput in{&set, &conn.open, &c, 1e-9, set.dx, threads};
+  t0 = Clock::now();
+  auto stepper = general ? poresph::detail::makeSparseStepper(in) : poresph::detail::makeLatticeStepper(in);
+  const double t_build = seconds(t0);
+  const double dt = 0.125 * set.dx * set.dx / 1e-9;
+  stepper->step(dt);  // warm-up
+  t0 = Clock::now();
+  const double cpu0 = cpuSeconds();
+  for (long k = 0; k < steps; ++k) stepper->step(dt);
+  const double t_steps = seconds(t0), t_cpu = cpuSeconds() - cpu0;
+  const double evals = 2.0 * double(steps);
+  std::printf("ops path=%s threads=%d sites=%dx%dx%d open=%zu interactions/eval=%zu\n", general ? "general" : "lattice",
+              threads, n, n, int(std::round(n * 88.0 / 60.0)), open, stepper->interactions());
+  std::printf("  connectivity %.3f s, operator build %.3f s\n", t_conn, t_build);
+  std::printf("  %ld Heun steps in %.3f s: %.3f s per 1000 steps, %.3g interactions/s, %.2f ns per particle-step\n",
+              steps, t_steps, 1000.0 * t_steps / double(steps), evals * double(stepper->interactions()) / t_steps,
+              1e9 * t_steps / double(steps) / double(open));
+  std::printf("  CPU time %.3f s (%.2f cores busy on average)\n", t_cpu, t_cpu / t_steps);
+  std::printf("  peak RSS %.1f MB, %.0f bytes per open particle (particle set included)\n", peakRssBytes() / 1e6,
+              peakRssBytes() / double(open));
+  return 0;
+}
+
+int runPaper(const std::map<std::string, std::string>& a) {
+  const auto set = porousColumn(60, 60, 88, get(a, "porosity", 0.45), 7);
+  poresph::TransientSettings s;
+  s.threads = int(get(a, "threads", 2));
+  s.general_path = a.count("path") && a.at("path") == "general";
+  s.output_tv = {get(a, "tv", 0.2)};
+  const auto r = poresph::runTransient(set, s);
+  std::printf("paper column 60x60x88: path=%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
+              r.lattice_path ? "lattice" : "general", s.threads, r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
+  std::printf("  runTransient wall %.3f s (%.3f s per 1000 steps, %.3g interactions/s incl. setup)\n", r.wall_seconds,
+              1000.0 * r.wall_seconds / double(r.steps), 2.0 * double(r.steps) * double(r.n_interactions) / r.wall_seconds);
+  std::printf("  peak RSS %.1f MB, %.0f bytes per open particle\n", peakRssBytes() / 1e6,
+              peakRssBytes() / double(r.n_fluid_open));
+  double mid = 0.0;
+  for (std::size_t k = 0; k < r.profiles[0].C.size(); ++k) mid = std::max(mid, r.profiles[0].C[k]);
+  std::printf("  max slice mean C at T_v = %g: %.6f\n", s.output_tv[0], mid);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    const std::string mode = argc > 1 ? argv[1] : "";
+    const auto args = parseArgs(argc, argv, 2);
+    if (mode == "ops") return runOps(args);
+    if (mode == "paper") return runPaper(args);
+    std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general] [threads=2] [steps=200]\n"
+                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n");
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench: %s\n", e.what());
+    return 1;
+  }
+}
