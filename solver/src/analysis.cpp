@@ -63,6 +63,11 @@ void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
     for (double o : t.output_tv) found = found || std::abs(o - st) <= 1e-12 * o;
     if (!found) fail("snapshot T_v " + num(st) + " is not one of the output times");
   }
+  if (s.tau_at != 0.0) {
+    bool found = false;
+    for (double o : t.output_tv) found = found || std::abs(o - s.tau_at) <= 1e-12 * o;
+    if (!found) fail("tau_at T_v " + num(s.tau_at) + " is not one of the output times");
+  }
   validateFitSettings(s.fit);
   validateTauRuleSettings(s.rule);
   if (s.steady) detail::requirePositive(s.steady_tolerance, "steady_tolerance");
@@ -98,7 +103,7 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   if (!r.connected) {
     r.tau = inf;
     r.formation_factor = inf;
-    r.rule.basis = "not connected: no open path from inlet to outlet, tau is infinite";
+    r.basis = r.rule.basis = "not connected: no open path from inlet to outlet, tau is infinite";
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }
@@ -115,9 +120,16 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
     r.series.push_back(std::move(tp));
   }
   r.rule = applyTauRule(samples, s.rule);
-  r.tau = r.rule.tau;
-  r.r2 = r.rule.r2;
-  r.tv_chosen = r.rule.tv;
+  r.chosen = r.rule.index;
+  r.basis = r.rule.basis;
+  if (s.tau_at != 0.0) {
+    for (std::size_t k = 0; k < samples.size(); ++k)
+      if (std::abs(samples[k].tv - s.tau_at) <= 1e-12 * s.tau_at) r.chosen = k;
+    r.basis = "fixed: the output time T_v = " + num(s.tau_at) + " (tau_at)";
+  }
+  r.tau = samples[r.chosen].tau;
+  r.r2 = samples[r.chosen].r2;
+  r.tv_chosen = samples[r.chosen].tv;
   r.d_p = s.transient.D_e / r.tau;
   r.d_eff_total = r.porosity_open * r.d_p;
   r.formation_factor = s.transient.D_e / r.d_eff_total;

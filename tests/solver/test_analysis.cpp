@@ -88,3 +88,19 @@ TEST(Analysis, TvRangeHitsItsGridExactly) {
   EXPECT_THROW(poresph::tvRange(0.2, 0.1, 0.02), std::invalid_argument);
   EXPECT_THROW(poresph::tvRange(0.1, 0.2, 0.0), std::invalid_argument);
 }
+
+TEST(Analysis, TauAtReportsTheFixedOutputTimeAndKeepsTheRule) {
+  poresph::AnalysisSettings s;
+  s.transient.output_tv = {0.05, 0.1, 0.2};
+  s.steady = false;
+  s.tau_at = 0.1;
+  const auto r = poresph::analyse(column(false), s);
+  ASSERT_EQ(r.series.size(), 3u);
+  EXPECT_EQ(r.chosen, 1u);
+  EXPECT_EQ(r.tv_chosen, 0.1);
+  EXPECT_EQ(r.tau, r.series[1].fit.tau);
+  EXPECT_EQ(r.basis.rfind("fixed", 0), 0u);
+  EXPECT_EQ(r.rule.slopes.size(), 3u);  // the rule was still evaluated
+  s.tau_at = 0.15;
+  EXPECT_THROW(poresph::analyse(column(false), s), std::invalid_argument);
+}

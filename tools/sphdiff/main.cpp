@@ -71,8 +71,8 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
   }
   std::printf("  transient: %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n", r.transient.steps,
               r.transient.dt, r.transient.beta, r.series.size(), r.transient.wall_seconds);
-  std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2, r.rule.slope,
-              r.rule.basis.c_str());
+  std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2,
+              r.rule.slopes[r.chosen], r.basis.c_str());
   if (r.steady && r.steady_relative_difference)
     std::printf("  steady state: tau_ss = %.5g, transient - steady = %+.2f %%\n", r.steady->tau,
                 100.0 * *r.steady_relative_difference);
@@ -128,6 +128,12 @@ int main(int argc, char** argv) {
   auto* tv = app.add_option("--tv", tv_list, "output times T_v, comma list (default 0.02:0.6:0.02)");
   app.add_option("--tv-range", tv_range, "output times START:STOP:STEP")->excludes(tv);
   app.add_option("--terms", s.fit.terms, "series terms of eq. 12")->capture_default_str();
+  double tau_at = 0.0;
+  app.add_option("--tau-at", tau_at, "report tau at this T_v (added to the output times) instead of the rule's choice");
+  app.add_option("--rule-max-slope", s.rule.max_slope, "tau rule: |dtau/dTv| below this")->capture_default_str();
+  app.add_option("--rule-min-r2", s.rule.min_r2, "tau rule: R^2 above this")->capture_default_str();
+  app.add_option("--rule-window", s.rule.window, "tau rule: consecutive output times that must satisfy it")
+      ->capture_default_str();
   bool no_steady = false;
   app.add_flag("--no-steady", no_steady, "skip the steady-state estimate");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
@@ -152,6 +158,7 @@ int main(int argc, char** argv) {
                                                 : poresph::tvRange(0.02, 0.6, 0.02);
     if (!snapshot_list.empty())
       s.transient.snapshot_tv = mergeSnapshots(s.transient.output_tv, parseList(snapshot_list, "--snapshot-tv"));
+    if (tau_at != 0.0) s.tau_at = mergeSnapshots(s.transient.output_tv, {tau_at}).front();
     if (s.transient.threads < 0) throw std::invalid_argument("--threads must be >= 0");
     installProgress(o);
     if (o.n1_check) {

@@ -27,8 +27,8 @@ std::vector<double> parseList(const std::string& text, const std::string& flag);
 /// "START:STOP:STEP" -> poresph::tvRange(START, STOP, STEP).
 std::vector<double> parseRange(const std::string& text, const std::string& flag);
 
-/// Merges snapshot times into the output times (sorted, duplicates to 1e-9 relative dropped) and
-/// returns the snapshot times as the exact output values they matched.
+/// Merges extra times (snapshots, --tau-at) into the output times, in order, and returns them as
+/// the exact output values they matched (to 1e-9 relative), sorted and without duplicates.
 std::vector<double> mergeSnapshots(std::vector<double>& output_tv, const std::vector<double>& snapshot_tv);
 
 }  // namespace poresph::sphdiff

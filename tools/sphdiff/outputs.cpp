@@ -129,6 +129,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"output_tv", t.output_tv},
                    {"snapshot_tv", t.snapshot_tv},
                    {"terms", o.analysis.fit.terms},
+                   {"tau_at", o.analysis.tau_at != 0.0 ? json(o.analysis.tau_at) : json(nullptr)},
                    {"steady", o.analysis.steady},
                    {"threads", t.threads},
                    {"rule", {{"max_slope", o.analysis.rule.max_slope},
@@ -139,7 +140,12 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
   j["tau"] = num(r.tau);
   j["r2"] = r.connected ? num(r.r2) : json(nullptr);
   j["tv_chosen"] = r.connected ? num(r.tv_chosen) : json(nullptr);
-  j["tau_rule"] = {{"met", r.rule.met}, {"basis", r.rule.basis}, {"index", r.connected ? json(r.rule.index) : json(nullptr)},
+  j["tau_basis"] = r.basis;
+  j["tau_rule"] = {{"met", r.rule.met},
+                   {"basis", r.rule.basis},
+                   {"tv", r.connected ? num(r.rule.tv) : json(nullptr)},
+                   {"tau", r.connected ? num(r.rule.tau) : json(nullptr)},
+                   {"r2", r.connected ? num(r.rule.r2) : json(nullptr)},
                    {"dtau_dtv", r.connected ? num(r.rule.slope) : json(nullptr)}};
   j["tau_steady"] = r.steady ? num(r.steady->tau) : json(nullptr);
   j["steady_relative_difference"] = r.steady_relative_difference ? num(*r.steady_relative_difference) : json(nullptr);

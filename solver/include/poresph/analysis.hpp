@@ -17,6 +17,7 @@
 /// \endcode
 #include <cstddef>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "poresph/fit.hpp"
@@ -32,6 +33,9 @@ struct AnalysisSettings {
   TransientSettings transient;  ///< D_e, h_factor, beta, output and snapshot times, threads, progress
   FitSettings fit;              ///< series terms of eq. 12
   TauRuleSettings rule;         ///< |d tau/d T_v| and R^2 thresholds of the reported tau
+  /// > 0: report tau at this output time instead of the rule's choice (the paper's porosity
+  /// sweep takes T_v = 0.2); it must be one of transient.output_tv. The rule is still evaluated.
+  double tau_at = 0.0;
   bool steady = true;           ///< also run solveSteady
   double steady_tolerance = 1e-10;
   /// Refuse fluid particles that are not connected to either end (closed pores): set when the
@@ -54,7 +58,9 @@ struct AnalysisResult {
   double porosity_open = 0.0;        ///< volume of the open fluid particles / column volume
 
   std::vector<TimePoint> series;     ///< one per output time (empty when not connected)
-  TauRuleResult rule;                ///< how the reported tau was chosen, with the rule's inputs
+  TauRuleResult rule;                ///< the rule's own choice and its inputs (slopes, holds)
+  std::size_t chosen = 0;            ///< index into series of the reported tau
+  std::string basis;                 ///< one line: how the reported tau was chosen
   double tau = 0.0;                  ///< reported tau; +infinity when not connected
   double r2 = 0.0, tv_chosen = 0.0;  ///< at the reported tau (0 when not connected)
   double d_p = 0.0, d_eff_total = 0.0;
