@@ -17,6 +17,7 @@
 #include "poresph/kernel.hpp"
 #include "sph_operator.hpp"
 #include "stepper.hpp"
+#include "team_barrier.hpp"
 
 namespace poresph::detail {
 
@@ -146,9 +147,21 @@ class LatticeStepper final : public Stepper {
     }
   }
 
-  void step(double dt) override {
-    sweep(c_.data(), ct_.data(), dt, false);
-    sweep(ct_.data(), c_.data(), dt, true);
+  void advance(long steps, double dt, double dt_last) override {
+    TeamBarrier barrier;
+#pragma omp parallel num_threads(threads_)
+    {
+#pragma omp single
+      barrier.reset(omp_get_num_threads());
+      const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+      for (long k = 0; k < steps; ++k) {
+        const Weights w{w_[0], w_[1], w_[2], k + 1 < steps ? dt : dt_last};
+        sweep(id, nt, c_.data(), ct_.data(), w, false);
+        barrier.wait();
+        sweep(id, nt, ct_.data(), c_.data(), w, true);
+        barrier.wait();
+      }
+    }
   }
 
   void gather(std::vector<double>& out) const override {
@@ -159,60 +172,53 @@ class LatticeStepper final : public Stepper {
 
  private:
   // Predictor: out = in + dt f(in) (in = C, out = C~). Corrector: out = (out + in + dt f(in)) / 2
-  // (in = C~, out = C). Threads take contiguous blocks of planes (3-D) or rows (2-D); each site's
-  // arithmetic is the same whichever thread computes it.
-  void sweep(const double* in, double* out, double dt, bool corrector) {
-    const Weights w{w_[0], w_[1], w_[2], dt};
+  // (in = C~, out = C). Thread id of nt takes a contiguous block of planes (3-D) or rows (2-D);
+  // each site's arithmetic is the same whichever thread computes it.
+  void sweep(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
     if (dims_[2] > 1)
-      sweep3(in, out, w, corrector);
+      sweep3(id, nt, in, out, w, corrector);
     else
-      sweep2(in, out, w, corrector);
+      sweep2(id, nt, in, out, w, corrector);
   }
 
-  void sweep2(const double* in, double* out, Weights w, bool corrector) {
-    const long nx = dims_[0], ny = dims_[1];
+  void sweep2(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
+    const long nx = dims_[0], rows = dims_[1] - 2;
     const double* dg = diag_.data();
-#pragma omp parallel for num_threads(threads_) schedule(static)
-    for (long y = 1; y < ny - 1; ++y) {
+    for (long y = 1 + rows * id / nt; y < 1 + rows * (id + 1) / nt; ++y) {
       const long o = nx * y;
       if (xe_[std::size_t(y)] > 0)
         updateRow2(in + o, nx, dg + o, out + o, w, corrector, xb_[std::size_t(y)], xe_[std::size_t(y)]);
     }
   }
 
-  void sweep3(const double* in, double* out, Weights w, bool corrector) {
+  void sweep3(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
     const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
     const double* dg = diag_.data();
-#pragma omp parallel num_threads(threads_)
-    {
-      const int nt = omp_get_num_threads(), id = omp_get_thread_num();
-      const long planes = nz - 2, z0 = 1 + planes * id / nt, z1 = 1 + planes * (id + 1) / nt;
-      std::vector<double>& buf = scratch_[std::size_t(id)];
-      buf.resize(std::size_t(7 * plane));
-      double* tbuf = buf.data();  // pair sums t of one plane
-      auto p1 = [&](long z) { return buf.data() + plane * (1 + z % 3); };
-      auto p2 = [&](long z) { return buf.data() + plane * (4 + z % 3); };
-      // Plane sums P1, P2 of plane z over the interior sites.
-      auto planeSums = [&](long z) {
-        const double* c = in + plane * z;
-        for (long y = 0; y < ny; ++y) pairRow(c + nx * y, tbuf + nx * y, 1, nx - 1);
-        for (long y = 1; y < ny - 1; ++y)
-          planeRow(c + nx * y, nx, tbuf + nx * (y - 1), tbuf + nx * y, tbuf + nx * (y + 1), p1(z) + nx * y,
-                   p2(z) + nx * y, 1, nx - 1);
-      };
-      if (z0 < z1) {
-        planeSums(z0 - 1);
-        planeSums(z0);
-      }
-      for (long z = z0; z < z1; ++z) {
-        planeSums(z + 1);
-        for (long y = 1; y < ny - 1; ++y) {
-          const std::size_t r = std::size_t(y + ny * z);
-          if (xe_[r] == 0) continue;
-          const long o = nx * y, oz = plane * z + o;
-          updateRow3(in + oz - plane, in + oz, in + oz + plane, p1(z - 1) + o, p1(z) + o, p1(z + 1) + o, p2(z - 1) + o,
-                     p2(z) + o, p2(z + 1) + o, dg + oz, out + oz, w, corrector, xb_[r], xe_[r]);
-        }
+    const long planes = nz - 2, z0 = 1 + planes * id / nt, z1 = 1 + planes * (id + 1) / nt;
+    std::vector<double>& buf = scratch_[std::size_t(id)];
+    buf.resize(std::size_t(7 * plane));
+    double* tbuf = buf.data();  // pair sums t of one plane
+    auto p1 = [&](long z) { return buf.data() + plane * (1 + z % 3); };
+    auto p2 = [&](long z) { return buf.data() + plane * (4 + z % 3); };
+    // Plane sums P1, P2 of plane z over the interior sites.
+    auto planeSums = [&](long z) {
+      const double* c = in + plane * z;
+      for (long y = 0; y < ny; ++y) pairRow(c + nx * y, tbuf + nx * y, 1, nx - 1);
+      for (long y = 1; y < ny - 1; ++y)
+        planeRow(c + nx * y, nx, tbuf + nx * (y - 1), tbuf + nx * y, tbuf + nx * (y + 1), p1(z) + nx * y,
+                 p2(z) + nx * y, 1, nx - 1);
+    };
+    if (z0 >= z1) return;
+    planeSums(z0 - 1);
+    planeSums(z0);
+    for (long z = z0; z < z1; ++z) {
+      planeSums(z + 1);
+      for (long y = 1; y < ny - 1; ++y) {
+        const std::size_t r = std::size_t(y + ny * z);
+        if (xe_[r] == 0) continue;
+        const long o = nx * y, oz = plane * z + o;
+        updateRow3(in + oz - plane, in + oz, in + oz + plane, p1(z - 1) + o, p1(z) + o, p1(z + 1) + o, p2(z - 1) + o,
+                   p2(z) + o, p2(z + 1) + o, dg + oz, out + oz, w, corrector, xb_[r], xe_[r]);
       }
     }
   }

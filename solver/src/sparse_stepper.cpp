@@ -1,6 +1,10 @@
 // Heun on the general sparse operator: two fused row sweeps per step, rows split statically over
-// the threads (each row's sum has a fixed order, so the thread count cannot change the result).
+// the threads (each row's sum has a fixed order, so the thread count cannot change the result);
+// one thread team runs a whole batch of steps.
 #include <Eigen/SparseCore>
+#include <omp.h>
+
+#include "team_barrier.hpp"
 
 #include "sph_operator.hpp"
 #include "stepper.hpp"
@@ -18,7 +22,7 @@ class SparseStepper final : public Stepper {
     ct_.setZero(sys_.A.rows());
   }
 
-  void step(double dt) override {
+  void advance(long steps, double dt, double dt_last) override {
     const long n = sys_.A.rows();
     const int* outer = sys_.A.outerIndexPtr();
     const int* inner = sys_.A.innerIndexPtr();
@@ -26,19 +30,27 @@ class SparseStepper final : public Stepper {
     const double* b = sys_.b.data();
     double* c = c_.data();
     double* ct = ct_.data();
+    TeamBarrier barrier;
 #pragma omp parallel num_threads(threads_)
     {
-#pragma omp for schedule(static)
-      for (long i = 0; i < n; ++i) {
-        double f = b[i];
-        for (int k = outer[i]; k < outer[i + 1]; ++k) f += value[k] * c[inner[k]];
-        ct[i] = c[i] + dt * f;
-      }
-#pragma omp for schedule(static)
-      for (long i = 0; i < n; ++i) {
-        double f = b[i];
-        for (int k = outer[i]; k < outer[i + 1]; ++k) f += value[k] * ct[inner[k]];
-        c[i] = 0.5 * (c[i] + ct[i] + dt * f);
+#pragma omp single
+      barrier.reset(omp_get_num_threads());
+      const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+      const long i0 = n * id / nt, i1 = n * (id + 1) / nt;
+      for (long k = 0; k < steps; ++k) {
+        const double h = k + 1 < steps ? dt : dt_last;
+        for (long i = i0; i < i1; ++i) {
+          double f = b[i];
+          for (int j = outer[i]; j < outer[i + 1]; ++j) f += value[j] * c[inner[j]];
+          ct[i] = c[i] + h * f;
+        }
+        barrier.wait();
+        for (long i = i0; i < i1; ++i) {
+          double f = b[i];
+          for (int j = outer[i]; j < outer[i + 1]; ++j) f += value[j] * ct[inner[j]];
+          c[i] = 0.5 * (c[i] + ct[i] + h * f);
+        }
+        barrier.wait();
       }
     }
   }

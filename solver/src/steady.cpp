@@ -42,7 +42,7 @@ FluxSolve solveFlux(const ParticleSet& p, const std::vector<bool>& dynamic, cons
   detail::RowMatrix M = -(v.asDiagonal() * sys.A);
   const Eigen::VectorXd rhs = v.cwiseProduct(sys.b);
 
-  Eigen::setNbThreads(threads);
+  Eigen::setNbThreads(detail::threadsFor(std::size_t(n), threads));  // small systems: one thread
   Eigen::ConjugateGradient<detail::RowMatrix, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>> cg;
   cg.setTolerance(s.tolerance);
   if (s.max_iterations > 0) cg.setMaxIterations(s.max_iterations);

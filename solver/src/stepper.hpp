@@ -14,8 +14,10 @@ namespace poresph::detail {
 class Stepper {
  public:
   virtual ~Stepper() = default;
-  /// Advances the state by dt.
-  virtual void step(double dt) = 0;
+  /// Advances the state by n steps: n - 1 of dt, then one of dt_last (to land on an output time).
+  /// One thread team runs the whole batch.
+  virtual void advance(long n, double dt, double dt_last) = 0;
+  void step(double dt) { advance(1, dt, dt); }
   /// Writes the current C of every dynamic particle into c (indexed by particle); other entries untouched.
   virtual void gather(std::vector<double>& c) const = 0;
   /// Ordered interacting pairs (i dynamic, j any) the operator sums over.

@@ -157,20 +157,26 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   auto last_report = std::chrono::steady_clock::now();
 
   double t = 0.0;
+  long batch = 8;
   for (double tv : s.output_tv) {
     const double t_out = tv * t_scale;
-    // n steps of dt, the last one shortened so that the output time is hit exactly.
+    // n steps of dt, the last one shortened so that the output time is hit exactly; run in
+    // batches (one thread team each) sized to take about 0.1 s, with progress between them.
     const long n = std::max(1L, long(std::ceil((t_out - t) / r.dt * (1.0 - 1e-12))));
-    if (stepper)
-      for (long k = 0; k < n; ++k) {
-        stepper->step(k + 1 < n ? r.dt : (t_out - t) - double(n - 1) * r.dt);
-        ++r.steps;
-        const auto now = std::chrono::steady_clock::now();
-        if (s.progress && now - last_report > std::chrono::milliseconds(500)) {
-          last_report = now;
-          report(t + double(k + 1) * r.dt);
-        }
+    const double dt_last = (t_out - t) - double(n - 1) * r.dt;
+    for (long done = 0; stepper && done < n;) {
+      const long m = std::min(batch, n - done);
+      const auto b0 = std::chrono::steady_clock::now();
+      stepper->advance(m, r.dt, done + m == n ? dt_last : r.dt);
+      done += m;
+      r.steps += m;
+      const auto now = std::chrono::steady_clock::now();
+      if (now - b0 < std::chrono::milliseconds(50)) batch = std::min(batch * 2, 4096L);
+      if (s.progress && now - last_report > std::chrono::milliseconds(500)) {
+        last_report = now;
+        report(t + double(done) * r.dt);
       }
+    }
     t = t_out;
     if (stepper) stepper->gather(c);
     r.profiles.push_back(makeProfile(tv, p, dynamic, slice, slices, c));

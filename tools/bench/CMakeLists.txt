@@ -1,10 +1,12 @@
 # Benchmarks: `bench` times the SPH operator and full transient runs (docs/PERFORMANCE.md);
 # bench_pack (pack.cmake) times the DEM packing.
+if(PORESPH_BUILD_BENCHMARKS)
 add_executable(poresph_bench bench.cpp)
 set_target_properties(poresph_bench PROPERTIES OUTPUT_NAME bench)
 # bench.cpp times the operator directly through the solver's internal stepper interface.
 target_include_directories(poresph_bench PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
 target_link_libraries(poresph_bench PRIVATE poresph::solver GSL::gsl OpenMP::OpenMP_CXX)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake)
 endif()

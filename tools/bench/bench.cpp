@@ -4,6 +4,8 @@
 //       builds a 3-D porous lattice column (random overlapping spheres, n ~ 0.45) with about
 //       `particles` open fluid particles, times `steps` Heun steps (2 operator evaluations each)
 //       and prints particle-neighbour interactions per second and seconds per 1,000 steps.
+//   bench stream threads=2 mb=256
+//       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
 //   bench paper threads=2 path=lattice tv=0.2
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
@@ -16,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -125,7 +128,7 @@ int runOps(const std::map<std::string, std::string>& a) {
   stepper->step(dt);  // warm-up
   t0 = Clock::now();
   const double cpu0 = cpuSeconds();
-  for (long k = 0; k < steps; ++k) stepper->step(dt);
+  stepper->advance(steps, dt, dt);
   const double t_steps = seconds(t0), t_cpu = cpuSeconds() - cpu0;
   const double evals = 2.0 * double(steps);
   std::printf("ops path=%s threads=%d sites=%dx%dx%d open=%zu interactions/eval=%zu\n", general ? "general" : "lattice",
@@ -140,17 +143,36 @@ int runOps(const std::map<std::string, std::string>& a) {
   return 0;
 }
 
+int runStream(const std::map<std::string, std::string>& a) {
+  const int threads = int(get(a, "threads", 2));
+  const std::size_t n = std::size_t(get(a, "mb", 256) * 1e6 / 8.0);
+  std::vector<double> x(n, 1.0), y(n, 2.0), z(n, 0.0);
+  double best = 1e30;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = Clock::now();
+#pragma omp parallel for num_threads(threads) schedule(static)
+    for (long i = 0; i < long(n); ++i) z[std::size_t(i)] = x[std::size_t(i)] + 3.0 * y[std::size_t(i)];
+    best = std::min(best, seconds(t0));
+  }
+  std::printf("stream triad threads=%d: %.1f GB/s (best of 5, 3 x %.0f MB, write-allocate not counted)\n", threads,
+              3.0 * 8.0 * double(n) / best / 1e9, 8.0 * double(n) / 1e6);
+  return z[n / 2] == 7.0 ? 0 : 1;
+}
+
 int runPaper(const std::map<std::string, std::string>& a) {
   const auto set = porousColumn(60, 60, 88, get(a, "porosity", 0.45), 7);
   poresph::TransientSettings s;
   s.threads = int(get(a, "threads", 2));
   s.general_path = a.count("path") && a.at("path") == "general";
   s.output_tv = {get(a, "tv", 0.2)};
+  const double cpu0 = cpuSeconds();
   const auto r = poresph::runTransient(set, s);
+  const double cpu = cpuSeconds() - cpu0;
   std::printf("paper column 60x60x88: path=%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
               r.lattice_path ? "lattice" : "general", s.threads, r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
   std::printf("  runTransient wall %.3f s (%.3f s per 1000 steps, %.3g interactions/s incl. setup)\n", r.wall_seconds,
               1000.0 * r.wall_seconds / double(r.steps), 2.0 * double(r.steps) * double(r.n_interactions) / r.wall_seconds);
+  std::printf("  CPU time %.3f s (%.2f cores busy on average)\n", cpu, cpu / r.wall_seconds);
   std::printf("  peak RSS %.1f MB, %.0f bytes per open particle\n", peakRssBytes() / 1e6,
               peakRssBytes() / double(r.n_fluid_open));
   double mid = 0.0;
@@ -167,8 +189,10 @@ int main(int argc, char** argv) {
     const auto args = parseArgs(argc, argv, 2);
     if (mode == "ops") return runOps(args);
     if (mode == "paper") return runPaper(args);
+    if (mode == "stream") return runStream(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general] [threads=2] [steps=200]\n"
-                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n");
+                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
+                         "       bench stream [threads=2] [mb=256]\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());
