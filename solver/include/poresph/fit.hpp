@@ -6,7 +6,9 @@
 ///
 /// The fit runs in p = ln tau, so tau stays positive without bounds, with GSL's trust-region
 /// nonlinear least squares (gsl_multifit_nlinear_trust). A coarse scan of ln tau seeds it, so the
-/// minimum found is the global one of this one-dimensional problem.
+/// minimum found is the global one of this one-dimensional problem. GSL's error handler is
+/// switched off during the call (failures come back as `converged = false`), which touches
+/// GSL's global state: do not run fits concurrently with other GSL code that relies on it.
 ///
 /// \code
 ///   poresph::FitResult f = poresph::fitTau(profile.X, profile.C, profile.tv);   // 20 terms
