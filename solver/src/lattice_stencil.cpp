@@ -23,8 +23,9 @@ namespace poresph::detail {
 
 namespace {
 
+template <class T>
 struct Weights {
-  double w1, w2, w3, dt;
+  T w1, w2, w3, dt;
 };
 
 // Row kernels over x in [x0, x1). Compiled for AVX-512, AVX2 and the baseline and chosen at load
@@ -37,65 +38,71 @@ struct Weights {
 #define PORESPH_CLONES
 #endif
 
-// In-plane partial sums of one row: p1 = the 4 in-plane face neighbours, p2 = the 4 in-plane
-// diagonal ones; t holds c[x-1] + c[x+1] of rows y-1, y, y+1 (tn, t0, ts).
-PORESPH_CLONES
-void planeRow(const double* __restrict c, long py, const double* __restrict tn, const double* __restrict t0,
-              const double* __restrict ts, double* __restrict p1, double* __restrict p2, long x0, long x1) {
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) {
-    p1[x] = t0[x] + (c[x - py] + c[x + py]);
-    p2[x] = tn[x] + ts[x];
-  }
+// The row kernels, written once for double and float state. pairRow: t = c[x-1] + c[x+1];
+// planeRow: p1 = the 4 in-plane face neighbours, p2 = the 4 in-plane diagonal ones (from the pair
+// sums tn, t0, ts of rows y-1, y, y+1); updateRow3: the 3-D site update from the plane sums of
+// z-1 (b), z and z+1 (t): face = P1(z) + C(z-1) + C(z+1), edge = P2(z) + P1(z-1) + P1(z+1),
+// corner = P2(z-1) + P2(z+1); updateRow2: the 2-D 9-point update.
+#define PORESPH_ROW_KERNELS(T) \
+PORESPH_CLONES \
+void planeRow(const T* __restrict c, long py, const T* __restrict tn, const T* __restrict t0, \
+              const T* __restrict ts, T* __restrict p1, T* __restrict p2, long x0, long x1) { \
+_Pragma("omp simd") \
+  for (long x = x0; x < x1; ++x) { \
+    p1[x] = t0[x] + (c[x - py] + c[x + py]); \
+    p2[x] = tn[x] + ts[x]; \
+  } \
+} \
+ \
+PORESPH_CLONES \
+void pairRow(const T* __restrict c, T* __restrict t, long x0, long x1) { \
+_Pragma("omp simd") \
+  for (long x = x0; x < x1; ++x) t[x] = c[x - 1] + c[x + 1]; \
+} \
+ \
+PORESPH_CLONES \
+void updateRow3(const T* __restrict cb, const T* __restrict c, const T* __restrict ct, \
+                const T* __restrict p1b, const T* __restrict p1, const T* __restrict p1t, \
+                const T* __restrict p2b, const T* __restrict p2, const T* __restrict p2t, \
+                const T* __restrict dg, T* __restrict out, Weights<T> w, bool corrector, long x0, long x1) { \
+  if (corrector) { \
+_Pragma("omp simd") \
+    for (long x = x0; x < x1; ++x) { \
+      const T face = p1[x] + (cb[x] + ct[x]); \
+      const T edge = p2[x] + (p1b[x] + p1t[x]); \
+      const T corner = p2b[x] + p2t[x]; \
+      const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x]; \
+      out[x] = T(0.5) * (out[x] + c[x] + w.dt * f); \
+    } \
+  } else { \
+_Pragma("omp simd") \
+    for (long x = x0; x < x1; ++x) { \
+      const T face = p1[x] + (cb[x] + ct[x]); \
+      const T edge = p2[x] + (p1b[x] + p1t[x]); \
+      const T corner = p2b[x] + p2t[x]; \
+      const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x]; \
+      out[x] = c[x] + w.dt * f; \
+    } \
+  } \
+} \
+ \
+PORESPH_CLONES \
+void updateRow2(const T* __restrict c, long py, const T* __restrict dg, T* __restrict out, Weights<T> w, \
+                bool corrector, long x0, long x1) { \
+  const T *n = c - py, *s = c + py; \
+_Pragma("omp simd") \
+  for (long x = x0; x < x1; ++x) { \
+    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]); \
+    const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]); \
+    const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * diagonal - dg[x] * c[x]; \
+    out[x] = corrector ? T(0.5) * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f; \
+  } \
 }
 
-PORESPH_CLONES
-void pairRow(const double* __restrict c, double* __restrict t, long x0, long x1) {
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) t[x] = c[x - 1] + c[x + 1];
-}
+PORESPH_ROW_KERNELS(double)
+PORESPH_ROW_KERNELS(float)
 
-// 3-D site update from the plane sums of z-1 (b), z (m) and z+1 (t):
-//   face = P1(z) + C(z-1) + C(z+1), edge = P2(z) + P1(z-1) + P1(z+1), corner = P2(z-1) + P2(z+1).
-PORESPH_CLONES
-void updateRow3(const double* __restrict cb, const double* __restrict c, const double* __restrict ct,
-                const double* __restrict p1b, const double* __restrict p1, const double* __restrict p1t,
-                const double* __restrict p2b, const double* __restrict p2, const double* __restrict p2t,
-                const double* __restrict dg, double* __restrict out, Weights w, bool corrector, long x0, long x1) {
-  if (corrector) {
-#pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const double face = p1[x] + (cb[x] + ct[x]);
-      const double edge = p2[x] + (p1b[x] + p1t[x]);
-      const double corner = p2b[x] + p2t[x];
-      const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x];
-      out[x] = 0.5 * (out[x] + c[x] + w.dt * f);
-    }
-  } else {
-#pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const double face = p1[x] + (cb[x] + ct[x]);
-      const double edge = p2[x] + (p1b[x] + p1t[x]);
-      const double corner = p2b[x] + p2t[x];
-      const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * edge + w.w3 * corner - dg[x] * c[x];
-      out[x] = c[x] + w.dt * f;
-    }
-  }
-}
-
-PORESPH_CLONES
-void updateRow2(const double* __restrict c, long py, const double* __restrict dg, double* __restrict out, Weights w,
-                bool corrector, long x0, long x1) {
-  const double *n = c - py, *s = c + py;
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) {
-    const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
-    const double diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
-    const double f = dg[x] < 0.0 ? 0.0 : w.w1 * face + w.w2 * diagonal - dg[x] * c[x];
-    out[x] = corrector ? 0.5 * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f;
-  }
-}
-
+template <class T>
 class LatticeStepper final : public Stepper {
  public:
   LatticeStepper(const StepperInput& in, std::array<long, 3> dims, std::vector<long> site, std::array<double, 3> w,
@@ -103,12 +110,12 @@ class LatticeStepper final : public Stepper {
       : dims_(dims), site_(std::move(site)), w_(w), threads_(threads), scratch_(std::size_t(threads)) {
     const ParticleSet& p = *in.particles;
     const std::size_t cells = std::size_t(dims[0] * dims[1] * dims[2]);
-    c_.assign(cells, 0.0);
-    ct_.assign(cells, 0.0);
-    diag_.assign(cells, -1.0);
+    c_.assign(cells, T(0));
+    ct_.assign(cells, T(0));
+    diag_.assign(cells, T(-1));
     std::vector<std::uint8_t> present(cells, 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
-      c_[std::size_t(site_[i])] = (*in.c)[i];
+      c_[std::size_t(site_[i])] = T((*in.c)[i]);
       present[std::size_t(site_[i])] = 1;
       if ((*in.dynamic)[i]) {
         dynamic_.push_back(i);
@@ -130,7 +137,7 @@ class LatticeStepper final : public Stepper {
               ++interactions_;
             }
           }
-      diag_[std::size_t(s)] = d;
+      diag_[std::size_t(s)] = T(d);
     }
     // Per row (y, z), the x range holding dynamic sites; rows without any are skipped (their
     // sites are held or empty and C~ = C there for good).
@@ -155,7 +162,7 @@ class LatticeStepper final : public Stepper {
       barrier.reset(omp_get_num_threads());
       const int nt = omp_get_num_threads(), id = omp_get_thread_num();
       for (long k = 0; k < steps; ++k) {
-        const Weights w{w_[0], w_[1], w_[2], k + 1 < steps ? dt : dt_last};
+        const Weights<T> w{T(w_[0]), T(w_[1]), T(w_[2]), T(k + 1 < steps ? dt : dt_last)};
         sweep(id, nt, c_.data(), ct_.data(), w, false);
         barrier.wait();
         sweep(id, nt, ct_.data(), c_.data(), w, true);
@@ -165,7 +172,7 @@ class LatticeStepper final : public Stepper {
   }
 
   void gather(std::vector<double>& out) const override {
-    for (std::size_t i : dynamic_) out[i] = c_[std::size_t(site_[i])];
+    for (std::size_t i : dynamic_) out[i] = double(c_[std::size_t(site_[i])]);
   }
 
   std::size_t interactions() const override { return interactions_; }
@@ -174,16 +181,16 @@ class LatticeStepper final : public Stepper {
   // Predictor: out = in + dt f(in) (in = C, out = C~). Corrector: out = (out + in + dt f(in)) / 2
   // (in = C~, out = C). Thread id of nt takes a contiguous block of planes (3-D) or rows (2-D);
   // each site's arithmetic is the same whichever thread computes it.
-  void sweep(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
+  void sweep(int id, int nt, const T* in, T* out, Weights<T> w, bool corrector) {
     if (dims_[2] > 1)
       sweep3(id, nt, in, out, w, corrector);
     else
       sweep2(id, nt, in, out, w, corrector);
   }
 
-  void sweep2(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
+  void sweep2(int id, int nt, const T* in, T* out, Weights<T> w, bool corrector) {
     const long nx = dims_[0], rows = dims_[1] - 2;
-    const double* dg = diag_.data();
+    const T* dg = diag_.data();
     for (long y = 1 + rows * id / nt; y < 1 + rows * (id + 1) / nt; ++y) {
       const long o = nx * y;
       if (xe_[std::size_t(y)] > 0)
@@ -191,18 +198,18 @@ class LatticeStepper final : public Stepper {
     }
   }
 
-  void sweep3(int id, int nt, const double* in, double* out, Weights w, bool corrector) {
+  void sweep3(int id, int nt, const T* in, T* out, Weights<T> w, bool corrector) {
     const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
-    const double* dg = diag_.data();
+    const T* dg = diag_.data();
     const long planes = nz - 2, z0 = 1 + planes * id / nt, z1 = 1 + planes * (id + 1) / nt;
-    std::vector<double>& buf = scratch_[std::size_t(id)];
+    std::vector<T>& buf = scratch_[std::size_t(id)];
     buf.resize(std::size_t(7 * plane));
-    double* tbuf = buf.data();  // pair sums t of one plane
+    T* tbuf = buf.data();  // pair sums t of one plane
     auto p1 = [&](long z) { return buf.data() + plane * (1 + z % 3); };
     auto p2 = [&](long z) { return buf.data() + plane * (4 + z % 3); };
     // Plane sums P1, P2 of plane z over the interior sites.
     auto planeSums = [&](long z) {
-      const double* c = in + plane * z;
+      const T* c = in + plane * z;
       for (long y = 0; y < ny; ++y) pairRow(c + nx * y, tbuf + nx * y, 1, nx - 1);
       for (long y = 1; y < ny - 1; ++y)
         planeRow(c + nx * y, nx, tbuf + nx * (y - 1), tbuf + nx * y, tbuf + nx * (y + 1), p1(z) + nx * y,
@@ -228,9 +235,9 @@ class LatticeStepper final : public Stepper {
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;
   int threads_;
-  std::vector<double> c_, ct_, diag_;          // dense sites; diag < 0 marks held and empty sites
+  std::vector<T> c_, ct_, diag_;            // dense sites; diag < 0 marks held and empty sites
   std::vector<long> xb_, xe_;                    // per row: x range of dynamic sites
-  std::vector<std::vector<double>> scratch_;     // per thread: pair sums and 3 planes of P1, P2
+  std::vector<std::vector<T>> scratch_;           // per thread: pair sums and 3 planes of P1, P2
   std::size_t interactions_ = 0;
 };
 
@@ -276,7 +283,9 @@ std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in) {
     const double r = std::sqrt(double(cls)) * dx;
     if (r * r < lim * lim) w[std::size_t(cls - 1)] = v0 * 4.0 * D * D / (D + D) * kernel.F(r);
   }
-  return std::make_unique<LatticeStepper>(in, dims, std::move(site), w, threadsFor(p.size(), in.threads));
+  const int threads = threadsFor(p.size(), in.threads);
+  if (in.single_precision) return std::make_unique<LatticeStepper<float>>(in, dims, std::move(site), w, threads);
+  return std::make_unique<LatticeStepper<double>>(in, dims, std::move(site), w, threads);
 }
 
 }  // namespace poresph::detail

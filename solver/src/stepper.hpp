@@ -31,6 +31,7 @@ struct StepperInput {
   const std::vector<double>* c = nullptr;
   double D_e = 0.0, h = 0.0;
   int threads = 1;
+  bool single_precision = false;  ///< lattice stencil only: float state and weights
 };
 
 std::unique_ptr<Stepper> makeSparseStepper(const StepperInput& in);

@@ -127,7 +127,7 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
 
   std::unique_ptr<detail::Stepper> stepper;
   if (r.n_fluid_open > 0) {
-    const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads};
+    const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads, s.single_precision};
     if (!s.general_path) stepper = detail::makeLatticeStepper(in);
     r.lattice_path = stepper != nullptr;
     if (!stepper) stepper = detail::makeSparseStepper(in);

@@ -3,17 +3,19 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
+#include "golden_fit.hpp"
 #include "lattice_column.hpp"
 #include "poresph/transient.hpp"
 
 namespace {
 
-// A porous 3-D column: a lattice of solid blocks with a closed cavity, about 41,000 sites, so both
-// paths run on two threads.
-poresph::ParticleSet porousColumn() {
-  return poresph::test::latticeColumn(3, {26, 26, 60}, 2e-4, 2, [](int i, int j, int k) {
-    const bool block = (i % 8 < 4) && (j % 8 < 4) && (k % 10 < 5) && k > 2 && k < 57;
+// A porous 3-D column of n x n x nz sites: a lattice of solid blocks with a closed cavity. At
+// 26 x 26 x 60 (about 41,000 sites) both paths run on two threads.
+poresph::ParticleSet porousColumn(int n = 26, int nz = 60) {
+  return poresph::test::latticeColumn(3, {n, n, nz}, 2e-4, 2, [nz](int i, int j, int k) {
+    const bool block = (i % 8 < 4) && (j % 8 < 4) && (k % 10 < 5) && k > 2 && k < nz - 3;
     const bool shell = i >= 12 && i <= 15 && j >= 12 && j <= 15 && k >= 20 && k <= 23;  // clear of the blocks
     const bool cavity = i >= 13 && i <= 14 && j >= 13 && j <= 14 && k >= 21 && k <= 22;
     return block || (shell && !cavity);
@@ -35,7 +37,7 @@ void expectSameProfiles(const poresph::TransientResult& a, const poresph::Transi
 }  // namespace
 
 TEST(FastPath, LatticeStencilEqualsGeneralOperator3D) {
-  const auto set = porousColumn();
+  const auto set = porousColumn(20, 40);
   poresph::TransientSettings s;
   s.output_tv = {0.005, 0.02};
   const auto fast = poresph::runTransient(set, s);
@@ -78,14 +80,32 @@ TEST(FastPath, NonLatticeSetsTakeTheGeneralPath) {
 
 TEST(FastPath, OneThreadEqualsTwoThreads) {
   const auto set = porousColumn();
-  for (bool general : {false, true}) {
+  for (int variant = 0; variant < 3; ++variant) {  // lattice double, lattice float, general
     poresph::TransientSettings s;
     s.output_tv = {0.005};
-    s.general_path = general;
+    s.single_precision = variant == 1;
+    s.general_path = variant == 2;
     s.threads = 1;
     const auto one = poresph::runTransient(set, s);
     s.threads = 2;
     const auto two = poresph::runTransient(set, s);
     expectSameProfiles(one, two, 0.0);
+  }
+}
+
+TEST(FastPath, SinglePrecisionKeepsTauToOneInTenThousand) {
+  // Float state on the lattice stencil: 2,560 steps to T_v = 0.2 on the porous column.
+  const auto set = porousColumn(20, 40);
+  poresph::TransientSettings s;
+  s.output_tv = {0.05, 0.2};
+  const auto dbl = poresph::runTransient(set, s);
+  s.single_precision = true;
+  const auto flt = poresph::runTransient(set, s);
+  expectSameProfiles(dbl, flt, 2e-5);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double td = poresph::test::goldenTau(dbl.profiles[k]), tf = poresph::test::goldenTau(flt.profiles[k]);
+    std::printf("T_v = %.2f: tau double %.7f, float %.7f, relative difference %.2e\n", dbl.profiles[k].tv, td, tf,
+                std::abs(tf - td) / td);
+    EXPECT_NEAR(tf, td, 1e-4 * td);
   }
 }

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "golden_fit.hpp"
 #include "lattice_column.hpp"
 #include "poresph/slab_solution.hpp"
 #include "poresph/transient.hpp"
@@ -22,25 +23,6 @@ double maxError(const poresph::Profile& p, double tau) {
   return e;
 }
 
-/// Least-squares tau of one profile by golden-section search on the L2 error (S2 owns the real fit).
-double fitTau(const poresph::Profile& p) {
-  auto ss = [&](double tau) {
-    double s = 0.0;
-    for (std::size_t k = 0; k < p.X.size(); ++k) {
-      const double r = p.C[k] - poresph::slabConcentration(p.X[k], p.tv, tau);
-      s += r * r;
-    }
-    return s;
-  };
-  double a = 0.5, b = 2.0;
-  const double g = (std::sqrt(5.0) - 1.0) / 2.0;
-  for (int it = 0; it < 100; ++it) {
-    const double c = b - g * (b - a), d = a + g * (b - a);
-    (ss(c) < ss(d) ? b : a) = ss(c) < ss(d) ? d : c;
-  }
-  return 0.5 * (a + b);
-}
-
 /// tol[k]: max |C - eq. 11| allowed at T_v = 0.005, 0.05, 0.1; tau_tol: |tau - 1| allowed at T_v = 0.1.
 void checkSlab(const poresph::ParticleSet& set, std::array<double, 3> tol, double tau_tol, bool general) {
   poresph::TransientSettings s;
@@ -50,7 +32,7 @@ void checkSlab(const poresph::ParticleSet& set, std::array<double, 3> tol, doubl
   ASSERT_EQ(r.profiles.size(), 3u);
   for (std::size_t k = 0; k < 3; ++k) {
     const auto& p = r.profiles[k];
-    const double e = maxError(p, 1.0), tau = fitTau(p);
+    const double e = maxError(p, 1.0), tau = poresph::test::goldenTau(p);
     std::printf("dim %d %s path: T_v = %.3f  max |C - eq.11| = %.5f  fitted tau = %.5f\n", set.dim,
                 r.lattice_path ? "lattice" : "general", p.tv, e, tau);
     EXPECT_LT(e, tol[k]) << "T_v = " << p.tv;

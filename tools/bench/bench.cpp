@@ -1,12 +1,14 @@
 // bench: speed of the SPH diffusion operator and of full transient runs (docs/PERFORMANCE.md).
 //
-//   bench ops particles=1e5 path=lattice|general threads=2 steps=200
+//   bench ops particles=1e5 path=lattice|general threads=2 steps=200 float=0|1
 //       builds a 3-D porous lattice column (random overlapping spheres, n ~ 0.45) with about
 //       `particles` open fluid particles, times `steps` Heun steps (2 operator evaluations each)
 //       and prints particle-neighbour interactions per second and seconds per 1,000 steps.
+//   bench steady sites=100 threads=2
+//       solveSteady on a porous sites^3 column (n ~ 0.45), timed.
 //   bench stream threads=2 mb=256
 //       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
-//   bench paper threads=2 path=lattice tv=0.2
+//   bench paper threads=2 path=lattice tv=0.2 float=0|1
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
 // Every run also prints its peak resident memory per open particle.
@@ -25,6 +27,7 @@
 #include <vector>
 
 #include "poresph/connectivity.hpp"
+#include "poresph/steady.hpp"
 #include "poresph/transient.hpp"
 #include "stepper.hpp"
 
@@ -120,7 +123,8 @@ int runOps(const std::map<std::string, std::string>& a) {
   for (bool o : conn.open) open += o;
   std::vector<double> c(set.size(), 0.0);
   for (std::size_t i = 0; i < set.size(); ++i) c[i] = conn.open[i] ? 1.0 : 0.0;
-  const poresph::detail::StepperInput in{&set, &conn.open, &c, 1e-9, set.dx, threads};
+  const bool single = get(a, "float", 0) != 0;
+  const poresph::detail::StepperInput in{&set, &conn.open, &c, 1e-9, set.dx, threads, single};
   t0 = Clock::now();
   auto stepper = general ? poresph::detail::makeSparseStepper(in) : poresph::detail::makeLatticeStepper(in);
   const double t_build = seconds(t0);
@@ -131,8 +135,8 @@ int runOps(const std::map<std::string, std::string>& a) {
   stepper->advance(steps, dt, dt);
   const double t_steps = seconds(t0), t_cpu = cpuSeconds() - cpu0;
   const double evals = 2.0 * double(steps);
-  std::printf("ops path=%s threads=%d sites=%dx%dx%d open=%zu interactions/eval=%zu\n", general ? "general" : "lattice",
-              threads, n, n, int(std::round(n * 88.0 / 60.0)), open, stepper->interactions());
+  std::printf("ops path=%s%s threads=%d sites=%dx%dx%d open=%zu interactions/eval=%zu\n", general ? "general" : "lattice",
+              single && !general ? " (float)" : "", threads, n, n, int(std::round(n * 88.0 / 60.0)), open, stepper->interactions());
   std::printf("  connectivity %.3f s, operator build %.3f s\n", t_conn, t_build);
   std::printf("  %ld Heun steps in %.3f s: %.3f s per 1000 steps, %.3g interactions/s, %.2f ns per particle-step\n",
               steps, t_steps, 1000.0 * t_steps / double(steps), evals * double(stepper->interactions()) / t_steps,
@@ -140,6 +144,20 @@ int runOps(const std::map<std::string, std::string>& a) {
   std::printf("  CPU time %.3f s (%.2f cores busy on average)\n", t_cpu, t_cpu / t_steps);
   std::printf("  peak RSS %.1f MB, %.0f bytes per open particle (particle set included)\n", peakRssBytes() / 1e6,
               peakRssBytes() / double(open));
+  return 0;
+}
+
+int runSteady(const std::map<std::string, std::string>& a) {
+  const int n = int(get(a, "sites", 100));
+  const auto set = porousColumn(n, n, n, 0.45, 7);
+  poresph::SteadySettings s;
+  s.threads = int(get(a, "threads", 2));
+  const double cpu0 = cpuSeconds();
+  const auto r = poresph::solveSteady(set, s);
+  const double cpu = cpuSeconds() - cpu0;
+  std::printf("steady %d^3 sites threads=%d: tau_ss = %.4f, n_open = %.4f, %d CG iterations (medium), wall %.3f s, "
+              "CPU %.3f s, peak RSS %.1f MB\n",
+              n, s.threads, r.tau, r.porosity_open, r.iterations, r.wall_seconds, cpu, peakRssBytes() / 1e6);
   return 0;
 }
 
@@ -164,12 +182,14 @@ int runPaper(const std::map<std::string, std::string>& a) {
   poresph::TransientSettings s;
   s.threads = int(get(a, "threads", 2));
   s.general_path = a.count("path") && a.at("path") == "general";
+  s.single_precision = get(a, "float", 0) != 0;
   s.output_tv = {get(a, "tv", 0.2)};
   const double cpu0 = cpuSeconds();
   const auto r = poresph::runTransient(set, s);
   const double cpu = cpuSeconds() - cpu0;
-  std::printf("paper column 60x60x88: path=%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
-              r.lattice_path ? "lattice" : "general", s.threads, r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
+  std::printf("paper column 60x60x88: path=%s%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
+              r.lattice_path ? "lattice" : "general", s.single_precision && r.lattice_path ? " (float)" : "", s.threads,
+              r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
   std::printf("  runTransient wall %.3f s (%.3f s per 1000 steps, %.3g interactions/s incl. setup)\n", r.wall_seconds,
               1000.0 * r.wall_seconds / double(r.steps), 2.0 * double(r.steps) * double(r.n_interactions) / r.wall_seconds);
   std::printf("  CPU time %.3f s (%.2f cores busy on average)\n", cpu, cpu / r.wall_seconds);
@@ -190,9 +210,11 @@ int main(int argc, char** argv) {
     if (mode == "ops") return runOps(args);
     if (mode == "paper") return runPaper(args);
     if (mode == "stream") return runStream(args);
+    if (mode == "steady") return runSteady(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general] [threads=2] [steps=200]\n"
                          "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
-                         "       bench stream [threads=2] [mb=256]\n");
+                         "       bench stream [threads=2] [mb=256]\n"
+                         "       bench steady [sites=100] [threads=2]\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());

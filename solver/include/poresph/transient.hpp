@@ -48,6 +48,8 @@ struct TransientSettings {
   bool exclude_closed = true;       ///< drop fluid not connected to a boundary; false: every fluid particle is
                                     ///< dynamic (for sets without boundary particles, e.g. conservation checks)
   bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice stencil applies
+  bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, ~2x faster);
+                                    ///< profiles move by ~1e-6, see docs/PERFORMANCE.md. Ignored on the general path.
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
 };
 
