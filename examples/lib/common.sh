@@ -61,7 +61,11 @@ parse_common() {
       --report-field) REPORT_FIELD=$2; shift ;;
       --powerfit) POWERFIT=$2; shift ;;
       -h|--help) usage; common_usage; exit 0 ;;
-      *) EXTRA_ARGS+=("$1") ;;
+      *)
+        SHIFT_BY=0
+        declare -F pipeline_option >/dev/null && pipeline_option "$1" "${2-}"
+        if ((SHIFT_BY == 0)); then EXTRA_ARGS+=("$1"); else shift $((SHIFT_BY - 1)); fi
+        ;;
     esac
     shift
   done
@@ -140,8 +144,10 @@ RUN_FIELDS="porosity porosity_open tau r2 tv_chosen tau_steady d_p d_eff_total n
 # output time, runtimes, status) and a long table FILE%.csv-series.csv (tags, tv, tau, r2).
 collect_runs() {
   local file=$1 header=$2 series=${1%.csv}-series.csv first id tags rest tvs
-  first=$(head -1 "$OUT/cases.list" | cut -d'|' -f1)
-  tvs=$(cut -d, -f1 "$OUT/cases/$first/series.csv" 2>/dev/null | tr '\n' ' ')
+  # The output times: those of the first case that has a series.
+  first=$(cut -d"|" -f1 "$OUT/cases.list" | while read -r id; do [[ -s $OUT/cases/$id/series.csv ]] && echo "$id" && break; done || true)
+  tvs=""
+  [[ -n $first ]] && tvs=$(cut -d, -f1 "$OUT/cases/$first/series.csv" | tr "\n" " ")
   {
     printf '%s,closed_percent,%s' "$header" "${RUN_FIELDS// /,}"
     for tv in $tvs; do printf ',tau_tv%s' "$tv"; done
@@ -195,3 +201,67 @@ finish() {
   echo "finished: $(date -u +%Y-%m-%dT%H:%M:%SZ), $SECONDS s wall" >>"$OUT/provenance.txt"
   echo "$PIPELINE: done in $SECONDS s; results in $OUT" >&2
 }
+
+# The number of plates a plate case drew (from its mkmedium summary), for re-drawing the same
+# plates at another dx with --count.
+plate_count() {
+  local n
+  n=$(sed -n 's/^mkmedium: \([0-9][0-9]*\) plates drawn.*/\1/p' "$1/mkmedium.log" | head -1)
+  [[ -n $n ]] || { echo "$PIPELINE: no plate count in $1/mkmedium.log" >&2; return 1; }
+  echo "$n"
+}
+
+# sphdiff flags for a comma-separated list of output times.
+sph_tv_args() { echo "--tv $1"; }
+# sphdiff flags for particle-concentration snapshots (legacy VTK beside the report).
+sph_snapshot_args() { echo "--snapshot-tv $1"; }
+
+# run_n1_check DIR DIM: the paper's n = 1 control (sphdiff --n1-check) into DIR/n1_check.log;
+# its exit status says whether fitted tau is within 1.5 % of 1.
+run_n1_check() {
+  local dir=$1 dim=$2
+  mkdir -p "$dir"
+  echo "$SPHDIFF --n1-check --dim $dim --threads $THREADS" >"$dir/commands.sh"
+  "$SPHDIFF" --n1-check --dim "$dim" --threads "$THREADS" >"$dir/n1_check.log" 2>&1
+}
+
+# The profiles of an --n1-check log as CSV tv,X,C,C_eq11 (the log's table: X, then SPH and eq. 11
+# per output time, every few slices).
+n1_profiles_csv() {
+  awk 'BEGIN { print "tv,X,C,C_eq11" }
+    $1 == "X" { nt = 0; for (i = 2; i <= NF; i += 2) { t = $i; gsub(/SPH\(|\)/, "", t); tv[++nt] = t }; table = 1; next }
+    table && $1 ~ /^[0-9.]+$/ && NF == 1 + 2 * nt { for (k = 1; k <= nt; k++) print tv[k] "," $1 "," $(2 * k) "," $(2 * k + 1); next }
+    table && NF > 0 && $1 !~ /^[0-9.]+$/ { table = 0 }' "$1"
+}
+
+# concentration_slice CASE_DIR FIG_BASENAME TV: the mid-plane (normal to y) of the case's particle
+# snapshot at TV as a picture: C of open fluid particles, closed fluid particles marked (they hold
+# their initial C), solid blank. Needs CASE_DIR/report_C_tv<TV>.vtk.
+concentration_slice() {
+  local dir=$1 base=$2 tv=$3 vtk=$1/report_C_tv$3.vtk
+  [[ -f $vtk ]] || return 1
+  awk -v out="$dir/slice_tv$tv.csv" '
+    /^POINTS/ { n = $2; mode = "p"; i = 0; next }
+    /^SCALARS/ { mode = $2; i = 0; getline; next }
+    /^(VERTICES|POINT_DATA)/ { mode = ""; next }
+    mode == "p" && i < n { x[i] = $1; y[i] = $2; z[i] = $3; if (i == 0 || $2 < ymin) ymin = $2; if (i == 0 || $2 > ymax) ymax = $2; i++; next }
+    mode == "C" && i < n { c[i++] = $1; next }
+    mode == "kind" && i < n { k[i++] = $1; next }
+    mode == "open" && i < n { o[i++] = $1; next }
+    END {
+      # the lattice plane nearest the middle of the y extent
+      mid = (ymin + ymax) / 2; best = -1
+      for (j = 0; j < n; j++) if (k[j] == 0) { d = y[j] - mid; if (d < 0) d = -d; if (best < 0 || d < best) { best = d; ys = y[j] } }
+      print "x_mm,z_mm,C,open" > out
+      for (j = 0; j < n; j++) if (k[j] == 0 && y[j] == ys) printf "%.4f,%.4f,%s,%d\n", x[j] * 1e3, z[j] * 1e3, c[j], o[j] > out
+    }' "$vtk"
+  local half
+  half=$("$REPORT_FIELD" "$dir/report.json" medium.dx | awk '{ print $1 * 500 }')  # dx / 2 in mm
+  gnuplot -e "datafile='$dir/slice_tv$tv.csv'; outbase='$base'; tv='$tv'; label='$(basename "$dir")'; half=$half" \
+    "$EXAMPLES_DIR/plots/common.gp" "$EXAMPLES_DIR/plots/concentration_slice.gp"
+}
+
+# Quick mode's sphere column: a 4 x 4 x 5 mm box of 40 spheres (the paper's diameters), at a
+# porosity this small bed reaches (a loose 40-sphere bed in a 4 mm box is about 0.50).
+QUICK_SPHERES="--sphere-count 40 --size 4mm,4mm,5mm"
+QUICK_SPHERE_POROSITY=0.51

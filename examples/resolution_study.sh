@@ -1,0 +1,76 @@
+#!/usr/bin/env bash
+# Resolution study: the same media (plates at 0, 45, 90 deg and the DEM sphere column) voxelised
+# at several lattice spacings; tau, R^2, the steady estimate and the closed-pore fraction vs dx.
+#   examples/resolution_study.sh [--quick] [--out DIR] [--dx LIST] [--size X,Y,Z] [--seeds N]
+# The plates are drawn once per seed at the coarsest dx with the target porosity; every finer dx
+# re-draws the same plates (same seed, `--count` fixed at that number), so only the voxelisation
+# changes. The sphere packing does not depend on dx (same seed, same DEM).
+# Writes DIR/resolution_runs.csv, DIR/resolution_stats.csv, DIR/figures/resolution.*.
+usage() {
+  cat <<EOF
+usage: resolution_study.sh [--quick] [--out DIR] [--dx LIST] [--size X,Y,Z] [--seeds N] [--tv LIST]
+Default: dx = 0.2mm,0.1mm on the paper's 12 x 12 x 17.5 mm column, seed 1, T_v = 0.1,0.2.
+EOF
+}
+DX_LIST=0.2mm,0.1mm
+SIZE_ARG=""
+SEEDS=1
+TVS=0.1,0.2
+SPHERE_COUNT=""
+pipeline_option() {
+  case "$1" in
+    --dx) DX_LIST=$2 SHIFT_BY=2 ;;
+    --size) SIZE_ARG=$2 SHIFT_BY=2 ;;
+    --seeds) SEEDS=$2 SHIFT_BY=2 ;;
+    --tv) TVS=$2 SHIFT_BY=2 ;;
+    --sphere-count) SPHERE_COUNT=$2 SHIFT_BY=2 ;;
+  esac
+  return 0
+}
+source "$(dirname "$0")/lib/common.sh"
+parse_common "$@"
+
+if ((QUICK)); then
+  SIZE_ARG=4mm,4mm,5mm
+  SPHERE_COUNT=40
+  SPHERE_N=$QUICK_SPHERE_POROSITY
+  DX_LIST=0.2mm,0.1mm
+  TVS=0.1,0.2
+fi
+SPHERE_N=${SPHERE_N:-0.45}
+SIZE=${SIZE_ARG:+--size $SIZE_ARG}
+SPH=${SPHERE_COUNT:+--sphere-count $SPHERE_COUNT}
+COARSE=${DX_LIST%%,*}
+echo "dx: $DX_LIST; size: ${SIZE_ARG:-default}; seeds 1..$SEEDS; T_v $TVS" >>"$OUT/provenance.txt"
+mm() { echo "${1%mm}"; }  # dx label in mm (the list is given in mm)
+[[ $DX_LIST =~ ^[0-9.]+mm(,[0-9.]+mm)*$ ]] || { echo "resolution_study: --dx takes lengths in mm, e.g. 0.2mm,0.1mm" >&2; exit 2; }
+
+# Phase 1: the coarsest lattice fixes each plate medium's plate count.
+for s in $(seq 1 "$SEEDS"); do
+  for a in 0 45 90; do
+    add_case "plates_${a}_dx$(mm "$COARSE")_s$s" "plates_$a,$(mm "$COARSE"),$s" \
+      "--plates --angle $a --porosity 0.45 --seed $s --dx $COARSE $SIZE" "$(sph_tv_args $TVS)"
+  done
+done
+run_cases || true
+
+# Phase 2: the finer lattices, same plates; the spheres at every dx.
+for s in $(seq 1 "$SEEDS"); do
+  for dx in ${DX_LIST//,/ }; do
+    add_case "spheres_dx$(mm "$dx")_s$s" "spheres,$(mm "$dx"),$s" \
+      "--spheres --porosity $SPHERE_N --seed $s --dx $dx $SIZE $SPH" "$(sph_tv_args $TVS)"
+    [[ $dx == "$COARSE" ]] && continue
+    for a in 0 45 90; do
+      count=$(plate_count "$OUT/cases/plates_${a}_dx$(mm "$COARSE")_s$s")
+      add_case "plates_${a}_dx$(mm "$dx")_s$s" "plates_$a,$(mm "$dx"),$s" \
+        "--plates --angle $a --count $count --seed $s --dx $dx $SIZE" "$(sph_tv_args $TVS)"
+    done
+  done
+done
+run_cases || true
+collect_runs "$OUT/resolution_runs.csv" "medium,dx_mm,seed"
+awk -F, -v by=medium,dx_mm -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,n_particles,sphdiff_s \
+  -f "$EXAMPLES_DIR/lib/stats.awk" "$OUT/resolution_runs.csv" >"$OUT/resolution_stats.csv"
+plot resolution.gp "$OUT" "$OUT/figures"
+check_cases
+finish
