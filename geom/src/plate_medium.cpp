@@ -31,15 +31,21 @@ Vec3 cross(const Vec3& a, const Vec3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
 
+std::string num(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
 using RngPtr = std::unique_ptr<gsl_rng, decltype(&gsl_rng_free)>;
 
 }  // namespace
 
 void validate(const PlateSettings& s) {
   if (!(s.angle_deg >= 0.0 && s.angle_deg <= 90.0))
-    throw std::invalid_argument("angle: must lie in [0, 90] degrees, got " + std::to_string(s.angle_deg));
+    throw std::invalid_argument("angle: must lie in [0, 90] degrees, got " + num(s.angle_deg));
   if (s.count == 0 && !(s.target_porosity > 0.0 && s.target_porosity < 1.0))
-    throw std::invalid_argument("porosity: must lie in (0, 1), got " + std::to_string(s.target_porosity));
+    throw std::invalid_argument("porosity: must lie in (0, 1), got " + num(s.target_porosity));
   if (s.count < 0) throw std::invalid_argument("count: must be >= 0 (0 = tune to the target porosity)");
   if (s.max_count < 1) throw std::invalid_argument("max-count: must be >= 1");
   if (!std::isfinite(s.azimuth_deg) || !std::isfinite(s.spin_deg))

@@ -40,7 +40,7 @@ void complete(Options& o) {
   for (double s : o.size)
     if (!(s > 0.0)) throw std::invalid_argument("size: every column extent must be a positive length");
   if (o.porosity && !(*o.porosity > 0.0 && *o.porosity < 1.0))
-    throw std::invalid_argument("porosity: must lie in (0, 1), got " + std::to_string(*o.porosity));
+    throw std::invalid_argument("porosity: must lie in (0, 1), got " + fmt("%g", *o.porosity));
   if (!(o.h_factor > 0.0 && o.h_factor <= 8.0)) throw std::invalid_argument("h-factor: must lie in (0, 8]");
 }
 
@@ -88,6 +88,16 @@ void spheres(Options& o, Built& b) {
   s.column_height = b.mask.dims[2] * o.dx;
   s.seed = o.seed;
   if (o.porosity) s.target_porosity = *o.porosity;
+  std::string auto_note;
+  if (o.auto_sphere_count) {
+    // The paper's 400 spheres of 1-2.5 mm hold too little solid for n = 0.45 in a 12 x 12 x 17.5 mm
+    // column: without an explicit --sphere-count take the DEM's own estimate when it is larger.
+    const int needed = g::spheresNeeded(s);
+    if (needed > s.count) {
+      auto_note = " (" + std::to_string(s.count) + " are too few for this column: count raised to the estimate)";
+      s.count = needed;
+    }
+  }
   const std::string warn = g::checkResolution(s.d_min, o.dx, "sphere diameter");
   if (!warn.empty()) b.warnings.push_back(warn);
   auto progress = [&](const std::string& m) {
@@ -100,7 +110,7 @@ void spheres(Options& o, Built& b) {
   g::addSpheres(b.mask, 3, moved);
   const double nvox = g::porosity(b.mask);
   b.params["spheres"] = {
-      {"count", s.count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
+      {"count", s.count}, {"count_automatic", o.auto_sphere_count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
       {"lognormal_sigma", s.lognormal_sigma}, {"box_x", s.box_x}, {"box_y", s.box_y},
       {"column_z0", s.column_z0}, {"column_height", s.column_height},
       {"target_porosity", s.target_porosity}, {"porosity_tolerance", s.porosity_tolerance},
@@ -119,7 +129,7 @@ void spheres(Options& o, Built& b) {
       {"plate_z", r.plate_z}, {"plate_pressure", r.plate_pressure}, {"steps", r.steps},
       {"dem_seconds", r.wall_seconds}};
   std::ostringstream t;
-  t << s.count << " spheres packed by DEM in " << fmt("%.1f", r.wall_seconds) << " s: column porosity "
+  t << s.count << " spheres" << auto_note << " packed by DEM in " << fmt("%.1f", r.wall_seconds) << " s: column porosity "
     << fmt("%.4f", r.porosity_column) << " (exact; voxelised " << fmt("%.4f", nvox) << ", target "
     << s.target_porosity << "), overlap mean " << fmt("%.2e", r.mean_overlap) << " max "
     << fmt("%.2e", r.max_overlap) << " of the radius, coordination " << fmt("%.2f", r.coordination);

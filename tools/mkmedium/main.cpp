@@ -113,7 +113,7 @@ int run(int argc, char** argv) {
       app.add_option("--plate-thickness", pthk, "plate thickness range min:max"),
       app.add_option("--centres", centres, "plate centres in the 'dilated' column (homogeneous) or the 'column'")};
   std::vector<CLI::Option*> sphere_opts = {
-      app.add_option("--sphere-count", o.pack.count, "number of spheres"),
+      app.add_option("--sphere-count", o.pack.count, "number of spheres (default: 400, or the estimate needed if larger)"),
       app.add_option("--diameter", diameter, "sphere diameter range min:max"),
       app.add_option("--distribution", o.pack.distribution, "uniform | volume-uniform | lognormal"),
       app.add_option("--friction", o.pack.friction, "sphere-sphere Coulomb friction"),
@@ -143,6 +143,7 @@ int run(int argc, char** argv) {
   only(sphere_opts, Mode::Spheres, "--spheres");
   only(inline_opts, Mode::Inline, "--inline");
 
+  o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
   if (!size.empty()) o.size = parseSize(size);
   if (*por) o.porosity = porosity;

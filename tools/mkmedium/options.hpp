@@ -28,6 +28,7 @@ struct Options {
   double h_factor = 1.0;                 ///< connectivity of the flood fill: pairs with 0 < r < 2 h_factor dx
   poresph::geom::PlateSettings plates;   ///< the plate options (size, dx, porosity, seed copied in)
   poresph::geom::PackSettings pack;      ///< the sphere options (box, porosity, seed copied in)
+  bool auto_sphere_count = true;         ///< no --sphere-count: at least spheresNeeded() spheres
   std::optional<double> radius;          ///< inline
   double pitch = 3e-3;                   ///< inline
 };

@@ -1,0 +1,165 @@
+// mkmedium end to end: the paper's 2-D case, plate media read back and accepted by the solver,
+// determinism through the file, the optional outputs, and every kind of bad input.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "poresph/connectivity.hpp"
+#include "poresph/medium_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string tmp(const std::string& name) {
+  fs::create_directories(CLI_TMPDIR);
+  return std::string(CLI_TMPDIR) + "/" + name;
+}
+
+Result mkmedium(const std::string& args) {
+  const std::string out = tmp("stdout.txt"), err = tmp("stderr.txt");
+  const std::string cmd = std::string(MKMEDIUM_EXE) + " " + args + " >" + out + " 2>" + err;
+  const int raw = std::system(cmd.c_str());
+  Result r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+std::size_t countKind(const poresph::ParticleSet& p, poresph::Kind k) {
+  return std::size_t(std::count(p.kind.begin(), p.kind.end(), k));
+}
+
+std::vector<std::array<double, 4>> sorted(const poresph::ParticleSet& p) {
+  std::vector<std::array<double, 4>> v;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    v.push_back({double(p.kind[i]), p.position[i][0], p.position[i][1], p.position[i][2]});
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+const std::string kSmallPlates = "--plates --size 4mm,4mm,6mm --porosity 0.45 ";
+
+}  // namespace
+
+TEST(MkmediumCli, PaperTwoDimensionalInlineCase) {
+  const std::string path = tmp("inline2d.vdb");
+  fs::remove(path);
+  const Result r = mkmedium("--inline -o " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("9,344 fluid"), std::string::npos) << r.out;
+  const poresph::Medium m = poresph::readMedium(path);
+  EXPECT_EQ(m.particles.dim, 2);
+  EXPECT_EQ(m.particles.axis, 1);
+  EXPECT_EQ(countKind(m.particles, poresph::Kind::Fluid), 9344u);
+  EXPECT_EQ(countKind(m.particles, poresph::Kind::Inlet), 360u);
+  EXPECT_NEAR(m.info.porosity, 0.649, 0.0005);
+  EXPECT_EQ(m.info.generator, "mkmedium");
+  const auto params = nlohmann::json::parse(m.info.generator_params);
+  EXPECT_EQ(params.at("mode"), "inline");
+  EXPECT_DOUBLE_EQ(params.at("inline").at("radius").get<double>(), 1e-3);
+  EXPECT_DOUBLE_EQ(params.at("dx").get<double>(), 1e-4);
+}
+
+TEST(MkmediumCli, PlateMediumIsReadAndAcceptedBySolver) {
+  for (const char* angle : {"0", "45", "90"}) {
+    const std::string path = tmp(std::string("plates") + angle + ".vdb");
+    // 8 x 8 x 10 mm: one plate is under 0.005 of the column, so the target is met to 0.005.
+    const Result r = mkmedium("--plates --size 8mm,8mm,10mm --angle " + std::string(angle) + " --seed 4 -q -o " + path);
+    ASSERT_EQ(r.status, 0) << r.err;
+    EXPECT_TRUE(r.out.empty());  // --quiet
+    const poresph::Medium m = poresph::readMedium(path);
+    EXPECT_NEAR(m.info.porosity, 0.45, 0.005) << angle;
+    EXPECT_TRUE(m.info.flood_filled);
+    EXPECT_EQ(m.info.seed, 4u);
+    const poresph::Connectivity c = poresph::findConnectivity(m.particles, m.particles.dx);
+    EXPECT_EQ(c.closed_count, 0u);
+    EXPECT_TRUE(c.spans);
+    EXPECT_NEAR(m.info.porosity_open, double(countKind(m.particles, poresph::Kind::Fluid)) / m.solid.sites(), 1e-12);
+    const auto params = nlohmann::json::parse(m.info.generator_params);
+    EXPECT_DOUBLE_EQ(params.at("plates").at("angle_deg").get<double>(), std::stod(angle));
+    EXPECT_EQ(params.at("plates").at("spin_deg"), "random");
+  }
+}
+
+TEST(MkmediumCli, SameSeedSameFileContentsDifferentSeedDifferent) {
+  const std::string a = tmp("seed_a.vdb"), b = tmp("seed_b.vdb"), c = tmp("seed_c.vdb");
+  ASSERT_EQ(mkmedium(kSmallPlates + "--seed 8 -q -o " + a).status, 0);
+  ASSERT_EQ(mkmedium(kSmallPlates + "--seed 8 -q -o " + b).status, 0);
+  ASSERT_EQ(mkmedium(kSmallPlates + "--seed 9 -q -o " + c).status, 0);
+  const poresph::Medium ma = poresph::readMedium(a), mb = poresph::readMedium(b), mc = poresph::readMedium(c);
+  EXPECT_EQ(ma.solid.solid, mb.solid.solid);
+  EXPECT_EQ(sorted(ma.particles), sorted(mb.particles));
+  EXPECT_NE(ma.solid.solid, mc.solid.solid);
+}
+
+TEST(MkmediumCli, KeepClosedStlAndPreview) {
+  const std::string path = tmp("extras.vdb"), stl = tmp("extras.stl"), png = tmp("extras.png");
+  fs::remove(stl);
+  fs::remove(png);
+  const Result r = mkmedium(kSmallPlates + "--keep-closed --stl " + stl + " --preview " + png + " -o " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_FALSE(poresph::readMedium(path).info.flood_filled);
+  EXPECT_GT(fs::file_size(stl), 84u);
+  EXPECT_EQ(slurp(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+class BadInput : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(BadInput, OneStderrLineExitTwoNothingWritten) {
+  const std::string path = tmp("bad.vdb");
+  fs::remove(path);
+  std::string args = GetParam();
+  if (args.find("-o ") == std::string::npos) args += " -o " + path;
+  const Result r = mkmedium(args);
+  EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+  EXPECT_EQ(r.err.rfind("mkmedium: ", 0), 0u) << r.err;
+  EXPECT_FALSE(fs::exists(path)) << args;
+  EXPECT_FALSE(fs::exists(path + ".tmp")) << args;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadInput,
+    ::testing::Values("--plates --size 4mm,4mm,6mm --angle 91",                  // angle outside [0, 90]
+                      "--plates --size 4mm,4mm,6mm --angle -5",
+                      "--plates --size 4mm,4mm,6mm --porosity 0",                // porosity outside (0, 1)
+                      "--plates --size 4mm,4mm,6mm --porosity 1.5",
+                      "--plates --size 4mm,4mm,6mm --plate-length 3mm:2mm",      // min > max
+                      "--plates --size 4mm,4mm,6mm --plate-thickness 0.8mm:0.4mm",
+                      "--spheres --diameter 2.5mm:1mm",
+                      "--plates --size 4mm,4mm,6mm --max-count 5",               // unreachable porosity
+                      "--inline --porosity 0.1",                                 // circles would overlap
+                      "--spheres --sphere-count 20 --size 12mm,12mm,17.5mm",     // too few spheres
+                      "--plates --size 4mm,4mm,6mm --dx 0.5mm",                  // dx too coarse
+                      "--inline --dx 2.5mm",
+                      "--plates --size 4mm,4mm,6mm -o /nonexistent-dir/m.vdb",   // unwritable output
+                      "--plates --size 4mm,4mm,6mm -o /tmp",                     // output is a directory
+                      "--plates --size 4mm,4mm,6mm --stl /nonexistent-dir/s.stl",
+                      "--size 4mm,4mm,6mm",                                      // no mode
+                      "--plates --inline",                                       // two modes
+                      "--inline --angle 30",                                     // option of another mode
+                      "--plates --dx 0.2furlong",                                // bad unit
+                      "--plates --size 4mm,4mm",                                 // 2 extents for 3-D
+                      "--plates --azimuth sideways",
+                      "--plates --bogus"));
