@@ -186,7 +186,7 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
       const std::int32_t k = kind.get(*idx);
       if (k < 0 || k > 2) fail(path, "particle kind " + std::to_string(k) + " is not 0 (fluid), 1 (inlet) or 2 (outlet)");
       const double d = diff ? diff->get(*idx) : 1.0;
-      if (!std::isfinite(d) || d < 0) fail(path, "particle diffusivity D = " + std::to_string(d) + " must be finite and >= 0");
+      if (!std::isfinite(d) || d <= 0) fail(path, "particle diffusivity D = " + std::to_string(d) + " must be finite and > 0");
       const double v = vol ? vol->get(*idx) : defaultVolume;
       if (!std::isfinite(v) || v <= 0) fail(path, "particle volume V = " + std::to_string(v) + " must be positive");
       p.add({w.x(), w.y(), p.dim == 2 ? 0.0 : w.z()}, v, d, static_cast<Kind>(k));
