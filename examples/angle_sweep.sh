@@ -14,12 +14,14 @@ their effect (paper Fig. 7b, Fig. 9).
 EOF
 }
 SEEDS=3
-ANGLES=0,15,30,45,60,75,90
+ANGLES=0,45,90,15,30,60,75   # the angles of Figs. 8-9 first
 TV_LIST=""
+TV_LONG=""
 pipeline_option() {
   case "$1" in
     --seeds) SEEDS=$2 SHIFT_BY=2 ;;
     --tv) TV_LIST=$2 SHIFT_BY=2 ;;
+    --tv-long) TV_LONG=$2 SHIFT_BY=2 ;;
     --angles) ANGLES=$2 SHIFT_BY=2 ;;
   esac
   return 0
@@ -35,43 +37,45 @@ if ((QUICK)); then
   ANGLES=0,45,90
   SEEDS=1
   [[ -n $TV_LIST ]] || TV_LIST=0.05,0.1,0.2,0.3
+  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.4
 else
   SIZE=""
   SPHERES=""
   SPHERE_N=0.45
-  [[ -n $TV_LIST ]] || TV_LIST=0.02,0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.6,0.7,0.8
+  [[ -n $TV_LIST ]] || TV_LIST=0.02,0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.6
+  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.7,0.8,0.9,1.0
 fi
-echo "seeds: 1..$SEEDS; angles: $ANGLES; output T_v: $TV_LIST" >>"$OUT/provenance.txt"
+echo "seeds: 1..$SEEDS; angles: $ANGLES; output T_v: $TV_LIST (picture cases: $TV_LONG)" >>"$OUT/provenance.txt"
 
 # Pictures: keep seed 1 at 0, 45, 90 deg and of the spheres, with a mid-slice preview and the
 # particle concentrations at T_v = 0.2.
-pic() { [[ $1 == 1 ]] && echo keep; }
+pic() { if [[ $1 == 1 ]]; then echo keep; fi; }
 PREVIEW="--preview preview.png"
 SNAP=$(sph_snapshot_args 0.2)
 
 # The slow sphere packings first, so that they do not end the sweep alone on one core.
 for s in $(seq 1 "$SEEDS"); do
   add_case "spheres_s$s" "spheres,nan,$s" "--spheres --porosity $SPHERE_N --seed $s $SPHERES $PREVIEW" \
-    "$(sph_tv_args $TV_LIST) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
+    "$(sph_tv_args $( [[ $s == 1 ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
 done
 for a in ${ANGLES//,/ }; do
   for s in $(seq 1 "$SEEDS"); do
     keep=""
     [[ $a == 0 || $a == 45 || $a == 90 ]] && keep=$(pic $s)
     add_case "plates_a${a}_s$s" "plates,$a,$s" "--plates --angle $a --porosity 0.45 --seed $s $SIZE $PREVIEW" \
-      "$(sph_tv_args $TV_LIST) $( [[ -n $keep ]] && echo "$SNAP")" "$keep"
+      "$(sph_tv_args $( [[ -n $keep ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ -n $keep ]] && echo "$SNAP")" "$keep"
   done
 done
 add_case "plates_a0_s1_keepclosed" "plates_keepclosed,0,1" \
   "--plates --angle 0 --porosity 0.45 --seed 1 --keep-closed $SIZE $PREVIEW" \
-  "$(sph_tv_args $TV_LIST) $SNAP" keep
+  "$(sph_tv_args $TV_LONG) $SNAP" keep
 run_cases || true
 collect_runs "$OUT/runs.csv" "kind,angle,seed"
 
 # Group statistics: per angle (plates), the spheres, and per group and T_v for Figs. 8-9.
 STATS="$EXAMPLES_DIR/lib/stats.awk"
 awk -F, -v by=angle -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=plates \
-  -f "$STATS" "$OUT/runs.csv" >"$OUT/angle_stats.csv"
+  -f "$STATS" "$OUT/runs.csv" | { IFS= read -r h; echo "$h"; sort -t, -k1,1n; } >"$OUT/angle_stats.csv"
 awk -F, -v by=kind -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=spheres \
   -f "$STATS" "$OUT/runs.csv" >"$OUT/sphere_stats.csv"
 for g in plates_0 plates_45 plates_90 spheres plates_keepclosed_0; do

@@ -234,7 +234,8 @@ n1_profiles_csv() {
     table && NF > 0 && $1 !~ /^[0-9.]+$/ { table = 0 }' "$1"
 }
 
-# concentration_slice CASE_DIR FIG_BASENAME TV: the mid-plane (normal to y) of the case's particle
+# concentration_slice CASE_DIR FIG_BASENAME TV: the mid-plane normal to x (the plane in which the
+# plates tilt: their strike is along x) of the case's particle
 # snapshot at TV as a picture: C of open fluid particles, closed fluid particles marked (they hold
 # their initial C), solid blank. Needs CASE_DIR/report_C_tv<TV>.vtk.
 concentration_slice() {
@@ -244,16 +245,16 @@ concentration_slice() {
     /^POINTS/ { n = $2; mode = "p"; i = 0; next }
     /^SCALARS/ { mode = $2; i = 0; getline; next }
     /^(VERTICES|POINT_DATA)/ { mode = ""; next }
-    mode == "p" && i < n { x[i] = $1; y[i] = $2; z[i] = $3; if (i == 0 || $2 < ymin) ymin = $2; if (i == 0 || $2 > ymax) ymax = $2; i++; next }
+    mode == "p" && i < n { x[i] = $1; y[i] = $2; z[i] = $3; if (i == 0 || $1 < xmin) xmin = $1; if (i == 0 || $1 > xmax) xmax = $1; i++; next }
     mode == "C" && i < n { c[i++] = $1; next }
     mode == "kind" && i < n { k[i++] = $1; next }
     mode == "open" && i < n { o[i++] = $1; next }
     END {
-      # the lattice plane nearest the middle of the y extent
-      mid = (ymin + ymax) / 2; best = -1
-      for (j = 0; j < n; j++) if (k[j] == 0) { d = y[j] - mid; if (d < 0) d = -d; if (best < 0 || d < best) { best = d; ys = y[j] } }
-      print "x_mm,z_mm,C,open" > out
-      for (j = 0; j < n; j++) if (k[j] == 0 && y[j] == ys) printf "%.4f,%.4f,%s,%d\n", x[j] * 1e3, z[j] * 1e3, c[j], o[j] > out
+      # the lattice plane nearest the middle of the x extent
+      mid = (xmin + xmax) / 2; best = -1
+      for (j = 0; j < n; j++) if (k[j] == 0) { d = x[j] - mid; if (d < 0) d = -d; if (best < 0 || d < best) { best = d; xs = x[j] } }
+      print "y_mm,z_mm,C,open" > out
+      for (j = 0; j < n; j++) if (k[j] == 0 && x[j] == xs) printf "%.4f,%.4f,%s,%d\n", y[j] * 1e3, z[j] * 1e3, c[j], o[j] > out
     }' "$vtk"
   local half
   half=$("$REPORT_FIELD" "$dir/report.json" medium.dx | awk '{ print $1 * 500 }')  # dx / 2 in mm
