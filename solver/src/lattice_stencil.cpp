@@ -269,6 +269,8 @@ std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in) {
     lo[a] -= 1;
     dims[a] = hi[a] - lo[a] + 2;
   }
+  // A dense array far larger than the set (a sparse scatter of lattice particles) is not worth it.
+  if (double(dims[0]) * double(dims[1]) * double(dims[2]) > 64.0 * double(p.size()) + 1e6) return nullptr;
   std::vector<long> site(p.size());
   std::vector<std::uint8_t> taken(std::size_t(dims[0] * dims[1] * dims[2]), 0);
   for (std::size_t i = 0; i < p.size(); ++i) {

@@ -31,6 +31,22 @@ struct FluxSolve {
   double residual = 0.0;
 };
 
+/// Flow into the outlet particles: sum_o V_o sum_j V_j K_oj F(r_oj) (C_j - C_o).
+double outletFlow(const ParticleSet& p, const std::vector<double>& c, double D_e, double h) {
+  const CubicSpline kernel(p.dim, h);
+  const detail::CellList cells(p.position, p.dim, kernel.support());
+  double flow = 0.0;
+  for (std::size_t o = 0; o < p.size(); ++o) {
+    if (p.kind[o] != Kind::Outlet) continue;
+    const double Do = D_e * p.diffusivity[o];
+    cells.forEachNeighbour(o, [&](std::size_t j, const Vec3&, double dist) {
+      const double Dj = D_e * p.diffusivity[j];
+      flow += p.volume[o] * p.volume[j] * 4.0 * Do * Dj / (Do + Dj) * kernel.F(dist) * (c[j] - c[o]);
+    });
+  }
+  return flow;
+}
+
 FluxSolve solveFlux(const ParticleSet& p, const std::vector<bool>& dynamic, const SteadySettings& s, double h,
                     int threads) {
   std::vector<double> c(p.size(), 0.0);
@@ -55,18 +71,7 @@ FluxSolve solveFlux(const ParticleSet& p, const std::vector<bool>& dynamic, cons
     throw std::runtime_error("steady CG did not converge: residual " + std::to_string(cg.error()) + " after " +
                              std::to_string(cg.iterations()) + " iterations");
   for (long r = 0; r < n; ++r) c[sys.particle[std::size_t(r)]] = x[r];
-
-  // Flow into each outlet particle o: V_o sum_j V_j K_oj F(r_oj) (C_j - C_o).
-  const CubicSpline kernel(p.dim, h);
-  const detail::CellList cells(p.position, p.dim, kernel.support());
-  for (std::size_t o = 0; o < p.size(); ++o) {
-    if (p.kind[o] != Kind::Outlet) continue;
-    const double Do = s.D_e * p.diffusivity[o];
-    cells.forEachNeighbour(o, [&](std::size_t j, const Vec3&, double dist) {
-      const double Dj = s.D_e * p.diffusivity[j];
-      out.flow += p.volume[o] * p.volume[j] * 4.0 * Do * Dj / (Do + Dj) * kernel.F(dist) * (c[j] - c[o]);
-    });
-  }
+  out.flow = outletFlow(p, c, s.D_e, h);
   return out;
 }
 
@@ -120,9 +125,22 @@ SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
   r.porosity_open = open_volume / p.columnVolume();
 
   const ParticleSet open = openColumn(p, s.h_factor);
-  std::vector<bool> all_fluid(open.size());
-  for (std::size_t i = 0; i < open.size(); ++i) all_fluid[i] = open.kind[i] == Kind::Fluid;
-  r.flux_open = solveFlux(open, all_fluid, s, h, threads).flow / area;
+  if (s.h_factor <= 1.0 + 1e-12) {
+    // At h <= dx only neighbouring planes interact and every particle's neighbourhood is symmetric
+    // along the axis, so the solid-free column's steady state is exactly linear between the held
+    // planes at -dx/2 (C = 1) and L + dx/2 (C = 0): no solve needed.
+    const long N = std::max(1L, std::lround(p.length() / p.dx));
+    std::vector<double> c(open.size());
+    for (std::size_t i = 0; i < open.size(); ++i) {
+      const long k = long(std::floor((open.position[i][p.axis] - p.lo[p.axis]) / p.dx));
+      c[i] = std::clamp(double(N - k) / double(N + 1), 0.0, 1.0);
+    }
+    r.flux_open = outletFlow(open, c, s.D_e, h) / area;
+  } else {
+    std::vector<bool> all_fluid(open.size());
+    for (std::size_t i = 0; i < open.size(); ++i) all_fluid[i] = open.kind[i] == Kind::Fluid;
+    r.flux_open = solveFlux(open, all_fluid, s, h, threads).flow / area;
+  }
 
   r.connected = conn.spans;
   if (conn.spans) {

@@ -6,6 +6,8 @@
 /// preconditioned conjugate gradients (diagonal preconditioner, Lower|Upper so the product runs on
 /// every thread). Closed pores are excluded. Not connected: connected = false, tau = +infinity,
 /// flux = 0 (flux_open is still computed). CG failing to reach `tolerance` throws std::runtime_error.
+/// At h <= dx the solid-free column needs no solve: its steady profile is exactly linear between
+/// the held planes (only neighbouring planes interact); for larger h it is solved like the medium.
 ///
 /// \code
 ///   poresph::SteadySettings s;          // D_e = 1e-9, h = dx
