@@ -4,8 +4,10 @@
 ///
 /// Polydisperse spheres are inserted without overlap as a loose cloud in a box with a rigid floor
 /// (z = 0) and rigid side walls; they fall under gravity and settle (linear spring-dashpot contacts
-/// with Coulomb friction, docs/DEM.md). A rigid plate then moves down and compresses the bed until the
-/// porosity of the sampled column reaches the target, holds, and the bed relaxes under the held plate.
+/// with Coulomb friction, docs/DEM.md). A rigid plate then moves down and presses on the bed at a
+/// set pressure while the friction is lowered in steps, so the bed compacts, until the porosity of
+/// the sampled column reaches the target; then friction is restored, the plate holds its position
+/// and the bed relaxes under it.
 /// Deterministic: the same settings (seed included) give bit-identical spheres.
 ///
 /// \code
@@ -44,19 +46,23 @@ struct PackSettings {
   double density = 2500.0;                ///< solid density [kg/m^3] (glass)
   double gravity = 9.81;                  ///< [m/s^2], along -z
   double normal_stiffness = 0.0;          ///< k_n [N/m]; <= 0: automatic (see `impact_overlap`)
-  double impact_overlap = 0.02;           ///< automatic k_n: a d_max sphere hitting a wall at the free-fall
+  double impact_overlap = 0.05;           ///< automatic k_n: a d_max sphere hitting a wall at the free-fall
                                           ///< speed from the cloud top overlaps by this fraction of its radius
   double tangential_ratio = 2.0 / 7.0;    ///< k_t / k_n (2/7: equal normal and tangential frequencies)
   double friction = 0.5;                  ///< sphere-sphere Coulomb friction coefficient
   double wall_friction = 0.5;             ///< sphere-wall (floor, sides, plate) friction coefficient
-  double compression_friction = -1.0;     ///< friction during compression; < 0: same as `friction`
   double restitution = 0.5;               ///< normal coefficient of restitution, in (0, 1]
-  double time_step_fraction = 0.05;       ///< dt = this x the shortest collision time (two d_min spheres)
+  double local_damping = 0.0;             ///< Cundall's local damping (PFC's default is 0.7), in [0, 1)
+  double time_step_fraction = 0.1;        ///< dt = this x the shortest collision time (two d_min spheres)
 
   // Protocol.
   double cloud_fraction = 0.25;           ///< solid fraction of the initial loose cloud
-  double settle_threshold = 1e-7;         ///< settled when KE / sum(m g r) drops below this
-  double plate_speed = 0.01;              ///< plate speed while compressing [m/s]
+  double settle_threshold = 1e-6;         ///< settled when KE / sum(m g r) drops below this
+  double plate_pressure = 1000.0;         ///< the plate is servo-controlled to this pressure [Pa]
+  double plate_speed = 0.01;              ///< the servo's top plate speed [m/s]
+  double compression_friction = 0.0;      ///< the compression never lowers friction below this
+  double friction_step = 0.1;             ///< compression lowers friction in steps of this fraction of it
+                                          ///< (halved when a step closes over half the porosity gap)
   double max_overlap_limit = 0.05;        ///< compression gives up when a contact overlap exceeds this x radius
   double max_time = 20.0;                 ///< simulated-time budget per phase [s]
 };
@@ -76,6 +82,8 @@ struct PackResult {
   double plate_pressure = 0.0;       ///< final plate force / box area [Pa]
   double normal_stiffness = 0.0;     ///< k_n used [N/m]
   double time_step = 0.0;            ///< dt used [s]
+  std::vector<double> ke_history;    ///< kinetic-energy ratio during settling, every ke_history_dt
+  double ke_history_dt = 0.0;        ///< [s]
   long steps = 0, settle_steps = 0, compress_steps = 0;
   double wall_seconds = 0.0;
 };
