@@ -51,7 +51,7 @@ TEST(Voxelise, ChangedSitesAllowUndo) {
   EXPECT_EQ(m.solid, before);
 }
 
-TEST(Voxelise, SphereAndOrientedCuboidVolumesApproachToTheAnalytic) {
+TEST(Voxelise, SphereAndOrientedCuboidVolumesMatchTheAnalytic) {
   // Voxel volume of a body equals its volume up to a surface term that shrinks with dx.
   const double r = 1.0e-3;
   for (double dx : {0.1e-3, 0.05e-3, 0.025e-3}) {
@@ -65,6 +65,35 @@ TEST(Voxelise, SphereAndOrientedCuboidVolumesApproachToTheAnalytic) {
   const g::Cuboid c = g::orientedPlate({2e-3, 2e-3, 2e-3}, 3e-3, 2e-3, 0.6e-3, 37, 11, 53);
   const std::size_t n = g::addCuboid(m, c);
   EXPECT_NEAR(n * std::pow(0.025e-3, 3) / (3e-3 * 2e-3 * 0.6e-3), 1.0, 0.01);
+}
+
+TEST(Voxelise, DenseSphereColumnPorosityIsWithinHalfAPercentOfExact) {
+  // Spheres of diameter 2.0-2.5 mm on an FCC lattice of nearest-neighbour distance 2.5 mm (no
+  // overlaps), kept only when wholly inside the paper-size column, so the exact solid volume is the
+  // sum of the sphere volumes; voxelised at the default dx = 0.2 mm.
+  const double L[3] = {12e-3, 12e-3, 17.6e-3}, a = 2.5e-3 * std::sqrt(2.0);
+  const double basis[4][3] = {{0, 0, 0}, {0.5, 0.5, 0}, {0.5, 0, 0.5}, {0, 0.5, 0.5}};
+  std::vector<g::Sphere> spheres;
+  double solid = 0.0;
+  for (int k = -1; k < 8; ++k)
+    for (int j = -1; j < 5; ++j)
+      for (int i = -1; i < 5; ++i)
+        for (const auto& b : basis) {
+          g::Sphere s;
+          // Radii spread over [1.0, 1.25] mm by the golden-ratio sequence (deterministic, uniform).
+          const double u = std::fmod(0.618033988749895 * double(spheres.size() + 7 * (i + 9 * j + 81 * k)), 1.0);
+          s.radius = 1.0e-3 + 0.25e-3 * std::abs(u);
+          s.centre = {(i + b[0]) * a + 0.3e-3, (j + b[1]) * a + 0.3e-3, (k + b[2]) * a + 0.3e-3};
+          bool inside = true;
+          for (int e = 0; e < 3; ++e) inside = inside && s.centre[e] - s.radius >= 0 && s.centre[e] + s.radius <= L[e];
+          if (!inside) continue;
+          spheres.push_back(s);
+          solid += 4.0 / 3.0 * kPi * s.radius * s.radius * s.radius;
+        }
+  ASSERT_GT(spheres.size(), 100u);
+  poresph::SolidMask m = g::makeLattice(3, {L[0], L[1], L[2]}, 0.2e-3);
+  g::addSpheres(m, 3, spheres);
+  EXPECT_NEAR(g::porosity(m), 1.0 - solid / (L[0] * L[1] * L[2]), 0.005);
 }
 
 TEST(Voxelise, BodiesAreClippedAtTheColumnFaces) {
