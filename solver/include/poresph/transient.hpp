@@ -44,12 +44,13 @@ struct TransientSettings {
   std::vector<double> output_tv;    ///< output times, ascending, > 0
   std::vector<double> initial;      ///< optional per-particle initial C / C_0 of the fluid particles (empty = 1)
   std::vector<double> snapshot_tv;  ///< times at which to keep every particle's C (subset of output_tv)
-  int threads = 0;                  ///< 0 = all cores; the result does not depend on it beyond round-off
+  int threads = 0;                  ///< 0 = all cores; results are bit-identical for any thread count
   bool exclude_closed = true;       ///< drop fluid not connected to a boundary; false: every fluid particle is
                                     ///< dynamic (for sets without boundary particles, e.g. conservation checks)
   bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice stencil applies
-  bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, ~2x faster);
-                                    ///< profiles move by ~1e-6, see docs/PERFORMANCE.md. Ignored on the general path.
+  bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
+                                    ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
+                                    ///< general path.
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
 };
 
