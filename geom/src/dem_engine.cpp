@@ -198,7 +198,7 @@ void Engine::step() {
 
 double Engine::kineticEnergy() const {
   double e = 0;
-  for (std::size_t i = 0; i < x_.size(); ++i) e += 0.5 * (m_[i] * v_[i].squaredNorm() + inertia_[i] * w_[i].squaredNorm());
+  for (std::size_t i = 0; i < x_.size(); ++i) e += 0.5 * m_[i] * v_[i].squaredNorm();
   return e;
 }
 

@@ -50,7 +50,7 @@ class Engine {
   }
   double stiffness() const { return p_.kn; }
   double timeStep() const { return p_.dt; }
-  double kineticEnergy() const;   // translational + rotational [J]
+  double kineticEnergy() const;   // translational [J]: see docs/DEM.md, spin about a contact normal is undamped
   double energyScale() const;     // sum m g r: the unit of the kinetic-energy ratio [J]
   ContactStats contactStats() const;
   double maxTop() const;          // highest sphere top [m]

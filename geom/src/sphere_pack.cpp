@@ -65,7 +65,7 @@ class Protocol {
   double surfaceHeight() const;
   void setup();
   void settle(PackResult& r);
-  void relax(bool servo, double t_end);
+  bool relax(bool servo, double t_end, double stop_below = -1.0);
   void compress(PackResult& r);
 
   const PackSettings& s_;
@@ -97,7 +97,14 @@ void Protocol::setup() {
   const double vref = std::sqrt(2.0 * s_.gravity * cloud.height);
   dem::Params p;
   // Undamped wall impact of a d_max sphere at vref: overlap = vref sqrt(m / k_n) = impact_overlap r_max.
-  p.kn = s_.normal_stiffness > 0 ? s_.normal_stiffness : mmax * std::pow(vref / (s_.impact_overlap * rmax), 2);
+  const double k_impact = mmax * std::pow(vref / (s_.impact_overlap * rmax), 2);
+  // At rest, a contact under the plate pressure plus the bed's weight (force ~ p d_max^2) should
+  // overlap by no more than 0.2 % of r_min.
+  double solid = 0;
+  for (double r : cloud.radius) solid += 4.0 / 3.0 * kPi * r * r * r;
+  const double load = s_.plate_pressure + s_.density * s_.gravity * solid / (s_.box_x * s_.box_y);
+  const double k_static = load * s_.d_max * s_.d_max / (0.002 * rmin);
+  p.kn = s_.normal_stiffness > 0 ? s_.normal_stiffness : std::max(k_impact, k_static);
   p.kt = s_.tangential_ratio * p.kn;
   p.mu = s_.friction;
   p.mu_wall = s_.wall_friction;
@@ -152,7 +159,8 @@ void Protocol::settle(PackResult& r) {
 // Run until the bed is at rest (kinetic-energy ratio below the threshold, at least hold_time_) and,
 // with `servo`, the plate carries its set pressure: plate speed proportional to the force error,
 // capped at plate_speed. The plate never enters the column, so the column stays filled.
-void Protocol::relax(bool servo, double t_end) {
+// Returns false, at once, if the column porosity drops to stop_below first.
+bool Protocol::relax(bool servo, double t_end, double stop_below) {
   const double force = s_.plate_pressure * s_.box_x * s_.box_y, column_top = hi_[2];
   const double t0 = engine_->time();
   double next_report = t0 + 0.05;
@@ -163,6 +171,7 @@ void Protocol::relax(bool servo, double t_end) {
       if (engine_->plate_z < column_top) engine_->plate_z = column_top;
     }
     const double t = engine_->time();
+    if (porosityFast() <= stop_below) return false;
     if (block % 10 == 0) {
       const double worst = engine_->contactStats().max_overlap;
       if (worst > s_.max_overlap_limit)
@@ -180,7 +189,7 @@ void Protocol::relax(bool servo, double t_end) {
                       " s (column porosity " + fmt(porosityFast()) + "): raise max_time or settle_threshold");
     const bool loaded = !servo || std::abs(engine_->plateForce() - force) < 0.2 * force ||
                         engine_->plate_z <= column_top;
-    if (t - t0 >= hold_time_ && loaded && keRatio() < s_.settle_threshold) return;
+    if (t - t0 >= hold_time_ && loaded && keRatio() < s_.settle_threshold) return true;
   }
 }
 
@@ -212,7 +221,13 @@ void Protocol::compress(PackResult& r) {
   const double floor = s_.friction > 0 ? s_.compression_friction / s_.friction : 0.0;
   for (;;) {
     engine_->setFriction(fraction * s_.friction, fraction * s_.wall_friction);
-    relax(true, t_end);
+    // A friction step can set off an avalanche: restoring full friction the moment the porosity
+    // comes within half the tolerance of the target arrests it, and the plate holds from there.
+    if (!relax(true, t_end, target + 0.5 * tol)) {
+      engine_->setFriction(s_.friction, s_.wall_friction);
+      relax(false, t_end);
+      step *= 0.5;
+    }
     const double phi = porosityExact();
     say("compression stage: friction x " + fmt(fraction, 3) + ", column porosity " + fmt(phi) + ", plate at " +
         fmt(engine_->plate_z * 1e3, 5) + " mm");

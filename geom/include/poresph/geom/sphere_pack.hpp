@@ -45,7 +45,7 @@ struct PackSettings {
   // Contact law: linear spring-dashpot, tangential spring with Coulomb slip (docs/DEM.md).
   double density = 2500.0;                ///< solid density [kg/m^3] (glass)
   double gravity = 9.81;                  ///< [m/s^2], along -z
-  double normal_stiffness = 0.0;          ///< k_n [N/m]; <= 0: automatic (see `impact_overlap`)
+  double normal_stiffness = 0.0;          ///< k_n [N/m]; <= 0: automatic (docs/DEM.md; see `impact_overlap`)
   double impact_overlap = 0.05;           ///< automatic k_n: a d_max sphere hitting a wall at the free-fall
                                           ///< speed from the cloud top overlaps by this fraction of its radius
   double tangential_ratio = 2.0 / 7.0;    ///< k_t / k_n (2/7: equal normal and tangential frequencies)
