@@ -102,6 +102,32 @@ TEST(MkmediumCli, PlateMediumIsReadAndAcceptedBySolver) {
   }
 }
 
+TEST(MkmediumCli, SphereColumnIsVoxelisedOnTarget) {
+  // A small DEM bed (150 spheres of 1.0-1.6 mm in a 6 mm box, 4 mm column; about 5 s): the
+  // voxelised column meets the target porosity, the voxel and exact porosities agree, the sphere
+  // list is written beside the medium, and the solver accepts the result.
+  const std::string path = tmp("spheres.vdb"), csv = tmp("spheres.spheres.csv");
+  fs::remove(csv);
+  const Result r = mkmedium("--spheres --sphere-count 150 --diameter 1mm:1.6mm --size 6mm,6mm,4mm --porosity 0.49 "
+                            "--dx 0.1mm -q -o " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium m = poresph::readMedium(path);
+  EXPECT_NEAR(m.info.porosity, 0.49, 0.005);
+  const auto params = nlohmann::json::parse(m.info.generator_params);
+  EXPECT_NEAR(params.at("spheres").at("porosity_column").get<double>(), m.info.porosity, 0.003);
+  EXPECT_EQ(params.at("spheres").at("count").get<int>(), 150);
+  const std::string list = slurp(csv);
+  std::size_t rows = 0;
+  std::istringstream lines(list);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty() && line[0] != '#') ++rows;
+  EXPECT_GE(rows, 150u);  // the spheres (and at most a column-name line)
+  EXPECT_LE(rows, 151u);
+  const poresph::Connectivity c = poresph::findConnectivity(m.particles, m.particles.dx);
+  EXPECT_EQ(c.closed_count, 0u);
+  EXPECT_TRUE(c.spans);
+}
+
 TEST(MkmediumCli, SameSeedSameFileContentsDifferentSeedDifferent) {
   const std::string a = tmp("seed_a.vdb"), b = tmp("seed_b.vdb"), c = tmp("seed_c.vdb");
   ASSERT_EQ(mkmedium(kSmallPlates + "--seed 8 -q -o " + a).status, 0);
