@@ -106,6 +106,7 @@ TEST(Emit, FloodFillAgreesWithTheSolversConnectivity) {
   for (double hf : {1.0, 1.3}) {
     const g::PlateMedium pm = pocketed(5);
     const g::FloodFill f = g::floodFill(pm.mask, 3, 2, hf);
+    if (hf == 1.0) ASSERT_GT(f.closed_components, 1u) << "the test medium should have closed pores";
     g::EmitSettings e;
     e.keep_closed = true;
     const poresph::ParticleSet p = g::emitParticles(pm.mask, f, e);
