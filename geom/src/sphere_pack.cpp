@@ -243,7 +243,8 @@ void Protocol::compress(PackResult& r) {
       throw PackError("sphere packing: even at the lowest compression friction (" + fmt(floor * s_.friction, 3) +
                       ") the column porosity stays at " + fmt(phi) + " > " + fmt(target) +
                       ": raise plate_pressure, lower compression_friction, or ask for a higher target porosity");
-    if (last - phi > 0.5 * (phi - target)) step *= 0.5;  // closing in: gentler steps
+    // Closing in: gentler steps (not after the first stage, whose drop is the plate's arrival).
+    if (fraction < 1.0 && last - phi > 0.5 * (phi - target)) step *= 0.5;
     last = phi;
     fraction = std::max(floor, fraction - step);
   }
