@@ -252,3 +252,38 @@ TEST(SpherePack, CsvHoldsEverySphereAndTheStatistics) {
   EXPECT_EQ(rows, s.count);
   EXPECT_THROW(writeSpheresCsv("/nonexistent-dir/x.csv", r, s), std::runtime_error);
 }
+
+TEST(SpherePack, DiameterDistributions) {
+  PackSettings s;  // paper range 1.0-2.5 mm: fewer large spheres under volume-uniform and lognormal
+  s.distribution = "uniform";
+  const int uniform = spheresNeeded(s);
+  s.distribution = "lognormal";
+  const int lognormal = spheresNeeded(s);
+  s.distribution = "volume-uniform";
+  const int volume_uniform = spheresNeeded(s);
+  EXPECT_EQ(uniform, 480);  // docs/DEM.md: (0.55 x 12 x 12 x 17.5 + top layer) / (pi/6 <d^3>)
+  EXPECT_GT(lognormal, uniform);
+  EXPECT_GT(volume_uniform, lognormal);
+
+  // Drawn diameters stay in range; the number-median follows the distribution.
+  PackSettings small = smallBed();
+  small.count = 60;
+  small.column_height = 1.5e-3;
+  small.d_max = 2.5e-3;
+  small.box_x = small.box_y = 8e-3;
+  auto median = [&](const std::string& name) {
+    small.distribution = name;
+    const PackResult r = packSpheres(small);
+    std::vector<double> d;
+    for (const auto& sp : r.spheres) {
+      EXPECT_GE(2 * sp.radius, small.d_min * (1 - 1e-12));
+      EXPECT_LE(2 * sp.radius, small.d_max * (1 + 1e-12));
+      d.push_back(2 * sp.radius);
+    }
+    std::sort(d.begin(), d.end());
+    return d[d.size() / 2];
+  };
+  const double mu = median("uniform"), mv = median("volume-uniform");
+  EXPECT_NEAR(mu, 1.75e-3, 0.3e-3);  // uniform: median at mid-range
+  EXPECT_NEAR(mv, 1.0e-3 * std::sqrt(2.0 / (1.0 + 0.16)), 0.15e-3);  // d^-3 density: median 1.31 mm
+}
