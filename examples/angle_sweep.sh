@@ -42,8 +42,8 @@ else
   SIZE=""
   SPHERES=""
   SPHERE_N=0.45
-  [[ -n $TV_LIST ]] || TV_LIST=0.02,0.05,0.1,0.15,0.2,0.25,0.3,0.4,0.5,0.6
-  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.7,0.8,0.9,1.0
+  [[ -n $TV_LIST ]] || TV_LIST=0.02,0.05,0.1,0.15,0.2,0.25,0.3,0.4
+  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.5,0.6,0.7,0.8,0.9,1.0
 fi
 echo "seeds: 1..$SEEDS; angles: $ANGLES; output T_v: $TV_LIST (picture cases: $TV_LONG)" >>"$OUT/provenance.txt"
 
@@ -53,11 +53,6 @@ pic() { if [[ $1 == 1 ]]; then echo keep; fi; }
 PREVIEW="--preview preview.png"
 SNAP=$(sph_snapshot_args 0.2)
 
-# The slow sphere packings first, so that they do not end the sweep alone on one core.
-for s in $(seq 1 "$SEEDS"); do
-  add_case "spheres_s$s" "spheres,nan,$s" "--spheres --porosity $SPHERE_N --seed $s $SPHERES $PREVIEW" \
-    "$(sph_tv_args $( [[ $s == 1 ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
-done
 for a in ${ANGLES//,/ }; do
   for s in $(seq 1 "$SEEDS"); do
     keep=""
@@ -66,9 +61,14 @@ for a in ${ANGLES//,/ }; do
       "$(sph_tv_args $( [[ -n $keep ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ -n $keep ]] && echo "$SNAP")" "$keep"
   done
 done
+# The sphere packings (a DEM each, the slowest media) after the plates.
+for s in $(seq 1 "$SEEDS"); do
+  add_case "spheres_s$s" "spheres,nan,$s" "--spheres --porosity $SPHERE_N --seed $s $SPHERES $PREVIEW" \
+    "$(sph_tv_args $( [[ $s == 1 ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
+done
 add_case "plates_a0_s1_keepclosed" "plates_keepclosed,0,1" \
   "--plates --angle 0 --porosity 0.45 --seed 1 --keep-closed $SIZE $PREVIEW" \
-  "$(sph_tv_args $TV_LONG) $SNAP" keep
+  "$(sph_tv_args 0.1,0.2) $SNAP" keep  # only for its picture: sphdiff drops closed pores itself
 run_cases || true
 collect_runs "$OUT/runs.csv" "kind,angle,seed"
 

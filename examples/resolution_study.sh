@@ -9,7 +9,11 @@
 usage() {
   cat <<EOF
 usage: resolution_study.sh [--quick] [--out DIR] [--dx LIST] [--size X,Y,Z] [--seeds N] [--tv LIST]
+       [--steady-only] [--sphere-count N]
 Default: dx = 0.2mm,0.1mm on the paper's 12 x 12 x 17.5 mm column, seed 1, T_v = 0.1,0.2.
+--steady-only: only the steady-state tau matters (the transient runs to T_v = 0.001 only, so its
+tau and R^2 mean nothing): a fine lattice on the full column at a fraction of the cost.
+--sphere-count N: spheres for a smaller --size (the default suits the paper's column).
 EOF
 }
 DX_LIST=0.2mm,0.1mm
@@ -17,8 +21,10 @@ SIZE_ARG=""
 SEEDS=1
 TVS=0.1,0.2
 SPHERE_COUNT=""
+STEADY_ONLY=0
 pipeline_option() {
   case "$1" in
+    --steady-only) STEADY_ONLY=1 SHIFT_BY=1 ;;
     --dx) DX_LIST=$2 SHIFT_BY=2 ;;
     --size) SIZE_ARG=$2 SHIFT_BY=2 ;;
     --seeds) SEEDS=$2 SHIFT_BY=2 ;;
@@ -38,10 +44,11 @@ if ((QUICK)); then
   TVS=0.1,0.2
 fi
 SPHERE_N=${SPHERE_N:-0.45}
+((STEADY_ONLY)) && TVS=0.001
 SIZE=${SIZE_ARG:+--size $SIZE_ARG}
 SPH=${SPHERE_COUNT:+--sphere-count $SPHERE_COUNT}
 COARSE=${DX_LIST%%,*}
-echo "dx: $DX_LIST; size: ${SIZE_ARG:-default}; seeds 1..$SEEDS; T_v $TVS" >>"$OUT/provenance.txt"
+echo "dx: $DX_LIST; size: ${SIZE_ARG:-default}; seeds 1..$SEEDS; T_v $TVS$( ((STEADY_ONLY)) && echo " (steady only)")" >>"$OUT/provenance.txt"
 mm() { echo "${1%mm}"; }  # dx label in mm (the list is given in mm)
 [[ $DX_LIST =~ ^[0-9.]+mm(,[0-9.]+mm)*$ ]] || { echo "resolution_study: --dx takes lengths in mm, e.g. 0.2mm,0.1mm" >&2; exit 2; }
 

@@ -24,6 +24,7 @@ JOBS=""
 THREADS=""
 FRESH=0
 KEEP_MEDIA=0
+MKMEDIUM_TIMEOUT=${MKMEDIUM_TIMEOUT:-0}
 BUILD_DIR=${PORESPH_BUILD_DIR:-$ROOT_DIR/build}
 MKMEDIUM=${MKMEDIUM:-}
 SPHDIFF=${SPHDIFF:-}
@@ -39,6 +40,7 @@ Common options:
   --threads N        solver threads per case (default: 1)
   --fresh            re-run cases whose results already exist in DIR
   --keep-media       keep every medium.vdb (default: only those the figures need)
+  --mk-timeout S     stop a mkmedium run after S seconds (status mkmedium_timeout; default: none)
   --build DIR        build tree holding the tools (default: \$PORESPH_BUILD_DIR or ./build)
   --mkmedium P, --sphdiff P, --report-field P, --powerfit P
                      explicit tool paths (default: from the build tree, else PATH)
@@ -55,6 +57,7 @@ parse_common() {
       --threads) THREADS=$2; shift ;;
       --fresh) FRESH=1 ;;
       --keep-media) KEEP_MEDIA=1 ;;
+      --mk-timeout) MKMEDIUM_TIMEOUT=$2; shift ;;
       --build) BUILD_DIR=$2; shift ;;
       --mkmedium) MKMEDIUM=$2; shift ;;
       --sphdiff) SPHDIFF=$2; shift ;;
@@ -83,7 +86,7 @@ parse_common() {
   REPORT_FIELD=$(find_tool report_field "$REPORT_FIELD" "$BUILD_DIR/examples/report_field")
   POWERFIT=$(find_tool tau_powerfit "$POWERFIT" "$BUILD_DIR/examples/tau_powerfit")
   command -v gnuplot >/dev/null || { echo "$PIPELINE: gnuplot not found (tools/install-deps.sh installs it)" >&2; exit 2; }
-  export MKMEDIUM SPHDIFF REPORT_FIELD OUT THREADS FRESH KEEP_MEDIA
+  export MKMEDIUM SPHDIFF REPORT_FIELD OUT THREADS FRESH KEEP_MEDIA MKMEDIUM_TIMEOUT
   : >"$OUT/cases.list"
   write_provenance
 }

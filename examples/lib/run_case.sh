@@ -2,10 +2,12 @@
 # One case of a study pipeline: make the medium, solve it, extract the series. Called by
 # run_cases (lib/common.sh) through xargs with one '|'-separated line:
 #   ID|TAGS|MKMEDIUM ARGS|SPHDIFF ARGS|keep-or-empty
-# Environment: MKMEDIUM, SPHDIFF, REPORT_FIELD, OUT, THREADS, FRESH, KEEP_MEDIA.
+# Environment: MKMEDIUM, SPHDIFF, REPORT_FIELD, OUT, THREADS, FRESH, KEEP_MEDIA, and MKMEDIUM_TIMEOUT
+# (seconds; unset or 0: no limit) which stops a medium that takes too long (a DEM packing).
+# status: ok | unconnected | mkmedium_failed | mkmedium_timeout | sphdiff_failed.
 # Writes $OUT/cases/ID/: medium.vdb (removed afterwards unless kept), mkmedium.log, sphdiff.log,
 # report.json (+ sphdiff's CSVs), series.csv (tv,tau,r2), times (mkmedium_s,sphdiff_s),
-# commands.sh, status (ok | unconnected | mkmedium_failed | sphdiff_failed).
+# commands.sh, status.
 set -uo pipefail
 IFS='|' read -r id tags mk_args sph_args keep <<<"$1"
 dir=$OUT/cases/$id
@@ -27,9 +29,11 @@ rm -f status series.csv report.json
 } >commands.sh
 
 t0=$(now)
+mk_rc=0
 # shellcheck disable=SC2086
-if ! "$MKMEDIUM" $mk_args -o medium.vdb >mkmedium.log 2>&1; then
-  echo mkmedium_failed >status
+timeout "${MKMEDIUM_TIMEOUT:-0}" "$MKMEDIUM" $mk_args -o medium.vdb >mkmedium.log 2>&1 || mk_rc=$?
+if ((mk_rc != 0)); then
+  if ((mk_rc == 124)); then echo mkmedium_timeout >status; else echo mkmedium_failed >status; fi
   echo "case $id: mkmedium failed: $(tail -1 mkmedium.log)" >&2
   exit 0
 fi
