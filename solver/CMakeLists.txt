@@ -2,7 +2,7 @@
 #  poresph::medium  the particle set and the medium.vdb reader/writer: the contract both halves link.
 #  poresph::solver  SPH diffusion, profiles, the tau fit, the steady estimate. Never links geom or CGAL.
 
-add_library(poresph_medium src/medium/medium_file.cpp)
+add_library(poresph_medium src/medium/medium_file.cpp src/medium/mask_particles.cpp)
 add_library(poresph::medium ALIAS poresph_medium)
 set_target_properties(poresph_medium PROPERTIES EXPORT_NAME medium)
 target_include_directories(poresph_medium PUBLIC

@@ -4,7 +4,7 @@
 /// metadata (METHOD.md sections 3-4): one fluid particle (volume dx^d, D = 1) per open pore site,
 /// at the site centre; `boundary_layers` full layers of boundary particles (D = 1) beyond each end
 /// face across the whole cross-section: inlet at x_axis = -(j + 1/2) dx, outlet at L + (j + 1/2) dx,
-/// j = 0 .. layers-1. Particle order: fluid in site-index order, then inlet, then outlet layers.
+/// j = 0 .. layers-1: poresph::particlesFromMask on the mask with its closed pores made solid.
 ///
 /// \code
 ///   poresph::geom::FloodFill f = poresph::geom::floodFill(mask, 3, 2);
