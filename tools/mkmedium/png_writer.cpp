@@ -1,34 +1,73 @@
-// 8-bit RGB PNG through libpng, written to a temporary and renamed.
-#include <png.h>
+// 8-bit RGB PNG (PNG spec, ISO/IEC 15948): signature, IHDR, one zlib-compressed IDAT, IEND; zlib
+// does the deflate and the chunk CRCs. Written to a temporary and renamed.
+#include <zlib.h>
 
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
 #include "options.hpp"
 
 namespace mkmedium {
+namespace {
+
+void put32(std::vector<unsigned char>& v, std::uint32_t x) {
+  for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<unsigned char>(x >> s));
+}
+
+void chunk(std::ofstream& out, const char type[4], const std::vector<unsigned char>& data) {
+  std::vector<unsigned char> head;
+  put32(head, std::uint32_t(data.size()));
+  out.write(reinterpret_cast<const char*>(head.data()), 4);
+  uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(type), 4);
+  if (!data.empty()) crc = crc32(crc, data.data(), uInt(data.size()));
+  out.write(type, 4);
+  out.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
+  std::vector<unsigned char> tail;
+  put32(tail, std::uint32_t(crc));
+  out.write(reinterpret_cast<const char*>(tail.data()), 4);
+}
+
+}  // namespace
 
 void writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb) {
-  const std::string tmp = path + ".tmp";
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("preview: cannot write " + path);
-  png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  png_infop info = png ? png_create_info_struct(png) : nullptr;
-  bool ok = png && info;
-  if (ok && setjmp(png_jmpbuf(png))) ok = false;  // libpng reports errors by longjmp
-  else if (ok) {
-    png_init_io(png, f);
-    png_set_IHDR(png, info, png_uint_32(width), png_uint_32(height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
-                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-    png_write_info(png, info);
-    for (int y = 0; y < height; ++y) png_write_row(png, rgb.data() + std::size_t(y) * width * 3);
-    png_write_end(png, nullptr);
+  if (width < 1 || height < 1 || rgb.size() != std::size_t(width) * height * 3)
+    throw std::runtime_error("preview: image size does not match its pixels");
+  // Raw scanlines, each led by filter type 0 (none).
+  std::vector<unsigned char> raw;
+  raw.reserve(std::size_t(height) * (3 * width + 1));
+  for (int y = 0; y < height; ++y) {
+    raw.push_back(0);
+    raw.insert(raw.end(), rgb.begin() + std::size_t(y) * width * 3, rgb.begin() + std::size_t(y + 1) * width * 3);
   }
-  png_destroy_write_struct(&png, &info);
-  ok = (std::fclose(f) == 0) && ok;
-  if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+  uLongf packed_size = compressBound(uLong(raw.size()));
+  std::vector<unsigned char> packed(packed_size);
+  if (compress2(packed.data(), &packed_size, raw.data(), uLong(raw.size()), Z_BEST_COMPRESSION) != Z_OK)
+    throw std::runtime_error("preview: zlib compression failed");
+  packed.resize(packed_size);
+
+  std::vector<unsigned char> ihdr;
+  put32(ihdr, std::uint32_t(width));
+  put32(ihdr, std::uint32_t(height));
+  ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, adaptive filtering, no interlace
+
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error("preview: cannot write " + path);
+    out.write("\x89PNG\r\n\x1a\n", 8);
+    chunk(out, "IHDR", ihdr);
+    chunk(out, "IDAT", packed);
+    chunk(out, "IEND", {});
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("preview: writing " + path + " failed");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
-    throw std::runtime_error("preview: writing " + path + " failed");
+    throw std::runtime_error("preview: cannot rename temporary to " + path);
   }
 }
 

@@ -3,7 +3,7 @@
 /// A quick look at a medium: three orthogonal mid-slices side by side (3-D: the x = mid, y = mid
 /// and z = mid planes; 2-D: the one plane), as an RGB raster one pixel per site times `scale`.
 /// Colours: solid dark grey, open pore white, closed pore red. The gradient axis points up in the
-/// two slices that contain it. Encoding to PNG is the caller's business (mkmedium uses libpng).
+/// two slices that contain it. Encoding to PNG is the caller's business (mkmedium uses zlib).
 ///
 /// \code
 ///   poresph::geom::RgbImage img = poresph::geom::renderMidSlices(mask, &fill, 3);
