@@ -1,13 +1,16 @@
 #pragma once
-// One Heun predictor-corrector step (METHOD.md eqs. 8-9) of dC/dt = f(C) over the dynamic particles,
+// Time steps of dC/dt = f(C) over the dynamic particles behind one interface. Heun's
+// predictor-corrector (METHOD.md eqs. 8-9),
 //   C~ = C + dt f(C),   C(t + dt) = (C + C~ + dt f(C~)) / 2,
-// behind one interface with two implementations: the general sparse operator (any particle set) and
-// the lattice stencil (particles on the dx lattice with uniform volume and diffusivity).
+// has two implementations: the general sparse operator (any particle set) and the lattice stencil
+// (particles on the dx lattice with uniform volume and diffusivity). The implicit schemes (BDF2,
+// Crank-Nicolson) run on the general sparse operator.
 #include <cstddef>
 #include <memory>
 #include <vector>
 
 #include "poresph/particle_set.hpp"
+#include "poresph/transient.hpp"
 
 namespace poresph::detail {
 
@@ -22,6 +25,9 @@ class Stepper {
   virtual void gather(std::vector<double>& c) const = 0;
   /// Ordered interacting pairs (i dynamic, j any) the operator sums over.
   virtual std::size_t interactions() const = 0;
+  /// Implicit steppers: linear solves and CG iterations so far (0 for Heun).
+  virtual long linearSolves() const { return 0; }
+  virtual long linearIterations() const { return 0; }
 };
 
 /// Both steppers start from c[i] on dynamic particles and hold every other particle at c[j].
@@ -35,6 +41,10 @@ struct StepperInput {
 };
 
 std::unique_ptr<Stepper> makeSparseStepper(const StepperInput& in);
+
+/// BDF2 or Crank-Nicolson (implicit_stepper.cpp) on the general sparse operator; `tolerance` is
+/// CG's relative residual per step.
+std::unique_ptr<Stepper> makeImplicitStepper(const StepperInput& in, Integrator scheme, double tolerance);
 
 /// nullptr when the set is not a uniform lattice or the stencil does not apply (h > dx).
 std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in);

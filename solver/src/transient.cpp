@@ -29,6 +29,13 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s, double b
     m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force_beta allows >= 0.15)";
     throw std::invalid_argument(m.str());
   }
+  if (s.integrator == Integrator::Heun && s.dt != 0.0)
+    throw std::invalid_argument("dt is for the implicit integrators; Heun's step is set by beta");
+  if (s.integrator != Integrator::Heun) {
+    if (s.dt != 0.0) detail::requirePositive(s.dt, "dt");
+    detail::requirePositive(s.dt_factor, "dt_factor");
+    detail::requirePositive(s.cg_tolerance, "cg_tolerance");
+  }
   if (s.output_tv.empty()) throw std::invalid_argument("output_tv is empty: give at least one output time");
   for (std::size_t k = 0; k < s.output_tv.size(); ++k) {
     const double tv = s.output_tv[k];
@@ -116,7 +123,10 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
     if (dynamic[i] || p.kind[i] != Kind::Fluid) d_max = std::max(d_max, s.D_e * p.diffusivity[i]);
   }
   r.open = dynamic;
-  r.dt = beta * r.h * r.h / d_max;
+  r.dt_explicit = beta * r.h * r.h / d_max;
+  r.integrator = s.integrator;
+  const bool implicit = s.integrator != Integrator::Heun;
+  r.dt = !implicit ? r.dt_explicit : s.dt > 0.0 ? s.dt : s.dt_factor * r.dt_explicit;
 
   // Closed pores keep their initial C in snapshots (they never exchange mass); boundaries are held at 0.
   std::vector<double> c(p.size(), 0.0);
@@ -128,8 +138,11 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   std::unique_ptr<detail::Stepper> stepper;
   if (r.n_fluid_open > 0) {
     const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads, s.single_precision};
-    if (!s.general_path) stepper = detail::makeLatticeStepper(in);
-    r.lattice_path = stepper != nullptr;
+    if (implicit)
+      stepper = detail::makeImplicitStepper(in, s.integrator, s.cg_tolerance);
+    else if (!s.general_path)
+      stepper = detail::makeLatticeStepper(in);
+    r.lattice_path = !implicit && stepper != nullptr;
     if (!stepper) stepper = detail::makeSparseStepper(in);
     r.n_interactions = stepper->interactions();
   }
@@ -160,21 +173,23 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   long batch = 8;
   for (double tv : s.output_tv) {
     const double t_out = tv * t_scale;
-    // n steps of dt, the last one shortened so that the output time is hit exactly; run in
+    // n steps of dt, the last one shortened so that the output time is hit exactly (implicit: n
+    // equal steps, so that the multistep formula sees one step ratio per interval); run in
     // batches (one thread team each) sized to take about 0.1 s, with progress between them.
     const long n = std::max(1L, long(std::ceil((t_out - t) / r.dt * (1.0 - 1e-12))));
-    const double dt_last = (t_out - t) - double(n - 1) * r.dt;
+    const double dt = implicit ? (t_out - t) / double(n) : r.dt;
+    const double dt_last = implicit ? dt : (t_out - t) - double(n - 1) * r.dt;
     for (long done = 0; stepper && done < n;) {
       const long m = std::min(batch, n - done);
       const auto b0 = std::chrono::steady_clock::now();
-      stepper->advance(m, r.dt, done + m == n ? dt_last : r.dt);
+      stepper->advance(m, dt, done + m == n ? dt_last : dt);
       done += m;
       r.steps += m;
       const auto now = std::chrono::steady_clock::now();
       if (now - b0 < std::chrono::milliseconds(50)) batch = std::min(batch * 2, 4096L);
       if (s.progress && now - last_report > std::chrono::milliseconds(500)) {
         last_report = now;
-        report(t + double(done) * r.dt);
+        report(t + double(done) * dt);
       }
     }
     t = t_out;
@@ -182,6 +197,10 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
     r.profiles.push_back(makeProfile(tv, p, dynamic, slice, slices, c));
     for (double st : s.snapshot_tv)
       if (std::abs(st - tv) <= 1e-12 * tv) r.snapshots.push_back(c);
+  }
+  if (stepper) {
+    r.linear_solves = stepper->linearSolves();
+    r.cg_iterations = stepper->linearIterations();
   }
   report(t);
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

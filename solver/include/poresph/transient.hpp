@@ -3,7 +3,9 @@
 /// Transient SPH diffusion of METHOD.md section 3: C = 1 on the open fluid particles at t = 0,
 /// boundary particles held at C = 0, integrated with Heun's predictor-corrector; slice-averaged
 /// profiles recorded at the requested time factors T_v = D_e t / L^2.
-/// Two implementations of the operator, chosen automatically: a fixed-weight stencil when every
+/// Heun is the default; BDF2 and Crank-Nicolson are implicit (preconditioned CG each step on the
+/// general sparse operator), their step not bound by beta: see docs/PERFORMANCE.md for choosing dt.
+/// Two implementations of the explicit operator, chosen automatically: a fixed-weight stencil when every
 /// particle sits on the dx lattice with one volume and one diffusivity and h <= dx, else the general
 /// sparse operator over a cell-list neighbour search (any positions, per-particle D and V).
 ///
@@ -36,6 +38,12 @@ struct TransientProgress {
   double elapsed_seconds = 0.0;
 };
 
+/// Time integrator. Heun: explicit, dt = beta h^2 / D_max. BDF2 (started by one backward-Euler step)
+/// and CrankNicolson (started by four backward-Euler half steps, Rannacher): implicit, second order,
+/// L-stable start so the discontinuous initial state does not ring; dt = TransientSettings::dt or
+/// dt_factor times Heun's step.
+enum class Integrator { Heun, BDF2, CrankNicolson };
+
 struct TransientSettings {
   double D_e = 1e-9;         ///< free-solution diffusivity [m^2/s]
   double h_factor = 1.0;     ///< smoothing length h = h_factor * dx
@@ -51,6 +59,12 @@ struct TransientSettings {
   bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
                                     ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
                                     ///< general path.
+  Integrator integrator = Integrator::Heun;
+  double dt = 0.0;                  ///< implicit step [s]; 0 = dt_factor x Heun's step. Must be 0 for Heun.
+  double dt_factor = 50.0;          ///< implicit step / Heun's step when dt = 0; tau error grows as dt^2, 1e-4
+                                    ///< relative at 100 on the test media (docs/PERFORMANCE.md, choosing dt).
+                                    ///< Each output interval is split into equal steps of at most dt.
+  double cg_tolerance = 1e-8;       ///< implicit: CG relative residual per step
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
 };
 
@@ -59,8 +73,11 @@ struct TransientResult {
   std::vector<std::vector<double>> snapshots; ///< per snapshot time: C of every particle (input order)
   std::vector<bool> open;                     ///< per particle: dynamic fluid (connected to a boundary)
   bool lattice_path = false;                  ///< the lattice stencil ran (else the general sparse operator)
-  double dt = 0.0, beta = 0.0, h = 0.0;
+  double dt = 0.0, beta = 0.0, h = 0.0;       ///< dt: the step used (implicit: before splitting intervals evenly)
+  double dt_explicit = 0.0;                   ///< beta h^2 / D_max (= dt for Heun)
+  Integrator integrator = Integrator::Heun;
   long steps = 0;
+  long linear_solves = 0, cg_iterations = 0;  ///< implicit integrators: CG solves and their total iterations
   std::size_t n_fluid_open = 0, n_fluid_closed = 0, n_boundary = 0;
   std::size_t n_interactions = 0;             ///< interacting ordered pairs in the operator
   double wall_seconds = 0.0;
