@@ -45,14 +45,15 @@ else
 fi
 echo "plates at $ANGLE deg in a ${PLATE_SIZE:-12mm,12mm,17.5mm} column, porosities $POROSITIES, seeds 1..$SEEDS; spheres at $SPHERE_POROSITIES; T_v $TVS" >>"$OUT/provenance.txt"
 
-for n in ${SPHERE_POROSITIES//,/ }; do
-  add_case "spheres_n${n}" "spheres,nan,$n,1" "--spheres --porosity $n --seed 1 $SPHERES" "$(sph_tv_args $TVS) --tau-at 0.2"
-done
 for n in ${POROSITIES//,/ }; do
   for s in $(seq 1 "$SEEDS"); do
     add_case "plates_n${n}_s$s" "plates,$ANGLE,$n,$s" "--plates --angle $ANGLE --porosity $n --seed $s $SIZE" \
       "$(sph_tv_args $TVS) --tau-at 0.2"
   done
+done
+# The sphere columns (a DEM each, the slowest media) after the plates.
+for n in ${SPHERE_POROSITIES//,/ }; do
+  add_case "spheres_n${n}" "spheres,nan,$n,1" "--spheres --porosity $n --seed 1 $SPHERES" "$(sph_tv_args $TVS) --tau-at 0.2"
 done
 run_cases || true
 collect_runs "$OUT/porosity_runs.csv" "kind,angle,target,seed"
