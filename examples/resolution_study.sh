@@ -61,17 +61,21 @@ for s in $(seq 1 "$SEEDS"); do
 done
 run_cases || true
 
-# Phase 2: the finer lattices, same plates; the spheres at every dx.
+# Phase 2: the finer lattices, same plates; then the spheres (a DEM each) at every dx.
 for s in $(seq 1 "$SEEDS"); do
   for dx in ${DX_LIST//,/ }; do
-    add_case "spheres_dx$(mm "$dx")_s$s" "spheres,$(mm "$dx"),$s" \
-      "--spheres --porosity $SPHERE_N --seed $s --dx $dx $SIZE $SPH" "$(sph_tv_args $TVS)"
     [[ $dx == "$COARSE" ]] && continue
     for a in 0 45 90; do
       count=$(plate_count "$OUT/cases/plates_${a}_dx$(mm "$COARSE")_s$s")
       add_case "plates_${a}_dx$(mm "$dx")_s$s" "plates_$a,$(mm "$dx"),$s" \
         "--plates --angle $a --count $count --seed $s --dx $dx $SIZE" "$(sph_tv_args $TVS)"
     done
+  done
+done
+for s in $(seq 1 "$SEEDS"); do
+  for dx in ${DX_LIST//,/ }; do
+    add_case "spheres_dx$(mm "$dx")_s$s" "spheres,$(mm "$dx"),$s" \
+      "--spheres --porosity $SPHERE_N --seed $s --dx $dx $SIZE $SPH" "$(sph_tv_args $TVS)"
   done
 done
 run_cases || true
