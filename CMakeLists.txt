@@ -26,6 +26,8 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
+# Installed tools find the installed poresph libraries wherever the prefix is.
+set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/poresph/version.hpp @ONLY)
 
 add_subdirectory(solver)

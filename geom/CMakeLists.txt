@@ -3,9 +3,6 @@
 find_package(CGAL REQUIRED)
 
 file(GLOB geom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(NOT geom_sources)
-  return()  # nothing to build yet
-endif()
 add_library(poresph_geom ${geom_sources})
 add_library(poresph::geom ALIAS poresph_geom)
 set_target_properties(poresph_geom PROPERTIES EXPORT_NAME geom)

@@ -16,9 +16,6 @@ install(TARGETS poresph_medium EXPORT poresphTargets
 install(DIRECTORY include/poresph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 file(GLOB solver_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-if(NOT solver_sources)
-  return()  # nothing to build yet
-endif()
 add_library(poresph_solver ${solver_sources})
 add_library(poresph::solver ALIAS poresph_solver)
 set_target_properties(poresph_solver PROPERTIES EXPORT_NAME solver)

@@ -2,11 +2,6 @@
 include(GoogleTest)
 
 function(poresph_add_tests dir)
-  foreach(lib ${ARGN})
-    if(NOT TARGET ${lib})
-      return()
-    endif()
-  endforeach()
   file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*.cpp)
   foreach(src ${test_sources})
     get_filename_component(name ${src} NAME_WE)

@@ -2,6 +2,4 @@
 file(GLOB sphdiff_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(sphdiff ${sphdiff_sources})
 target_link_libraries(sphdiff PRIVATE poresph::solver poresph_cli)
-# Find the installed poresph libraries from any install prefix.
-set_target_properties(sphdiff PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS sphdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
