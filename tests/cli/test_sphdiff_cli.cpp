@@ -163,6 +163,28 @@ TEST(SphdiffCli, GoodMediumWritesReportCsvsAndVtk) {
                                "report_C_tv0.05.vtk"}).empty());  // no temporaries left
 }
 
+TEST(SphdiffCli, ImplicitIntegratorsAgreeWithHeunInFewerSteps) {
+  const fs::path dir = freshDir("implicit");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  auto run = [&](const std::string& name, const std::string& flags) {
+    const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --no-steady --quiet --report " +
+                                         (dir / (name + ".json")).string() + " " + flags);
+    EXPECT_EQ(r.status, 0) << name << ": " << r.err;
+    return nlohmann::json::parse(slurp(dir / (name + ".json")));
+  };
+  const nlohmann::json heun = run("heun", "");
+  EXPECT_EQ(heun["transient"]["integrator"], "heun");
+  EXPECT_EQ(heun["transient"]["cg_iterations"].get<long>(), 0);
+  for (const char* integ : {"bdf2", "cn"}) {
+    const nlohmann::json j = run(integ, std::string("--integrator ") + integ + " --dt-factor 20");
+    EXPECT_EQ(j["transient"]["integrator"], integ);
+    EXPECT_EQ(j["settings"]["integrator"], integ);
+    EXPECT_GT(j["transient"]["cg_iterations"].get<long>(), 0);
+    EXPECT_LE(j["transient"]["steps"].get<long>() * 19, heun["transient"]["steps"].get<long>());
+    EXPECT_NEAR(j["tau"].get<double>(), heun["tau"].get<double>(), 0.005 * heun["tau"].get<double>()) << integ;
+  }
+}
+
 TEST(SphdiffCli, BlockedMediumReportsNotConnected) {
   const fs::path dir = freshDir("blocked");
   poresph::writeMedium((dir / "medium.vdb").string(), smallMedium(true));
@@ -235,6 +257,9 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
        }},
       {"beta", "--beta 0.2", "beta", good},
       {"De", "--De -1e-9", "D_e", good},
+      {"integrator", "--integrator rk4", "--integrator", good},
+      {"dtheun", "--dt 5", "dt", good},
+      {"dtfactor", "--integrator bdf2 --dt-factor -2", "dt_factor", good},
       {"terms", "--terms 0", "terms", good},
       {"tvrange", "--tv-range 0.2:0.1:0.02", "--tv-range", good},
       {"tvlist", "--tv 0.1,abc", "--tv", good},

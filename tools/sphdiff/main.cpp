@@ -69,8 +69,9 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
     std::printf("  no open path from inlet to outlet: tau is infinite\n  report: %s\ntau = inf\n", o.report.c_str());
     return;
   }
-  std::printf("  transient: %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n", r.transient.steps,
-              r.transient.dt, r.transient.beta, r.series.size(), r.transient.wall_seconds);
+  std::printf("  transient: %s, %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n",
+              integratorName(r.transient.integrator), r.transient.steps, r.transient.dt, r.transient.beta,
+              r.series.size(), r.transient.wall_seconds);
   std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2,
               r.rule.slopes[r.chosen], r.basis.c_str());
   if (r.steady && r.steady_relative_difference)
@@ -125,6 +126,16 @@ int main(int argc, char** argv) {
   app.add_option("--h-factor", s.transient.h_factor, "smoothing length h / dx")->capture_default_str();
   app.add_option("--beta", s.transient.beta, "time-step factor, dt = beta h^2 / D_max (default 0.125 3-D, 0.1 2-D)");
   app.add_flag("--force-beta", s.transient.force_beta, "allow beta >= 0.15 (unstable)");
+  std::string integrator = "heun";
+  app.add_option("--integrator", integrator, "time integrator: heun (explicit), bdf2 or cn (implicit, docs/SPHDIFF.md)")
+      ->check(CLI::IsMember({"heun", "bdf2", "cn"}))
+      ->capture_default_str();
+  auto* dt = app.add_option("--dt", s.transient.dt, "implicit step [s] (default: --dt-factor x Heun's step)");
+  app.add_option("--dt-factor", s.transient.dt_factor, "implicit step / Heun's step beta h^2 / D_max")
+      ->capture_default_str()
+      ->excludes(dt);
+  app.add_option("--cg-tolerance", s.transient.cg_tolerance, "implicit: CG relative residual per step")
+      ->capture_default_str();
   auto* tv = app.add_option("--tv", tv_list, "output times T_v, comma list (default 0.02:0.6:0.02)");
   app.add_option("--tv-range", tv_range, "output times START:STOP:STEP")->excludes(tv);
   app.add_option("--terms", s.fit.terms, "series terms of eq. 12")->capture_default_str();
@@ -153,6 +164,9 @@ int main(int argc, char** argv) {
 
   try {
     s.steady = !no_steady;
+    s.transient.integrator = integrator == "bdf2" ? poresph::Integrator::BDF2
+                             : integrator == "cn" ? poresph::Integrator::CrankNicolson
+                                                  : poresph::Integrator::Heun;
     s.transient.output_tv = !tv_list.empty()    ? parseList(tv_list, "--tv")
                             : !tv_range.empty() ? parseRange(tv_range, "--tv-range")
                                                 : poresph::tvRange(0.02, 0.6, 0.02);

@@ -89,6 +89,10 @@ void writeAtomically(const std::string& path, const std::string& content) {
   }
 }
 
+const char* integratorName(Integrator integrator) {
+  return integrator == Integrator::BDF2 ? "bdf2" : integrator == Integrator::CrankNicolson ? "cn" : "heun";
+}
+
 json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths) {
   const TransientSettings& t = o.analysis.transient;
   const ParticleSet& p = m.particles;
@@ -126,6 +130,10 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"h_factor", t.h_factor},
                    {"beta", r.connected ? r.transient.beta : (t.beta == 0.0 ? defaultBeta(p.dim) : t.beta)},
                    {"force_beta", t.force_beta},
+                   {"integrator", integratorName(t.integrator)},
+                   {"dt", t.dt != 0.0 ? json(t.dt) : json(nullptr)},
+                   {"dt_factor", t.dt_factor},
+                   {"cg_tolerance", t.cg_tolerance},
                    {"output_tv", t.output_tv},
                    {"snapshot_tv", t.snapshot_tv},
                    {"terms", o.analysis.fit.terms},
@@ -187,6 +195,10 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
   if (r.connected)
     j["transient"] = {{"dt", r.transient.dt},
                       {"beta", r.transient.beta},
+                      {"integrator", integratorName(r.transient.integrator)},
+                      {"dt_explicit", r.transient.dt_explicit},
+                      {"linear_solves", r.transient.linear_solves},
+                      {"cg_iterations", r.transient.cg_iterations},
                       {"h", r.transient.h},
                       {"steps", r.transient.steps},
                       {"n_interactions", r.transient.n_interactions},

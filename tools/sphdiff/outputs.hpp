@@ -26,6 +26,9 @@ void writeAtomically(const std::string& path, const std::string& content);
 /// Throws std::invalid_argument when the directory that would hold `path` is missing or not writable.
 void checkWritable(const std::string& path, const std::string& what);
 
+/// "heun", "bdf2" or "cn": the --integrator spelling, also used in the report.
+const char* integratorName(Integrator integrator);
+
 nlohmann::json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths);
 std::string seriesCsv(const AnalysisResult& r);
 std::string profilesCsv(const AnalysisResult& r, int terms);
