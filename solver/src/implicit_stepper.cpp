@@ -37,9 +37,11 @@ class ImplicitStepper final : public Stepper {
       c_[r] = (*in.c)[i];
     }
     K_ = -(v_.asDiagonal() * sys_.A);
+    sys_.A = RowMatrix();  // K_ replaces it: keep two matrices, not three
     f_ = v_.cwiseProduct(sys_.b);
     system_ = K_;
     threads_ = threadsFor(std::size_t(n), in.threads);
+    sys_.b.resize(0);
     cg_.setTolerance(tolerance);
   }
 

@@ -1,9 +1,11 @@
 // bench: speed of the SPH diffusion operator and of full transient runs (docs/PERFORMANCE.md).
 //
-//   bench ops particles=1e5 path=lattice|general threads=2 steps=200 float=0|1
+//   bench ops particles=1e5 path=lattice|general|implicit threads=2 steps=200 float=0|1 factor=50
 //       builds a 3-D porous lattice column (random overlapping spheres, n ~ 0.45) with about
 //       `particles` open fluid particles, times `steps` Heun steps (2 operator evaluations each)
-//       and prints particle-neighbour interactions per second and seconds per 1,000 steps.
+//       and prints particle-neighbour interactions per second and seconds per 1,000 steps;
+//       path=implicit times `steps` BDF2 steps of `factor` x Heun's dt instead (after the
+//       backward-Euler start) and prints CG iterations per step.
 //   bench steady sites=100 threads=2
 //       solveSteady on a porous sites^3 column (n ~ 0.45), timed.
 //   bench stream threads=2 mb=256
@@ -11,6 +13,10 @@
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
+//   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 tol=1e-8 heun=1 tv=0.2
+//       the paper's column with the implicit integrator at each dt = factor x Heun's step: steps,
+//       CG iterations, wall and CPU time, fitted tau and its difference from Heun's (heun=1 runs
+//       the Heun reference on the lattice path first).
 // Every run also prints its peak resident memory per open particle.
 #include <gsl/gsl_rng.h>
 #include <sys/resource.h>
@@ -27,6 +33,7 @@
 #include <vector>
 
 #include "poresph/connectivity.hpp"
+#include "poresph/fit.hpp"
 #include "poresph/steady.hpp"
 #include "poresph/transient.hpp"
 #include "stepper.hpp"
@@ -106,11 +113,33 @@ double get(const std::map<std::string, std::string>& a, const std::string& key, 
   return it == a.end() ? fallback : std::stod(it->second);
 }
 
+int timeImplicit(poresph::detail::Stepper& stepper, double dt, long steps, std::size_t open, double t_conn,
+                 double t_build, int n) {
+  stepper.step(dt);  // the backward-Euler start, not timed
+  const long it0 = stepper.linearIterations();
+  const auto t0 = Clock::now();
+  const double cpu0 = cpuSeconds();
+  stepper.advance(steps, dt, dt);
+  const double t_steps = seconds(t0), t_cpu = cpuSeconds() - cpu0;
+  const double iters = double(stepper.linearIterations() - it0);
+  std::printf("ops path=implicit (BDF2, dt = %g s) sites=%dx%dx%d open=%zu interactions/eval=%zu\n", dt, n, n,
+              int(std::round(n * 88.0 / 60.0)), open, stepper.interactions());
+  std::printf("  connectivity %.3f s, operator build %.3f s\n", t_conn, t_build);
+  std::printf("  %ld steps in %.3f s (CPU %.3f s): %.1f CG iterations per step, %.3f s per step, "
+              "%.2f ns per particle-step (CPU), %.2f ns per particle-iteration (CPU)\n",
+              steps, t_steps, t_cpu, iters / double(steps), t_steps / double(steps),
+              1e9 * t_cpu / double(steps) / double(open), 1e9 * t_cpu / iters / double(open));
+  std::printf("  peak RSS %.1f MB, %.0f bytes per open particle (particle set included)\n", peakRssBytes() / 1e6,
+              peakRssBytes() / double(open));
+  return 0;
+}
+
 int runOps(const std::map<std::string, std::string>& a) {
   const double target = get(a, "particles", 1e5);
   const int threads = int(get(a, "threads", 2));
   const long steps = long(get(a, "steps", 200));
   const bool general = a.count("path") && a.at("path") == "general";
+  const bool implicit = a.count("path") && a.at("path") == "implicit";
   // Cross-section : length = 60 : 88 like the paper's column; sites = open particles / porosity.
   const double sites = target / 0.45;
   const int n = int(std::round(std::cbrt(sites / (88.0 / 60.0))));
@@ -126,9 +155,12 @@ int runOps(const std::map<std::string, std::string>& a) {
   const bool single = get(a, "float", 0) != 0;
   const poresph::detail::StepperInput in{&set, &conn.open, &c, 1e-9, set.dx, threads, single};
   t0 = Clock::now();
-  auto stepper = general ? poresph::detail::makeSparseStepper(in) : poresph::detail::makeLatticeStepper(in);
+  auto stepper = implicit  ? poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-8))
+                 : general ? poresph::detail::makeSparseStepper(in)
+                           : poresph::detail::makeLatticeStepper(in);
   const double t_build = seconds(t0);
-  const double dt = 0.125 * set.dx * set.dx / 1e-9;
+  const double dt = 0.125 * set.dx * set.dx / 1e-9 * (implicit ? get(a, "factor", 50) : 1.0);
+  if (implicit) return timeImplicit(*stepper, dt, steps, open, t_conn, t_build, n);
   stepper->step(dt);  // warm-up
   t0 = Clock::now();
   const double cpu0 = cpuSeconds();
@@ -201,6 +233,40 @@ int runPaper(const std::map<std::string, std::string>& a) {
   return 0;
 }
 
+int runImplicit(const std::map<std::string, std::string>& a) {
+  const auto set = porousColumn(60, 60, 88, 0.45, 7);
+  poresph::TransientSettings s;
+  s.threads = int(get(a, "threads", 1));
+  s.output_tv = {get(a, "tv", 0.2)};
+  double tau_heun = 0.0;
+  if (get(a, "heun", 1) != 0) {
+    const double cpu0 = cpuSeconds();
+    const auto r = poresph::runTransient(set, s);
+    tau_heun = poresph::fitTau(r.profiles[0]).tau;
+    std::printf("heun (lattice): %ld steps, wall %.2f s, CPU %.2f s, tau(T_v = %g) = %.6f\n", r.steps, r.wall_seconds,
+                cpuSeconds() - cpu0, s.output_tv[0], tau_heun);
+  }
+  const std::string integ = a.count("integrator") ? a.at("integrator") : "bdf2";
+  s.integrator = integ == "cn" ? poresph::Integrator::CrankNicolson : poresph::Integrator::BDF2;
+  s.cg_tolerance = get(a, "tol", 1e-8);
+  std::string list = a.count("factors") ? a.at("factors") : "10,50,200";
+  for (std::size_t pos = 0; pos < list.size();) {
+    const std::size_t end = std::min(list.find(',', pos), list.size());
+    s.dt_factor = std::stod(list.substr(pos, end - pos));
+    pos = end + 1;
+    const double cpu0 = cpuSeconds();
+    const auto r = poresph::runTransient(set, s);
+    const double cpu = cpuSeconds() - cpu0, tau = poresph::fitTau(r.profiles[0]).tau;
+    std::printf("%s factor %g: %ld steps, %ld CG iterations (%.1f per solve), wall %.2f s, CPU %.2f s, tau %.6f",
+                integ.c_str(), s.dt_factor, r.steps, r.cg_iterations, double(r.cg_iterations) / double(r.linear_solves),
+                r.wall_seconds, cpu, tau);
+    if (tau_heun > 0.0) std::printf(", rel. diff from Heun %+.2e", (tau - tau_heun) / tau_heun);
+    std::printf("\n");
+  }
+  std::printf("  peak RSS %.1f MB\n", peakRssBytes() / 1e6);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -211,7 +277,9 @@ int main(int argc, char** argv) {
     if (mode == "paper") return runPaper(args);
     if (mode == "stream") return runStream(args);
     if (mode == "steady") return runSteady(args);
-    std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general] [threads=2] [steps=200]\n"
+    if (mode == "implicit") return runImplicit(args);
+    std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200]\n"
+                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200] [tol=1e-8] [heun=1]\n"
                          "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2]\n");
