@@ -6,19 +6,23 @@
 # statistics, the figures (paper Figs. 8, 9, 10, media and concentration mid-slices) in DIR/figures.
 usage() {
   cat <<EOF
-usage: angle_sweep.sh [--quick] [--out DIR] [--seeds N] [--tv LIST] [--angles LIST] [options]
+usage: angle_sweep.sh [--quick] [--out DIR] [--seeds N] [--tv LIST] [--tv-long LIST] [--angles LIST]
+                      [--plates-only] [options]
 Plates at each angle (default 0,15,30,45,60,75,90 deg) and the DEM sphere column, n = 0.45,
 seeds 1..N (default 3), each solved by sphdiff to the output times LIST (comma-separated T_v).
 One extra run (plates at 0 deg, seed 1) keeps its closed pores (mkmedium --keep-closed) to show
-their effect (paper Fig. 7b, Fig. 9).
+their effect (paper Fig. 7b, Fig. 9). --tv-long: the output times of the picture cases (seed 1
+at 0, 45, 90 deg and of the spheres). --plates-only: no sphere column and no --keep-closed run.
 EOF
 }
 SEEDS=3
 ANGLES=0,45,90,15,30,60,75   # the angles of Figs. 8-9 first
 TV_LIST=""
 TV_LONG=""
+PLATES_ONLY=0
 pipeline_option() {
   case "$1" in
+    --plates-only) PLATES_ONLY=1 SHIFT_BY=1 ;;
     --seeds) SEEDS=$2 SHIFT_BY=2 ;;
     --tv) TV_LIST=$2 SHIFT_BY=2 ;;
     --tv-long) TV_LONG=$2 SHIFT_BY=2 ;;
@@ -62,13 +66,15 @@ for a in ${ANGLES//,/ }; do
   done
 done
 # The sphere packings (a DEM each, the slowest media) after the plates.
-for s in $(seq 1 "$SEEDS"); do
-  add_case "spheres_s$s" "spheres,nan,$s" "--spheres --porosity $SPHERE_N --seed $s $SPHERES $PREVIEW" \
-    "$(sph_tv_args $( [[ $s == 1 ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
-done
-add_case "plates_a0_s1_keepclosed" "plates_keepclosed,0,1" \
-  "--plates --angle 0 --porosity 0.45 --seed 1 --keep-closed $SIZE $PREVIEW" \
-  "$(sph_tv_args 0.1,0.2) $SNAP" keep  # only for its picture: sphdiff drops closed pores itself
+if ((!PLATES_ONLY)); then
+  for s in $(seq 1 "$SEEDS"); do
+    add_case "spheres_s$s" "spheres,nan,$s" "--spheres --porosity $SPHERE_N --seed $s $SPHERES $PREVIEW" \
+      "$(sph_tv_args $( [[ $s == 1 ]] && echo $TV_LONG || echo $TV_LIST)) $( [[ $s == 1 ]] && echo "$SNAP")" "$(pic $s)"
+  done
+  add_case "plates_a0_s1_keepclosed" "plates_keepclosed,0,1" \
+    "--plates --angle 0 --porosity 0.45 --seed 1 --keep-closed $SIZE $PREVIEW" \
+    "$(sph_tv_args 0.1,0.2) $SNAP" keep  # only for its picture: sphdiff drops closed pores itself
+fi
 run_cases || true
 collect_runs "$OUT/runs.csv" "kind,angle,seed"
 
