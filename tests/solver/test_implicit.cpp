@@ -41,7 +41,7 @@ poresph::ParticleSet porous3d(int n = 10, int length = 16) {
 }
 
 poresph::TransientResult run(const poresph::ParticleSet& p, Integrator integ, double factor,
-                             std::vector<double> tv, double tol = 1e-8) {
+                             std::vector<double> tv, double tol = 1e-6) {
   poresph::TransientSettings s;
   s.output_tv = std::move(tv);
   s.integrator = integ;

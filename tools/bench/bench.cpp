@@ -13,7 +13,7 @@
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
-//   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 tol=1e-8 heun=1 tv=0.2
+//   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 tol=1e-6 heun=1 tv=0.2
 //       the paper's column with the implicit integrator at each dt = factor x Heun's step: steps,
 //       CG iterations, wall and CPU time, fitted tau and its difference from Heun's (heun=1 runs
 //       the Heun reference on the lattice path first).
@@ -155,7 +155,7 @@ int runOps(const std::map<std::string, std::string>& a) {
   const bool single = get(a, "float", 0) != 0;
   const poresph::detail::StepperInput in{&set, &conn.open, &c, 1e-9, set.dx, threads, single};
   t0 = Clock::now();
-  auto stepper = implicit  ? poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-8))
+  auto stepper = implicit  ? poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-6))
                  : general ? poresph::detail::makeSparseStepper(in)
                            : poresph::detail::makeLatticeStepper(in);
   const double t_build = seconds(t0);
@@ -248,7 +248,7 @@ int runImplicit(const std::map<std::string, std::string>& a) {
   }
   const std::string integ = a.count("integrator") ? a.at("integrator") : "bdf2";
   s.integrator = integ == "cn" ? poresph::Integrator::CrankNicolson : poresph::Integrator::BDF2;
-  s.cg_tolerance = get(a, "tol", 1e-8);
+  s.cg_tolerance = get(a, "tol", 1e-6);
   std::string list = a.count("factors") ? a.at("factors") : "10,50,200";
   for (std::size_t pos = 0; pos < list.size();) {
     const std::size_t end = std::min(list.find(',', pos), list.size());
@@ -279,7 +279,7 @@ int main(int argc, char** argv) {
     if (mode == "steady") return runSteady(args);
     if (mode == "implicit") return runImplicit(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200]\n"
-                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200] [tol=1e-8] [heun=1]\n"
+                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200] [tol=1e-6] [heun=1]\n"
                          "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2]\n");

@@ -64,7 +64,8 @@ struct TransientSettings {
   double dt_factor = 50.0;          ///< implicit step / Heun's step when dt = 0; tau error grows as dt^2, 1e-4
                                     ///< relative at 100 on the test media (docs/PERFORMANCE.md, choosing dt).
                                     ///< Each output interval is split into equal steps of at most dt.
-  double cg_tolerance = 1e-8;       ///< implicit: CG relative residual per step
+  double cg_tolerance = 1e-6;       ///< implicit: CG relative residual per step (moves tau by ~4e-6 relative
+                                    ///< against 1e-8 on the paper column; 1e-4 is too loose: 1 %)
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
 };
 
