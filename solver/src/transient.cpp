@@ -33,7 +33,8 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s, double b
     throw std::invalid_argument("dt is for the implicit integrators; Heun's step is set by beta");
   if (s.integrator != Integrator::Heun) {
     if (s.dt != 0.0) detail::requirePositive(s.dt, "dt");
-    detail::requirePositive(s.dt_factor, "dt_factor");
+    if (s.dt_factor != 0.0) detail::requirePositive(s.dt_factor, "dt_factor");
+    if (s.dt == 0.0 && s.dt_factor == 0.0) detail::requirePositive(s.steps_per_tv, "steps_per_tv");
     detail::requirePositive(s.cg_tolerance, "cg_tolerance");
   }
   if (s.output_tv.empty()) throw std::invalid_argument("output_tv is empty: give at least one output time");
@@ -126,7 +127,10 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   r.dt_explicit = beta * r.h * r.h / d_max;
   r.integrator = s.integrator;
   const bool implicit = s.integrator != Integrator::Heun;
-  r.dt = !implicit ? r.dt_explicit : s.dt > 0.0 ? s.dt : s.dt_factor * r.dt_explicit;
+  r.dt = !implicit          ? r.dt_explicit
+         : s.dt > 0.0        ? s.dt
+         : s.dt_factor > 0.0 ? s.dt_factor * r.dt_explicit
+                             : p.length() * p.length() / (s.D_e * s.steps_per_tv);
 
   // Closed pores keep their initial C in snapshots (they never exchange mass); boundaries are held at 0.
   std::vector<double> c(p.size(), 0.0);

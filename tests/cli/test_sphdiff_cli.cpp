@@ -260,6 +260,7 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"integrator", "--integrator rk4", "--integrator", good},
       {"dtheun", "--dt 5", "dt", good},
       {"dtfactor", "--integrator bdf2 --dt-factor -2", "dt_factor", good},
+      {"stepspertv", "--integrator cn --steps-per-tv 0", "steps_per_tv", good},
       {"terms", "--terms 0", "terms", good},
       {"tvrange", "--tv-range 0.2:0.1:0.02", "--tv-range", good},
       {"tvlist", "--tv 0.1,abc", "--tv", good},

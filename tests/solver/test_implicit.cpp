@@ -172,8 +172,16 @@ TEST(Implicit, RefusesBadSteps) {
   s.dt = -1.0;
   EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);
   s.dt = 0.0;
-  s.dt_factor = 0.0;
+  s.dt_factor = -1.0;
   EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);
+  s.dt_factor = 0.0;
+  s.steps_per_tv = 0.0;
+  EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);
+  // steps_per_tv sets dt = L^2 / (D_e steps_per_tv): 0.01 at 300 per unit T_v is 3 steps.
+  s.steps_per_tv = 300.0;
+  const auto q = poresph::runTransient(p, s);
+  EXPECT_DOUBLE_EQ(q.dt, std::pow(8 * 2e-4, 2) / (1e-9 * 300.0));
+  EXPECT_EQ(q.steps, 3);
   s.dt_factor = 20.0;
   s.cg_tolerance = 0.0;
   EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);

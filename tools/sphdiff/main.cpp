@@ -130,8 +130,9 @@ int main(int argc, char** argv) {
   app.add_option("--integrator", integrator, "time integrator: heun (explicit), bdf2 or cn (implicit, docs/SPHDIFF.md)")
       ->check(CLI::IsMember({"heun", "bdf2", "cn"}))
       ->capture_default_str();
-  auto* dt = app.add_option("--dt", s.transient.dt, "implicit step [s] (default: --dt-factor x Heun's step)");
-  app.add_option("--dt-factor", s.transient.dt_factor, "implicit step / Heun's step beta h^2 / D_max")
+  auto* dt = app.add_option("--dt", s.transient.dt, "implicit step [s] (default: from --steps-per-tv)");
+  app.add_option("--dt-factor", s.transient.dt_factor, "implicit step / Heun's step beta h^2 / D_max")->excludes(dt);
+  app.add_option("--steps-per-tv", s.transient.steps_per_tv, "implicit steps per unit T_v (dt = L^2 / (D_e N))")
       ->capture_default_str()
       ->excludes(dt);
   app.add_option("--cg-tolerance", s.transient.cg_tolerance, "implicit: CG relative residual per step")

@@ -40,8 +40,8 @@ struct TransientProgress {
 
 /// Time integrator. Heun: explicit, dt = beta h^2 / D_max. BDF2 (started by one backward-Euler step)
 /// and CrankNicolson (started by four backward-Euler half steps, Rannacher): implicit, second order,
-/// L-stable start so the discontinuous initial state does not ring; dt = TransientSettings::dt or
-/// dt_factor times Heun's step.
+/// L-stable start so the discontinuous initial state does not ring; dt = TransientSettings::dt,
+/// dt_factor times Heun's step, or L^2 / (D_e steps_per_tv).
 enum class Integrator { Heun, BDF2, CrankNicolson };
 
 struct TransientSettings {
@@ -60,9 +60,11 @@ struct TransientSettings {
                                     ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
                                     ///< general path.
   Integrator integrator = Integrator::Heun;
-  double dt = 0.0;                  ///< implicit step [s]; 0 = dt_factor x Heun's step. Must be 0 for Heun.
-  double dt_factor = 50.0;          ///< implicit step / Heun's step when dt = 0; tau error grows as dt^2, 1e-4
-                                    ///< relative at 100 on the test media (docs/PERFORMANCE.md, choosing dt).
+  double dt = 0.0;                  ///< implicit step [s]; 0 = from dt_factor or steps_per_tv. Must be 0 for Heun.
+  double dt_factor = 0.0;           ///< implicit step / Heun's step, when dt = 0 and this is > 0
+  double steps_per_tv = 200.0;      ///< implicit, when dt = dt_factor = 0: dt = L^2 / (D_e steps_per_tv). tau's
+                                    ///< error falls as 1/steps_per_tv^2, about 2e-4 relative at 200 whatever the
+                                    ///< medium's size (docs/PERFORMANCE.md, "Choosing the implicit step").
                                     ///< Each output interval is split into equal steps of at most dt.
   double cg_tolerance = 1e-6;       ///< implicit: CG relative residual per step (moves tau by ~4e-6 relative
                                     ///< against 1e-8 on the paper column; 1e-4 is too loose: 1 %)
