@@ -9,11 +9,12 @@
 usage() {
   cat <<EOF
 usage: resolution_study.sh [--quick] [--out DIR] [--dx LIST] [--size X,Y,Z] [--seeds N] [--tv LIST]
-       [--steady-only] [--sphere-count N]
+       [--steady-only] [--sphere-count N] [--no-spheres]
 Default: dx = 0.2mm,0.1mm on the paper's 12 x 12 x 17.5 mm column, seed 1, T_v = 0.1,0.2.
 --steady-only: only the steady-state tau matters (the transient runs to T_v = 0.001 only, so its
 tau and R^2 mean nothing): a fine lattice on the full column at a fraction of the cost.
 --sphere-count N: spheres for a smaller --size (the default suits the paper's column).
+--no-spheres: plates only (a small box may not reach the spheres' target porosity).
 EOF
 }
 DX_LIST=0.2mm,0.1mm
@@ -22,8 +23,10 @@ SEEDS=1
 TVS=0.1,0.2
 SPHERE_COUNT=""
 STEADY_ONLY=0
+NO_SPHERES=0
 pipeline_option() {
   case "$1" in
+    --no-spheres) NO_SPHERES=1 SHIFT_BY=1 ;;
     --steady-only) STEADY_ONLY=1 SHIFT_BY=1 ;;
     --dx) DX_LIST=$2 SHIFT_BY=2 ;;
     --size) SIZE_ARG=$2 SHIFT_BY=2 ;;
@@ -73,6 +76,7 @@ for s in $(seq 1 "$SEEDS"); do
   done
 done
 for s in $(seq 1 "$SEEDS"); do
+  ((NO_SPHERES)) && break
   for dx in ${DX_LIST//,/ }; do
     add_case "spheres_dx$(mm "$dx")_s$s" "spheres,$(mm "$dx"),$s" \
       "--spheres --porosity $SPHERE_N --seed $s --dx $dx $SIZE $SPH" "$(sph_tv_args $TVS)"
