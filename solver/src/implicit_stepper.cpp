@@ -36,8 +36,10 @@ class ImplicitStepper final : public Stepper {
       v_[r] = in.particles->volume[i];
       c_[r] = (*in.c)[i];
     }
-    K_ = -(v_.asDiagonal() * sys_.A);
-    sys_.A = RowMatrix();  // K_ replaces it: keep two matrices, not three
+    // K = -diag(V) A, scaled in place: two matrices (K and the step's system) instead of three.
+    K_.swap(sys_.A);
+    for (long r = 0; r < n; ++r)
+      for (RowMatrix::InnerIterator it(K_, r); it; ++it) it.valueRef() *= -v_[r];
     f_ = v_.cwiseProduct(sys_.b);
     system_ = K_;
     threads_ = threadsFor(std::size_t(n), in.threads);

@@ -13,8 +13,9 @@
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
-//   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 tol=1e-6 heun=1 tv=0.2
-//       the paper's column with the implicit integrator at each dt = factor x Heun's step: steps,
+//   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 | spt=50,100,200 tol=1e-6 heun=1 tv=0.2
+//       the paper's column with the implicit integrator at each dt = factor x Heun's step (or each
+//       number of steps per unit T_v): steps,
 //       CG iterations, wall and CPU time, fitted tau and its difference from Heun's (heun=1 runs
 //       the Heun reference on the lattice path first).
 // Every run also prints its peak resident memory per open particle.
@@ -249,16 +250,19 @@ int runImplicit(const std::map<std::string, std::string>& a) {
   const std::string integ = a.count("integrator") ? a.at("integrator") : "bdf2";
   s.integrator = integ == "cn" ? poresph::Integrator::CrankNicolson : poresph::Integrator::BDF2;
   s.cg_tolerance = get(a, "tol", 1e-6);
-  std::string list = a.count("factors") ? a.at("factors") : "10,50,200";
+  // Either dt factors (x Heun's step) or steps per unit T_v (spt=...).
+  const bool per_tv = a.count("spt") != 0;
+  std::string list = per_tv ? a.at("spt") : a.count("factors") ? a.at("factors") : "10,50,200";
   for (std::size_t pos = 0; pos < list.size();) {
     const std::size_t end = std::min(list.find(',', pos), list.size());
-    s.dt_factor = std::stod(list.substr(pos, end - pos));
+    (per_tv ? s.steps_per_tv : s.dt_factor) = std::stod(list.substr(pos, end - pos));
     pos = end + 1;
     const double cpu0 = cpuSeconds();
     const auto r = poresph::runTransient(set, s);
     const double cpu = cpuSeconds() - cpu0, tau = poresph::fitTau(r.profiles[0]).tau;
-    std::printf("%s factor %g: %ld steps, %ld CG iterations (%.1f per solve), wall %.2f s, CPU %.2f s, tau %.6f",
-                integ.c_str(), s.dt_factor, r.steps, r.cg_iterations, double(r.cg_iterations) / double(r.linear_solves),
+    std::printf("%s %s %g: %ld steps, %ld CG iterations (%.1f per solve), wall %.2f s, CPU %.2f s, tau %.6f",
+                integ.c_str(), per_tv ? "steps per T_v" : "factor", per_tv ? s.steps_per_tv : s.dt_factor, r.steps,
+                r.cg_iterations, double(r.cg_iterations) / double(r.linear_solves),
                 r.wall_seconds, cpu, tau);
     if (tau_heun > 0.0) std::printf(", rel. diff from Heun %+.2e", (tau - tau_heun) / tau_heun);
     std::printf("\n");
@@ -279,7 +283,7 @@ int main(int argc, char** argv) {
     if (mode == "steady") return runSteady(args);
     if (mode == "implicit") return runImplicit(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200]\n"
-                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200] [tol=1e-6] [heun=1]\n"
+                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6] [heun=1]\n"
                          "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2]\n");
