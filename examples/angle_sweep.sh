@@ -40,8 +40,8 @@ if ((QUICK)); then
   SPHERE_N=$QUICK_SPHERE_POROSITY
   ANGLES=0,45,90
   SEEDS=1
-  [[ -n $TV_LIST ]] || TV_LIST=0.05,0.1,0.2,0.3
-  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.4
+  [[ -n $TV_LIST ]] || TV_LIST=0.05,0.1,0.2,0.4
+  [[ -n $TV_LONG ]] || TV_LONG=$TV_LIST,0.5
 else
   SIZE=""
   SPHERES=""
@@ -80,9 +80,9 @@ collect_runs "$OUT/runs.csv" "kind,angle,seed"
 
 # Group statistics: per angle (plates), the spheres, and per group and T_v for Figs. 8-9.
 STATS="$EXAMPLES_DIR/lib/stats.awk"
-awk -F, -v by=angle -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=plates \
+awk -F, -v by=angle -v vals=tau,tau_tv0.2,tau_tv0.4,tau_steady,r2,tv_chosen,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=plates \
   -f "$STATS" "$OUT/runs.csv" | { IFS= read -r h; echo "$h"; sort -t, -k1,1n; } >"$OUT/angle_stats.csv"
-awk -F, -v by=kind -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=spheres \
+awk -F, -v by=kind -v vals=tau,tau_tv0.2,tau_tv0.4,tau_steady,r2,tv_chosen,porosity,porosity_open,closed_percent,sphdiff_s -v where=kind=spheres \
   -f "$STATS" "$OUT/runs.csv" >"$OUT/sphere_stats.csv"
 for g in plates_0 plates_45 plates_90 spheres plates_keepclosed_0; do
   kind=${g%_*}; angle=${g##*_}

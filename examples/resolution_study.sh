@@ -84,8 +84,10 @@ for s in $(seq 1 "$SEEDS"); do
 done
 run_cases || true
 collect_runs "$OUT/resolution_runs.csv" "medium,dx_mm,seed"
-awk -F, -v by=medium,dx_mm -v vals=tau,tau_steady,r2,porosity,porosity_open,closed_percent,n_particles,sphdiff_s \
-  -f "$EXAMPLES_DIR/lib/stats.awk" "$OUT/resolution_runs.csv" >"$OUT/resolution_stats.csv"
+VALS=tau,tau_steady,r2,porosity,porosity_open,closed_percent,n_particles,sphdiff_s
+[[ ,$TVS, == *,0.2,* ]] && VALS=$VALS,tau_tv0.2
+awk -F, -v by=medium,dx_mm -v vals=$VALS \
+  -f "$EXAMPLES_DIR/lib/stats.awk" "$OUT/resolution_runs.csv" | { IFS= read -r h; echo "$h"; sort -t, -k1,1 -k2,2n; } >"$OUT/resolution_stats.csv"
 plot resolution.gp "$OUT" "$OUT/figures"
 check_cases
 finish
