@@ -29,8 +29,9 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s, double b
     m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force_beta allows >= 0.15)";
     throw std::invalid_argument(m.str());
   }
-  if (s.integrator == Integrator::Heun && s.dt != 0.0)
-    throw std::invalid_argument("dt is for the implicit integrators; Heun's step is set by beta");
+  if (s.integrator == Integrator::Heun && (s.dt != 0.0 || s.dt_factor != 0.0))
+    throw std::invalid_argument(std::string(s.dt != 0.0 ? "dt" : "dt_factor") +
+                                " is for the implicit integrators; Heun's step is set by beta");
   if (s.integrator != Integrator::Heun) {
     if (s.dt != 0.0) detail::requirePositive(s.dt, "dt");
     if (s.dt_factor != 0.0) detail::requirePositive(s.dt_factor, "dt_factor");

@@ -259,6 +259,7 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"De", "--De -1e-9", "D_e", good},
       {"integrator", "--integrator rk4", "--integrator", good},
       {"dtheun", "--dt 5", "dt", good},
+      {"sptheun", "--steps-per-tv 100", "--steps-per-tv", good},
       {"dtfactor", "--integrator bdf2 --dt-factor -2", "dt_factor", good},
       {"stepspertv", "--integrator cn --steps-per-tv 0", "steps_per_tv", good},
       {"terms", "--terms 0", "terms", good},

@@ -168,6 +168,9 @@ TEST(Implicit, RefusesBadSteps) {
   s.output_tv = {0.01};
   s.dt = 10.0;
   EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);  // Heun: dt comes from beta
+  s.dt = 0.0;
+  s.dt_factor = 10.0;
+  EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);
   s.integrator = Integrator::BDF2;
   s.dt = -1.0;
   EXPECT_THROW(poresph::runTransient(p, s), std::invalid_argument);

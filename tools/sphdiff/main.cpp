@@ -168,6 +168,10 @@ int main(int argc, char** argv) {
     s.transient.integrator = integrator == "bdf2" ? poresph::Integrator::BDF2
                              : integrator == "cn" ? poresph::Integrator::CrankNicolson
                                                   : poresph::Integrator::Heun;
+    if (integrator == "heun")
+      for (const char* flag : {"--dt", "--dt-factor", "--steps-per-tv", "--cg-tolerance"})
+        if (app.count(flag) > 0)
+          throw std::invalid_argument(std::string(flag) + " is for --integrator bdf2 or cn; Heun's step is set by --beta");
     s.transient.output_tv = !tv_list.empty()    ? parseList(tv_list, "--tv")
                             : !tv_range.empty() ? parseRange(tv_range, "--tv-range")
                                                 : poresph::tvRange(0.02, 0.6, 0.02);

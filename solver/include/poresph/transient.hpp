@@ -12,6 +12,7 @@
 /// \code
 ///   poresph::TransientSettings s;
 ///   s.output_tv = {0.05, 0.1, 0.2};
+///   s.integrator = poresph::Integrator::BDF2;  // optional: implicit, 200 steps per unit T_v by default
 ///   poresph::TransientResult r = poresph::runTransient(particles, s);
 ///   for (const auto& p : r.profiles) use(p.tv, p.X, p.C);
 /// \endcode
@@ -61,7 +62,7 @@ struct TransientSettings {
                                     ///< general path.
   Integrator integrator = Integrator::Heun;
   double dt = 0.0;                  ///< implicit step [s]; 0 = from dt_factor or steps_per_tv. Must be 0 for Heun.
-  double dt_factor = 0.0;           ///< implicit step / Heun's step, when dt = 0 and this is > 0
+  double dt_factor = 0.0;           ///< implicit step / Heun's step, when dt = 0 and this is > 0. Must be 0 for Heun.
   double steps_per_tv = 200.0;      ///< implicit, when dt = dt_factor = 0: dt = L^2 / (D_e steps_per_tv). tau's
                                     ///< error falls as 1/steps_per_tv^2, about 2e-4 relative at 200 whatever the
                                     ///< medium's size (docs/PERFORMANCE.md, "Choosing the implicit step").
