@@ -266,6 +266,6 @@ concentration_slice() {
 }
 
 # Quick mode's sphere column: a 4 x 4 x 5 mm box of 40 spheres (the paper's diameters), at a
-# porosity this small bed reaches (a loose 40-sphere bed in a 4 mm box is about 0.50).
+# porosity this small bed reaches (it settles at about 0.501 and compresses only to about 0.493).
 QUICK_SPHERES="--sphere-count 40 --size 4mm,4mm,5mm"
-QUICK_SPHERE_POROSITY=0.51
+QUICK_SPHERE_POROSITY=0.495
