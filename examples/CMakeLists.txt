@@ -1,7 +1,8 @@
 # The study pipelines (shell scripts composing mkmedium and sphdiff, plotted with gnuplot) and the
 # two small helpers they need: report_field (reads sphdiff's JSON report, so no jq or python is
 # needed) and tau_powerfit (the GSL fit of tau = n^(1-b), paper Fig. 11).
-# The quick mode of every pipeline runs as a ctest (label "examples").
+# The quick mode of every pipeline runs as a ctest (label "examples"), --fresh so that every case
+# really runs each time.
 add_executable(report_field helpers/report_field.cpp)
 target_link_libraries(report_field PRIVATE nlohmann_json::nlohmann_json)
 add_executable(tau_powerfit helpers/tau_powerfit.cpp)
@@ -10,10 +11,9 @@ target_link_libraries(tau_powerfit PRIVATE GSL::gsl)
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.
   enable_testing()
-  find_program(GNUPLOT_EXECUTABLE gnuplot)
   foreach(pipeline validation_2d angle_sweep porosity_sweep resolution_study)
     add_test(NAME examples.${pipeline}.quick
-      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${pipeline}.sh --quick --out ${CMAKE_CURRENT_BINARY_DIR}/quick/${pipeline}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${pipeline}.sh --quick --fresh --out ${CMAKE_CURRENT_BINARY_DIR}/quick/${pipeline}
               --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
