@@ -209,8 +209,8 @@ void Protocol::compress(PackResult& r) {
   if (r.porosity_settled < target - tol)
     throw PackError("sphere packing: the settled bed is already denser than the target (column porosity " +
                     fmt(r.porosity_settled) + " < " + fmt(target) +
-                    "): raise friction for a looser bed, or ask for a target of at least " +
-                    fmt(r.porosity_settled + tol, 3));
+                    "): raise friction for a looser bed, or ask for a target of at most " +
+                    fmt(r.porosity_settled, 3) + " (compression only lowers porosity)");
   if (engine_->maxTop() < column_top) throw shortOfSpheres(r.porosity_settled);
 
   const long start_steps = engine_->steps();
