@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -15,11 +14,7 @@
 namespace poresph {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
+using detail::num;
 
 [[noreturn]] void fail(const std::string& m) { throw std::invalid_argument(m); }
 

@@ -3,25 +3,18 @@
 
 #include <cmath>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 
+#include "validate.hpp"
+
 namespace poresph {
-namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s << v;
-  return s.str();
-}
-
-}  // namespace
+using detail::num;
 
 void validateTauRuleSettings(const TauRuleSettings& s) {
   if (!(s.max_slope > 0.0) || !std::isfinite(s.max_slope))
-    throw std::invalid_argument("tau rule: max_slope must be finite and > 0 (got " + fmt(s.max_slope) + ")");
+    throw std::invalid_argument("tau rule: max_slope must be finite and > 0 (got " + num(s.max_slope) + ")");
   if (!std::isfinite(s.min_r2)) throw std::invalid_argument("tau rule: min_r2 must be finite");
-  if (s.window < 1) throw std::invalid_argument("tau rule: window must be >= 1 (got " + fmt(s.window) + ")");
+  if (s.window < 1) throw std::invalid_argument("tau rule: window must be >= 1 (got " + num(s.window) + ")");
 }
 
 TauRuleResult applyTauRule(const std::vector<TauSample>& series, const TauRuleSettings& settings) {
@@ -31,10 +24,10 @@ TauRuleResult applyTauRule(const std::vector<TauSample>& series, const TauRuleSe
     const TauSample& s = series[i];
     if (!std::isfinite(s.tv) || (i > 0 && !(s.tv > series[i - 1].tv)))
       throw std::invalid_argument("tau rule: output times must be finite and strictly increasing (T_v = " +
-                                  fmt(s.tv) + " at index " + std::to_string(i) + ")");
+                                  num(s.tv) + " at index " + std::to_string(i) + ")");
     if (!std::isfinite(s.tau) || s.tau <= 0.0)
-      throw std::invalid_argument("tau rule: tau at T_v = " + fmt(s.tv) + " is not finite and positive");
-    if (!std::isfinite(s.r2)) throw std::invalid_argument("tau rule: R^2 at T_v = " + fmt(s.tv) + " is not finite");
+      throw std::invalid_argument("tau rule: tau at T_v = " + num(s.tv) + " is not finite and positive");
+    if (!std::isfinite(s.r2)) throw std::invalid_argument("tau rule: R^2 at T_v = " + num(s.tv) + " is not finite");
   }
 
   const std::size_t n = series.size();
@@ -54,7 +47,7 @@ TauRuleResult applyTauRule(const std::vector<TauSample>& series, const TauRuleSe
     if (all) found = true, r.index = i;
   }
 
-  const std::string rule = "|dtau/dTv| < " + fmt(settings.max_slope) + " and R^2 > " + fmt(settings.min_r2);
+  const std::string rule = "|dtau/dTv| < " + num(settings.max_slope) + " and R^2 > " + num(settings.min_r2);
   if (found) {
     r.met = true;
     r.basis = "rule: first output time where " + rule + " holds at " + std::to_string(w) +
@@ -67,13 +60,13 @@ TauRuleResult applyTauRule(const std::vector<TauSample>& series, const TauRuleSe
         any = true, r.index = i;
     if (any) {
       r.basis = "fallback: rule (" + rule + ") never met; smallest |dtau/dTv| among output times with R^2 > " +
-                fmt(settings.min_r2);
+                num(settings.min_r2);
     } else {
       r.index = 0;
       for (std::size_t i = 1; i < n; ++i)
         if (series[i].r2 > series[r.index].r2) r.index = i;
       r.basis = n == 1 ? "fallback: a single output time, dtau/dTv undefined"
-                       : "fallback: rule (" + rule + ") never met and no R^2 > " + fmt(settings.min_r2) +
+                       : "fallback: rule (" + rule + ") never met and no R^2 > " + num(settings.min_r2) +
                              "; output time with the largest R^2";
     }
   }

@@ -9,13 +9,13 @@ namespace poresph::detail {
 
 namespace {
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
+}  // namespace
 
 std::string num(double v) {
   std::ostringstream s;
   s << v;
   return s.str();
 }
-}  // namespace
 
 void requirePositive(double value, const char* what) {
   if (!std::isfinite(value) || value <= 0.0) fail(std::string(what) + " = " + num(value) + " must be finite and > 0");
