@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.20)
-project(poresph VERSION 0.1.0 DESCRIPTION "Pore-scale SPH diffusive tortuosity" LANGUAGES CXX)
+project(poresph VERSION 0.2.0 DESCRIPTION "Pore-scale SPH diffusive tortuosity" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

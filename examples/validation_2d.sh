@@ -55,7 +55,7 @@ collect_runs "$OUT/validation_2d.csv" "set,dx_mm,seed"
 # Fig. 3, the profiles of the paper's n = 0.65 case.
 N1_STATUS=0
 run_n1_check "$OUT/n1" 2 || N1_STATUS=$?
-n1_profiles_csv "$OUT/n1/n1_check.log" >"$OUT/n1_profiles.csv"
+cp "$OUT/n1/n1_profiles.csv" "$OUT/n1_profiles.csv"
 sed -n "s/^T_v = \(.*\): max |C_SPH - C_eq11| = \(.*\), fitted tau = \(.*\), R^2 = \(.*\)/\1,\2,\3,\4/p" "$OUT/n1/n1_check.log" |
   { echo tv,max_abs_error,tau,r2; cat; } >"$OUT/n1_summary.csv"
 cp "$OUT/cases/paper/report_profiles.csv" "$OUT/paper_profiles.csv" 2>/dev/null || true

@@ -219,22 +219,14 @@ sph_tv_args() { echo "--tv $1"; }
 # sphdiff flags for particle-concentration snapshots (legacy VTK beside the report).
 sph_snapshot_args() { echo "--snapshot-tv $1"; }
 
-# run_n1_check DIR DIM: the paper's n = 1 control (sphdiff --n1-check) into DIR/n1_check.log;
-# its exit status says whether fitted tau is within 1.5 % of 1.
+# run_n1_check DIR DIM: the paper's n = 1 control (sphdiff --n1-check) into DIR/n1_check.log and
+# DIR/n1_profiles.csv, DIR/n1_series.csv; its exit status says whether every fitted tau at
+# T_v >= 0.05 is within 1.5 % of 1.
 run_n1_check() {
   local dir=$1 dim=$2
   mkdir -p "$dir"
-  echo "$SPHDIFF --n1-check --dim $dim --threads $THREADS" >"$dir/commands.sh"
-  "$SPHDIFF" --n1-check --dim "$dim" --threads "$THREADS" >"$dir/n1_check.log" 2>&1
-}
-
-# The profiles of an --n1-check log as CSV tv,X,C,C_eq11 (the log's table: X, then SPH and eq. 11
-# per output time, every few slices).
-n1_profiles_csv() {
-  awk 'BEGIN { print "tv,X,C,C_eq11" }
-    $1 == "X" { nt = 0; for (i = 2; i <= NF; i += 2) { t = $i; gsub(/SPH\(|\)/, "", t); tv[++nt] = t }; table = 1; next }
-    table && $1 ~ /^[0-9.]+$/ && NF == 1 + 2 * nt { for (k = 1; k <= nt; k++) print tv[k] "," $1 "," $(2 * k) "," $(2 * k + 1); next }
-    table && NF > 0 && $1 !~ /^[0-9.]+$/ { table = 0 }' "$1"
+  echo "$SPHDIFF --n1-check --dim $dim --threads $THREADS --csv-prefix $dir/n1" >"$dir/commands.sh"
+  "$SPHDIFF" --n1-check --dim "$dim" --threads "$THREADS" --csv-prefix "$dir/n1" >"$dir/n1_check.log" 2>&1
 }
 
 # concentration_slice CASE_DIR FIG_BASENAME TV: the mid-plane normal to x (the plane in which the

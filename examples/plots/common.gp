@@ -20,5 +20,3 @@ TSVG = "set terminal svg size 900,620 font 'Sans,11' noenhanced background rgb '
 PNG = "eval TPNG; set output figdir.'/'.name.'.png'"
 SVG = "eval TSVG; set output figdir.'/'.name.'.svg'; replot; unset output"
 # Multiplot figures cannot replot: they loop over fmt in "png svg" and eval (fmt eq "png" ? TPNG : TSVG).
-# The slab solution of METHOD.md eq. 12 (20 terms), C/C0 at X for time factor tv and tortuosity t.
-slab(X, tv, t) = 2 * sum [k = 1:20] (1 - cos(k * pi)) / (k * pi) * sin(k * pi * X) * exp(-k**2 * pi**2 * tv / t)

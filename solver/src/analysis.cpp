@@ -1,6 +1,7 @@
 // analyse(): connectivity, transient run, fits, the tau rule, the steady estimate (see analysis.hpp).
 #include "poresph/analysis.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -9,6 +10,7 @@
 #include <string>
 
 #include "poresph/connectivity.hpp"
+#include "poresph/kernel.hpp"
 #include "validate.hpp"
 
 namespace poresph {
@@ -33,6 +35,26 @@ std::vector<double> tvRange(double start, double stop, double step) {
     tv.push_back(std::stod(text));
   }
   return tv;
+}
+
+SlabFrame slabFrame(const ParticleSet& p, SlabFaces faces, FreeDiffusivity free, double h_factor) {
+  const double diffusivity = free == FreeDiffusivity::Operator ? latticeSecondMoment(p.dim, h_factor) : 1.0;
+  if (faces == SlabFaces::ColumnFaces) return {0.0, 1.0, diffusivity};
+  const int a = p.axis;
+  double in = -HUGE_VAL, out = HUGE_VAL, fluid_lo = HUGE_VAL, fluid_hi = -HUGE_VAL;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double x = p.position[i][a];
+    if (p.kind[i] == Kind::Inlet) in = std::max(in, x);
+    else if (p.kind[i] == Kind::Outlet) out = std::min(out, x);
+    else fluid_lo = std::min(fluid_lo, x), fluid_hi = std::max(fluid_hi, x);
+  }
+  if (!std::isfinite(in) || !std::isfinite(out))
+    fail(std::string("particle set has no ") + (std::isfinite(in) ? "outlet" : "inlet") + " boundary particle");
+  if (in > p.lo[a] + 1e-9 * p.length() || out < p.hi[a] - 1e-9 * p.length() || in >= fluid_lo || out <= fluid_hi)
+    fail("boundary particles must lie beyond the column faces and the fluid (inlet plane at " + num(in) +
+         " m, outlet plane at " + num(out) + " m, column " + num(p.lo[a]) + " to " + num(p.hi[a]) + " m)");
+  const double L = p.length();
+  return {(in - p.lo[a]) / L, (out - in) / L, diffusivity};
 }
 
 void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
@@ -64,6 +86,7 @@ void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
     if (!found) fail("tau_at T_v " + num(s.tau_at) + " is not one of the output times");
   }
   validateFitSettings(s.fit);
+  slabFrame(p, s.slab_faces, s.free_diffusivity, t.h_factor);
   validateTauRuleSettings(s.rule);
   if (s.steady) detail::requirePositive(s.steady_tolerance, "steady_tolerance");
 }
@@ -103,12 +126,13 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
     return r;
   }
 
+  r.slab = slabFrame(p, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
   r.transient = runTransient(p, s.transient);
   std::vector<TauSample> samples;
   for (const Profile& prof : r.transient.profiles) {
     TimePoint tp;
     tp.profile = prof;
-    tp.fit = fitTau(prof, s.fit);
+    tp.fit = fitTau(prof, s.fit, r.slab);
     tp.d_p = s.transient.D_e / tp.fit.tau;
     tp.d_eff_total = r.porosity_open * tp.d_p;
     samples.push_back({prof.tv, tp.fit.tau, tp.fit.r2});

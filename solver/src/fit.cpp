@@ -145,4 +145,10 @@ FitResult fitTau(const std::vector<double>& X, const std::vector<double>& C, dou
   return r;
 }
 
+FitResult fitTau(const Profile& profile, const FitSettings& settings, const SlabFrame& frame) {
+  std::vector<double> X(profile.X.size());
+  for (std::size_t i = 0; i < X.size(); ++i) X[i] = frame.X(profile.X[i]);
+  return fitTau(X, profile.C, frame.tv(profile.tv), settings);
+}
+
 }  // namespace poresph

@@ -2,6 +2,8 @@
 // "connected": false; each kind of bad input gives one stderr line, exit 2 and no output file.
 // Bad files are made by writing a good medium with writeMedium and tampering with it in OpenVDB.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointAttribute.h>
 #include <openvdb/points/PointDataGrid.h>
@@ -141,9 +143,11 @@ TEST(SphdiffCli, GoodMediumWritesReportCsvsAndVtk) {
                           "date", "host", "medium", "settings"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_TRUE(j["connected"].get<bool>());
+  // The disc sits at mid-column, where the symmetric drain has no flux, and takes away storage
+  // where C is highest: this medium drains slightly faster than a free column (tau just below 1).
   const double tau = j["tau"].get<double>();
-  EXPECT_GT(tau, 1.0);
-  EXPECT_LT(tau, 2.0);
+  EXPECT_GT(tau, 0.8);
+  EXPECT_LT(tau, 1.2);
   EXPECT_NEAR(std::stod(r.out.substr(6)), tau, 1e-5 * tau);
   EXPECT_EQ(j["series"].size(), 3u);
   EXPECT_NEAR(j["d_p"].get<double>(), 1e-9 / tau, 1e-15);
@@ -286,9 +290,25 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
 
 TEST(SphdiffCli, N1CheckRunsTheControlColumn) {
   const fs::path dir = freshDir("n1");
-  const RunResult r = sphdiff(dir, "--n1-check --dim 2");
+  const RunResult r = sphdiff(dir, "--n1-check --dim 2 --csv-prefix " + (dir / "n1").string());
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("T_v = 0.005"), std::string::npos);
   const std::string last = r.out.substr(r.out.rfind("tau = "));
   EXPECT_NEAR(std::stod(last.substr(6)), 1.0, 0.015);
+  // The CSVs: 120 slices at each of the 3 output times, and one row per time.
+  const std::string profiles = slurp(dir / "n1_profiles.csv");
+  EXPECT_EQ(profiles.rfind("tv,X,C,C_fit,C_free,count\n", 0), 0u);
+  EXPECT_EQ(std::count(profiles.begin(), profiles.end(), '\n'), 1 + 3 * 120);
+  const std::string series = slurp(dir / "n1_series.csv");
+  EXPECT_EQ(std::count(series.begin(), series.end(), '\n'), 1 + 3);
+}
+
+TEST(SphdiffCli, N1CheckPassesInThreeDimensions) {
+  // The 60 x 60 x 88 column: the literal slab fitted 1.019 at T_v = 0.1 and failed (exit 4).
+  const fs::path dir = freshDir("n1_3d");
+  const RunResult pass = sphdiff(dir, "--n1-check --dim 3 --quiet");
+  EXPECT_EQ(pass.status, 0) << pass.err;
+  EXPECT_NEAR(std::stod(pass.out.substr(6)), 1.0, 0.015);
+  const RunResult literal = sphdiff(dir, "--n1-check --dim 3 --quiet --slab-faces column --free-diffusivity nominal");
+  EXPECT_EQ(literal.status, 4) << literal.out;
 }

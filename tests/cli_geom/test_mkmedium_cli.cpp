@@ -153,7 +153,11 @@ TEST(MkmediumCli, KeepClosedStlAndPreview) {
 class BadInput : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(BadInput, OneStderrLineExitTwoNothingWritten) {
-  const std::string path = tmp("bad.vdb");
+  // One output path per case: ctest runs the cases in parallel, and a case that writes and then
+  // removes a temporary must not be seen by another.
+  std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  std::replace(name.begin(), name.end(), '/', '_');
+  const std::string path = tmp("bad_" + name + ".vdb");
   fs::remove(path);
   std::string args = GetParam();
   if (args.find("-o ") == std::string::npos) args += " -o " + path;

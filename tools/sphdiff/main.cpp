@@ -140,6 +140,16 @@ int main(int argc, char** argv) {
   auto* tv = app.add_option("--tv", tv_list, "output times T_v, comma list (default 0.02:0.6:0.02)");
   app.add_option("--tv-range", tv_range, "output times START:STOP:STEP")->excludes(tv);
   app.add_option("--terms", s.fit.terms, "series terms of eq. 12")->capture_default_str();
+  std::string slab_faces = "held";
+  app.add_option("--slab-faces", slab_faces,
+                 "eq. 12's C = 0 faces: held (on the innermost boundary planes) or column (at x = 0 and L)")
+      ->check(CLI::IsMember({"held", "column"}))
+      ->capture_default_str();
+  std::string free_diffusivity = "operator";
+  app.add_option("--free-diffusivity", free_diffusivity,
+                 "eq. 12's free diffusivity: operator (M D_e, the kernel's lattice moment) or nominal (D_e)")
+      ->check(CLI::IsMember({"operator", "nominal"}))
+      ->capture_default_str();
   double tau_at = 0.0;
   app.add_option("--tau-at", tau_at, "report tau at this T_v (added to the output times) instead of the rule's choice");
   app.add_option("--rule-max-slope", s.rule.max_slope, "tau rule: |dtau/dTv| below this")->capture_default_str();
@@ -165,6 +175,9 @@ int main(int argc, char** argv) {
 
   try {
     s.steady = !no_steady;
+    s.slab_faces = slab_faces == "column" ? poresph::SlabFaces::ColumnFaces : poresph::SlabFaces::HeldPlanes;
+    s.free_diffusivity =
+        free_diffusivity == "nominal" ? poresph::FreeDiffusivity::Nominal : poresph::FreeDiffusivity::Operator;
     s.transient.integrator = integrator == "bdf2" ? poresph::Integrator::BDF2
                              : integrator == "cn" ? poresph::Integrator::CrankNicolson
                                                   : poresph::Integrator::Heun;

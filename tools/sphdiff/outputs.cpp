@@ -138,6 +138,8 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"output_tv", t.output_tv},
                    {"snapshot_tv", t.snapshot_tv},
                    {"terms", o.analysis.fit.terms},
+                   {"slab_faces", o.analysis.slab_faces == SlabFaces::ColumnFaces ? "column" : "held"},
+                   {"free_diffusivity", o.analysis.free_diffusivity == FreeDiffusivity::Nominal ? "nominal" : "operator"},
                    {"tau_at", o.analysis.tau_at != 0.0 ? json(o.analysis.tau_at) : json(nullptr)},
                    {"steady", o.analysis.steady},
                    {"threads", t.threads},
@@ -145,6 +147,12 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                              {"min_r2", o.analysis.rule.min_r2},
                              {"window", o.analysis.rule.window}}}};
 
+  // The fitted slab: faces at X = start and start + length (units of L), free diffusivity in
+  // units of D_e (docs/SPHDIFF.md).
+  j["slab"] = {{"start_X", r.slab.start},
+               {"length_X", r.slab.length},
+               {"length", r.slab.length * p.length()},
+               {"free_diffusivity_ratio", r.slab.diffusivity}};
   j["connected"] = r.connected;
   j["tau"] = num(r.tau);
   j["r2"] = r.connected ? num(r.r2) : json(nullptr);
@@ -232,7 +240,8 @@ std::string profilesCsv(const AnalysisResult& r, int terms) {
     const Profile& p = tp.profile;
     for (std::size_t i = 0; i < p.X.size(); ++i)
       s << g(p.tv) << ',' << g(p.X[i]) << ',' << g(p.C[i]) << ','
-        << g(slabConcentration(p.X[i], p.tv, tp.fit.tau, terms)) << ',' << g(slabConcentration(p.X[i], p.tv, 1.0, terms))
+        << g(slabConcentration(r.slab, p.X[i], p.tv, tp.fit.tau, terms)) << ','
+        << g(slabConcentration(r.slab, p.X[i], p.tv, 1.0, terms))
         << ',' << p.count[i] << '\n';
   }
   return s.str();

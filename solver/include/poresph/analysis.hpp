@@ -29,9 +29,34 @@
 
 namespace poresph {
 
+/// Where eq. 12's C = 0 faces sit for the fit (METHOD.md section 4 as amended).
+enum class SlabFaces {
+  /// On the innermost held boundary planes: the inlet particles' largest and the outlet
+  /// particles' smallest coordinate along the axis (for mkmedium's lattice, dx/2 outside each
+  /// face, a slab of L + dx). That is where the operator holds C = 0, so an n = 1 column fits
+  /// tau = 1 up to the kernel's own O(dx^2) error instead of (1 + dx/L)^2 (docs/SPHDIFF.md).
+  HeldPlanes,
+  /// On the column faces x = 0 and x = L, the literal X = x/L of METHOD.md section 4 (before
+  /// the amendment): tau then carries a +2 dx/L bias.
+  ColumnFaces,
+};
+
+/// The free diffusivity eq. 12's T_v / tau is measured against (METHOD.md section 4 as amended).
+enum class FreeDiffusivity {
+  /// The operator's own: M D_e, M the kernel's lattice second moment at h/dx (kernel.hpp), the
+  /// diffusivity the discrete operator gives a column with no solid. tau is then the ratio of
+  /// free to effective diffusivity of the same discrete operator, as the steady tau is (its J_open
+  /// comes from the same operator), and an n = 1 column fits tau -> 1 as it widens.
+  Operator,
+  /// D_e itself (the paper's literal eq. 12): tau then carries the factor 1 / M.
+  Nominal,
+};
+
 struct AnalysisSettings {
   TransientSettings transient;  ///< D_e, h_factor, beta, output and snapshot times, threads, progress
   FitSettings fit;              ///< series terms of eq. 12
+  SlabFaces slab_faces = SlabFaces::HeldPlanes;  ///< where eq. 12's C = 0 faces sit
+  FreeDiffusivity free_diffusivity = FreeDiffusivity::Operator;  ///< eq. 12's free diffusivity
   TauRuleSettings rule;         ///< |d tau/d T_v| and R^2 thresholds of the reported tau
   /// > 0: report tau at this output time instead of the rule's choice (the paper's porosity
   /// sweep takes T_v = 0.2); it must be one of transient.output_tv. The rule is still evaluated.
@@ -57,6 +82,7 @@ struct AnalysisResult {
   double porosity_fluid = 0.0;       ///< volume of all fluid particles / column volume
   double porosity_open = 0.0;        ///< volume of the open fluid particles / column volume
 
+  SlabFrame slab;                    ///< eq. 12's slab in profile coordinates (from settings.slab_faces)
   std::vector<TimePoint> series;     ///< one per output time (empty when not connected)
   TauRuleResult rule;                ///< the rule's own choice and its inputs (slopes, holds)
   std::size_t chosen = 0;            ///< index into series of the reported tau
@@ -79,6 +105,11 @@ AnalysisResult analyse(const ParticleSet& particles, const AnalysisSettings& set
 
 /// The same for a medium read from a file: refuse_closed is set from info.flood_filled.
 AnalysisResult analyse(const Medium& medium, AnalysisSettings settings);
+
+/// The slab eq. 12 is fitted on: C = 0 faces where `faces` says, in the coordinates X = x/L of the
+/// profiles, and the free diffusivity `free` at h = h_factor dx. Throws std::invalid_argument when
+/// the held planes do not enclose the fluid (no inlet or outlet particle, or one inside the column).
+SlabFrame slabFrame(const ParticleSet& particles, SlabFaces faces, FreeDiffusivity free, double h_factor);
 
 /// Checks every setting (and the particles) the way analyse() does, without running anything.
 void validateAnalysis(const ParticleSet& particles, const AnalysisSettings& settings);

@@ -47,9 +47,9 @@ struct FitResult {
 FitResult fitTau(const std::vector<double>& X, const std::vector<double>& C, double tv,
                  const FitSettings& settings = {});
 
-inline FitResult fitTau(const Profile& profile, const FitSettings& settings = {}) {
-  return fitTau(profile.X, profile.C, profile.tv, settings);
-}
+/// Fits the slab placed by `frame` (slab_solution.hpp) to the profile: X and T_v are mapped into
+/// the slab's own coordinates first, so tau is the slab's tortuosity whatever the frame.
+FitResult fitTau(const Profile& profile, const FitSettings& settings = {}, const SlabFrame& frame = {});
 
 /// Throws std::invalid_argument unless settings are usable (terms >= 1, positive tolerances and
 /// iteration cap): lets a caller refuse bad settings before a long simulation.

@@ -65,4 +65,23 @@ class CubicSpline {
   double norm_;
 };
 
+/// The lattice second moment M = sum_j F(r_j) x_j^2 over the sites of the unit cubic lattice
+/// (spacing 1, volume 1) around one site, for h = h_factor (in units of the spacing): in a
+/// particle set on the dx lattice the operator diffuses a smooth field with M D, not D
+/// (M = 1.0131 in 2-D, 1.0200 in 3-D at h = dx; tests/solver/test_kernel.cpp). Pairs at r >= 2h
+/// do not interact, as in the operator.
+inline double latticeSecondMoment(int dim, double h_factor) {
+  const CubicSpline k(dim, h_factor);
+  const int R = int(std::ceil(2.0 * h_factor));
+  const double lim = k.support() * (1.0 - kSupportTolerance);
+  double m = 0.0;
+  for (int z = (dim == 3 ? -R : 0); z <= (dim == 3 ? R : 0); ++z)
+    for (int y = (dim >= 2 ? -R : 0); y <= (dim >= 2 ? R : 0); ++y)
+      for (int x = -R; x <= R; ++x) {
+        const double r = std::sqrt(double(x * x + y * y + z * z));
+        if (r > 0.0 && r < lim) m += k.F(r) * double(x * x);
+      }
+  return m;
+}
+
 }  // namespace poresph
