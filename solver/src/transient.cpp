@@ -76,12 +76,12 @@ std::vector<int> sliceOf(const ParticleSet& p, int& slices) {
   return s;
 }
 
-Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& dynamic, const std::vector<int>& slice,
+Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& averaged, const std::vector<int>& slice,
                     int slices, const std::vector<double>& c) {
   std::vector<double> sum(std::size_t(slices), 0.0);
   std::vector<int> count(std::size_t(slices), 0);
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (dynamic[i]) {
+    if (averaged[i]) {
       sum[std::size_t(slice[i])] += c[i];
       ++count[std::size_t(slice[i])];
     }
@@ -139,6 +139,9 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
     if (p.kind[i] == Kind::Fluid) c[i] = s.initial.empty() ? 1.0 : s.initial[i];
   int slices = 0;
   const std::vector<int> slice = sliceOf(p, slices);
+  std::vector<bool> averaged = dynamic;
+  if (s.profile_closed)
+    for (std::size_t i = 0; i < p.size(); ++i) averaged[i] = p.kind[i] == Kind::Fluid;
 
   std::unique_ptr<detail::Stepper> stepper;
   if (r.n_fluid_open > 0) {
@@ -199,7 +202,7 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
     }
     t = t_out;
     if (stepper) stepper->gather(c);
-    r.profiles.push_back(makeProfile(tv, p, dynamic, slice, slices, c));
+    r.profiles.push_back(makeProfile(tv, p, averaged, slice, slices, c));
     for (double st : s.snapshot_tv)
       if (std::abs(st - tv) <= 1e-12 * tv) r.snapshots.push_back(c);
   }

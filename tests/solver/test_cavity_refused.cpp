@@ -56,6 +56,31 @@ TEST(Cavity, ExcludedFromTheProfileAsIfSolid) {
   }
 }
 
+TEST(Cavity, AveragedAtItsInitialConcentrationWithProfileClosed) {
+  // The paper averaged closed pores into the profiles: they keep C_0, so the slices through the
+  // cavity read high, increasingly so as the open pore drains, and the fit worsens.
+  auto s = quick();
+  const auto excluded = poresph::analyse(poresph::particlesFromMask(ringColumn(false), 2, 1), s);
+  s.transient.profile_closed = true;
+  const auto included = poresph::analyse(poresph::particlesFromMask(ringColumn(false), 2, 1), s);
+  ASSERT_EQ(included.series.size(), excluded.series.size());
+  for (std::size_t t = 0; t < included.series.size(); ++t) {
+    const auto& a = included.series[t].profile;
+    const auto& b = excluded.series[t].profile;
+    ASSERT_EQ(a.C.size(), b.C.size());
+    int closed = 0;
+    for (std::size_t i = 0; i < a.C.size(); ++i) {
+      const int extra = a.count[i] - b.count[i];
+      closed += extra;
+      // The slice mean with `extra` particles at C = 1 added to b.count particles at mean b.C.
+      EXPECT_NEAR(a.C[i], (b.C[i] * b.count[i] + extra) / a.count[i], 1e-12) << "slice " << i;
+      if (extra == 0) EXPECT_EQ(a.C[i], b.C[i]);
+    }
+    EXPECT_EQ(closed, 16);  // the 4 x 4 cavity, 4 particles in each of its 4 slices
+    EXPECT_LT(included.series[t].fit.r2, excluded.series[t].fit.r2);
+  }
+}
+
 TEST(Cavity, RefusedWhenTheMediumClaimsFloodFilled) {
   poresph::Medium m;
   m.solid = ringColumn(false);

@@ -158,6 +158,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   bool no_steady = false;
   app.add_flag("--no-steady", no_steady, "skip the steady-state estimate");
+  app.add_flag("--profile-closed", s.transient.profile_closed,
+               "average closed pores (held at C_0) into the profiles, as the paper did");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");
   app.add_option("--csv-prefix", o.prefix, "path prefix of the CSV/VTK files (default: the report path without .json)");

@@ -25,11 +25,11 @@
 namespace poresph {
 
 /// Slice-averaged concentration at one output time: one entry per lattice slice normal to the
-/// gradient axis that holds at least one open fluid particle.
+/// gradient axis that holds at least one averaged particle (open fluid; all fluid with profile_closed).
 struct Profile {
   double tv = 0.0;           ///< time factor reached
   std::vector<double> X;     ///< slice centre / L
-  std::vector<double> C;     ///< mean C / C_0 over the slice's open fluid particles
+  std::vector<double> C;     ///< mean C / C_0 over the slice's open (profile_closed: all) fluid particles
   std::vector<int> count;    ///< particles averaged in each slice
 };
 
@@ -56,6 +56,8 @@ struct TransientSettings {
   int threads = 0;                  ///< 0 = all cores; results are bit-identical for any thread count
   bool exclude_closed = true;       ///< drop fluid not connected to a boundary; false: every fluid particle is
                                     ///< dynamic (for sets without boundary particles, e.g. conservation checks)
+  bool profile_closed = false;      ///< also average closed fluid particles (at their initial C) into the
+                                    ///< profiles, as the paper did: shows how closed pores spoil the fit
   bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice stencil applies
   bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
                                     ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
