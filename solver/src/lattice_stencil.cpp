@@ -66,67 +66,118 @@ struct Weights {
   T w1, w2, w3, dt;
 };
 
-// Row kernels over x in [x0, x1). Compiled for AVX-512, AVX2 and the baseline and chosen at load
-// time, so the portable build still runs the widest vectors the CPU has. The AVX-512 clone
-// contracts a * b + c into FMAs and the others do not, so clones differ in the last bits; one
-// machine always runs the same clone, and every site's arithmetic is the same whichever thread
-// computes it. Held and empty sites carry diag < 0 and keep their value.
+// Row kernels over x in [x0, x1), inlined into the cloned functions below. sumsRow: H and K of
+// one row from the rows py before and after; updateRow3: the 3-D predictor (out = C + dt f) or
+// corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the
+// own plane; updateRow2: the 2-D 9-point update. Held and empty sites carry diag < 0 and keep
+// their value.
+#define PORESPH_INLINE inline __attribute__((always_inline))
+
+template <class T>
+PORESPH_INLINE void sumsRow(const T* __restrict c, long py, T* __restrict H, T* __restrict K, Weights<T> w, long x0,
+                            long x1) {
+  const T *n = c - py, *s = c + py;
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) {
+    const T p1 = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
+    const T p2 = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
+    H[x] = w.w1 * c[x] + (w.w2 * p1 + w.w3 * p2);
+    K[x] = w.w1 * p1 + w.w2 * p2;
+  }
+}
+
+template <class T>
+PORESPH_INLINE void updateRow3(const T* __restrict hb, const T* __restrict ht, const T* __restrict k,
+                               const T* __restrict c, const T* __restrict dg, T* __restrict out, Weights<T> w,
+                               bool corrector, long x0, long x1) {
+  if (corrector) {
+#pragma omp simd
+    for (long x = x0; x < x1; ++x) {
+      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x];
+      out[x] = T(0.5) * (out[x] + c[x] + w.dt * f);
+    }
+  } else {
+#pragma omp simd
+    for (long x = x0; x < x1; ++x) {
+      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x];
+      out[x] = c[x] + w.dt * f;
+    }
+  }
+}
+
+/// One plane step of the 3-D wavefront (see LatticeStepper::Wavefront): sums of C on the plane
+/// above, the predictor on the own plane and the sums of its C~, the corrector on the plane below,
+/// interleaved row by row. A null pointer skips a pass (padding planes, the block's ends).
+template <class T>
+struct PlaneStep {
+  long sx, ny;
+  Weights<T> w;
+  const T* cn;  // C above -> its H, K
+  T *hn, *kn;
+  const T *hb, *k, *c, *dg;  // predictor: H below (H above is hn), K, C, diag -> C~
+  T* ct;
+  const long* xe;  // per row of the own plane: end of the dynamic range (0: none)
+  T *hct, *kct;    // H, K of C~
+  const T *qb, *qa, *qk, *qc, *qdg;  // corrector: H of C~ below and above, K, C~, diag -> C in place
+  T* out;
+  const long *qxb, *qxe;
+};
+
+template <class T>
+PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
+  const long sx = p.sx;
+  for (long y = 1; y < p.ny; ++y) {
+    if (y < p.ny - 1) {
+      const long o = sx * y;
+      if (p.cn) sumsRow(p.cn + o, sx, p.hn + o, p.kn + o, p.w, 0, sx);
+      if (p.ct) {
+        if (p.xe[y] == 0)
+          std::copy_n(p.c + o, sx, p.ct + o);  // held and empty sites only: C~ = C
+        else
+          updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, sx);
+      }
+    }
+    if (y > 1) {
+      const long r = y - 1, o = sx * r;
+      if (p.ct) sumsRow(p.ct + o, sx, p.hct + o, p.kct + o, p.w, 0, sx);
+      if (p.out && p.qxe[r] > 0)
+        updateRow3(p.qb + o, p.qa + o, p.qk + o, p.qc + o, p.qdg + o, p.out + o, p.w, true, p.qxb[r], p.qxe[r]);
+    }
+  }
+}
+
+template <class T>
+PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const T* __restrict dg, T* __restrict out, Weights<T> w,
+                               bool corrector, long x0, long x1) {
+  const T *n = c - py, *s = c + py;
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) {
+    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
+    const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
+    const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * diagonal - dg[x] * c[x];
+    out[x] = corrector ? T(0.5) * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f;
+  }
+}
+
+// The cloned entry points: compiled for AVX-512, AVX2 and the baseline and chosen at load time,
+// so the portable build still runs the widest vectors the CPU has. The AVX-512 clone contracts
+// a * b + c into FMAs and the others do not, so clones differ in the last bits; one machine always
+// runs the same clone, and every site's arithmetic is the same whichever thread computes it.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
 #define PORESPH_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
 #define PORESPH_CLONES
 #endif
 
-// The row kernels, written once for double and float state. sumsRow: H and K of one row from the
-// rows above and below (py apart); updateRow3: the 3-D predictor (out = C + dt f) or corrector
-// (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the own plane;
-// updateRow2: the 2-D 9-point update.
-#define PORESPH_ROW_KERNELS(T) \
-PORESPH_CLONES \
-void sumsRow(const T* __restrict c, long py, T* __restrict H, T* __restrict K, Weights<T> w, long x0, long x1) { \
-  const T *n = c - py, *s = c + py; \
-_Pragma("omp simd") \
-  for (long x = x0; x < x1; ++x) { \
-    const T p1 = (c[x - 1] + c[x + 1]) + (n[x] + s[x]); \
-    const T p2 = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]); \
-    H[x] = w.w1 * c[x] + (w.w2 * p1 + w.w3 * p2); \
-    K[x] = w.w1 * p1 + w.w2 * p2; \
-  } \
-} \
- \
-PORESPH_CLONES \
-void updateRow3(const T* __restrict hb, const T* __restrict ht, const T* __restrict k, const T* __restrict c, \
-                const T* __restrict dg, T* __restrict out, Weights<T> w, bool corrector, long x0, long x1) { \
-  if (corrector) { \
-_Pragma("omp simd") \
-    for (long x = x0; x < x1; ++x) { \
-      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x]; \
-      out[x] = T(0.5) * (out[x] + c[x] + w.dt * f); \
-    } \
-  } else { \
-_Pragma("omp simd") \
-    for (long x = x0; x < x1; ++x) { \
-      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x]; \
-      out[x] = c[x] + w.dt * f; \
-    } \
-  } \
-} \
- \
-PORESPH_CLONES \
-void updateRow2(const T* __restrict c, long py, const T* __restrict dg, T* __restrict out, Weights<T> w, \
-                bool corrector, long x0, long x1) { \
-  const T *n = c - py, *s = c + py; \
-_Pragma("omp simd") \
-  for (long x = x0; x < x1; ++x) { \
-    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]); \
-    const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]); \
-    const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * diagonal - dg[x] * c[x]; \
-    out[x] = corrector ? T(0.5) * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f; \
-  } \
+#define PORESPH_CLONED_KERNELS(T) \
+PORESPH_CLONES void planeStep(const PlaneStep<T>& p) { planeStepImpl(p); } \
+PORESPH_CLONES void rowUpdate2(const T* c, long py, const T* dg, T* out, Weights<T> w, bool corrector, long x0, \
+                               long x1) { \
+  updateRow2(c, py, dg, out, w, corrector, x0, x1); \
 }
 
-PORESPH_ROW_KERNELS(double)
-PORESPH_ROW_KERNELS(float)
+PORESPH_CLONED_KERNELS(double)
+PORESPH_CLONED_KERNELS(float)
 
 template <class T>
 class LatticeStepper final : public Stepper {
@@ -247,7 +298,7 @@ class LatticeStepper final : public Stepper {
     for (long y = 1 + rows * id / nt; y < 1 + rows * (id + 1) / nt; ++y) {
       const long o = stride_ * y;
       if (xe_[std::size_t(y)] > 0)
-        updateRow2(in + o, stride_, dg + o, out + o, w, corrector, xb_[std::size_t(y)], xe_[std::size_t(y)]);
+        rowUpdate2(in + o, stride_, dg + o, out + o, w, corrector, xb_[std::size_t(y)], xe_[std::size_t(y)]);
     }
   }
 
@@ -275,23 +326,31 @@ class LatticeStepper final : public Stepper {
 
     void step(long parity, Weights<T> w) {
       parity_ = parity;
-      w_ = w;
       const long zlo = z0_ - 1, zhi = z1_;  // predictor planes; correctors run on [z0, z1)
+      // Sums of C on the two planes below the first predictor plane (through the same cloned
+      // kernel as the wavefront, so that the neighbour computing these planes gets the same bits).
       for (long z = zlo - 1; z <= zlo; ++z)
-        if (!padding(z))
-          for (long y = 1; y < ny_ - 1; ++y) sumsC(z, y);
-      for (long z = zlo; z <= zhi; ++z) {
-        const bool next = !padding(z + 1), own = !padding(z), below = z > z0_;
-        for (long y = 1; y < ny_; ++y) {
-          if (y < ny_ - 1) {
-            if (next) sumsC(z + 1, y);
-            if (own) predict(z, y);
-          }
-          if (y > 1) {
-            if (own) sumsCt(z, y - 1);
-            if (below) correct(z - 1, y - 1);
-          }
+        if (!padding(z)) {
+          PlaneStep<T> p{};
+          p.sx = sx_, p.ny = ny_, p.w = w;
+          p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
+          planeStep(p);
         }
+      for (long z = zlo; z <= zhi; ++z) {
+        PlaneStep<T> p{};
+        p.sx = sx_, p.ny = ny_, p.w = w;
+        if (!padding(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
+        if (!padding(z)) {
+          p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
+          p.xe = s_.xe_.data() + ny_ * z;
+          p.hct = hct(z), p.kct = kct(z);
+        }
+        if (z > z0_) {
+          p.qb = hct(z - 2), p.qa = hct(z), p.qk = kct(z - 1), p.qc = ct(z - 1), p.qdg = dg(z - 1), p.out = c(z - 1);
+          p.qxb = s_.xb_.data() + ny_ * (z - 1);
+          p.qxe = s_.xe_.data() + ny_ * (z - 1);
+        }
+        planeStep(p);
       }
     }
 
@@ -313,36 +372,11 @@ class LatticeStepper final : public Stepper {
     T* hct(long z) const { return padding(z) ? s_.zero_.data() : slot(7, 3, z); }
     T* kct(long z) const { return slot(10, 2, z); }
 
-    void sumsC(long z, long y) const {
-      const long o = sx_ * y;
-      sumsRow(in(z) + o, sx_, hc(z) + o, kc(z) + o, w_, 0, sx_);
-    }
-    void sumsCt(long z, long y) const {
-      const long o = sx_ * y;
-      sumsRow(ct(z) + o, sx_, hct(z) + o, kct(z) + o, w_, 0, sx_);
-    }
-    // C~ on the whole row: held and empty sites keep C, rows without dynamic sites are copied.
-    void predict(long z, long y) const {
-      const long o = sx_ * y;
-      if (s_.xe_[std::size_t(y + ny_ * z)] == 0)
-        std::copy_n(in(z) + o, sx_, ct(z) + o);
-      else
-        updateRow3(hc(z - 1) + o, hc(z + 1) + o, kc(z) + o, in(z) + o, s_.diag_.data() + plane_ * z + o, ct(z) + o, w_,
-                   false, 0, sx_);
-    }
-    // C(t + dt) in place on the row's dynamic range.
-    void correct(long z, long y) const {
-      const std::size_t r = std::size_t(y + ny_ * z);
-      if (s_.xe_[r] == 0) return;
-      const long o = sx_ * y;
-      updateRow3(hct(z - 1) + o, hct(z + 1) + o, kct(z) + o, ct(z) + o, s_.diag_.data() + plane_ * z + o, c(z) + o, w_,
-                 true, s_.xb_[r], s_.xe_[r]);
-    }
+    const T* dg(long z) const { return s_.diag_.data() + plane_ * z; }
 
     const LatticeStepper& s_;
     int id_, nt_;
     long sx_, ny_, nz_, plane_, z0_, z1_, parity_ = 0;
-    Weights<T> w_{};
     AlignedArray<T> ring_;
   };
 
