@@ -39,12 +39,20 @@ int runSteady(const Args& a) {
   const auto set = porousColumn(n, n, n, 0.45, 7);
   poresph::SteadySettings s;
   s.threads = int(get(a, "threads", 2));
+  s.general_path = get(a, "general", 0) != 0;
+  s.tolerance = get(a, "tol", s.tolerance);
+  const double rss0 = peakRssBytes();
   const double cpu0 = cpuSeconds();
   const auto r = poresph::solveSteady(set, s);
   const double cpu = cpuSeconds() - cpu0;
-  std::printf("steady %d^3 sites threads=%d: tau_ss = %.4f, n_open = %.4f, %d CG iterations (medium), wall %.3f s, "
-              "CPU %.3f s, peak RSS %.1f MB\n",
-              n, s.threads, r.tau, r.porosity_open, r.iterations, r.wall_seconds, cpu, peakRssBytes() / 1e6);
+  std::size_t open = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) open += set.kind[i] == poresph::Kind::Fluid ? 1 : 0;
+  std::printf("steady %d^3 sites threads=%d (%s path, tol %g): tau_ss = %.9f, n_open = %.4f, %d CG iterations "
+              "(medium), wall %.3f s, CPU %.3f s, peak RSS %.1f MB (%.1f MB with the particle set only)\n",
+              n, s.threads, r.lattice_path ? "lattice" : "general", s.tolerance, r.tau, r.porosity_open, r.iterations,
+              r.wall_seconds, cpu, peakRssBytes() / 1e6, rss0 / 1e6);
+  std::printf("  connectivity %.3f s, set-up %.3f s, solve %.3f s, flux %.3f s; %.0f bytes per fluid particle\n",
+              r.connectivity_seconds, r.setup_seconds, r.solve_seconds, r.flux_seconds, peakRssBytes() / double(open));
   return 0;
 }
 

@@ -1,0 +1,62 @@
+#include "lattice_connectivity.hpp"
+
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+namespace poresph::detail {
+
+namespace {
+enum : std::uint8_t { kPresent = 1, kInlet = 2, kOutlet = 4, kFromInlet = 8, kFromOutlet = 16 };
+}
+
+Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
+  const long nx = g.dims[0], ny = g.dims[1], nz = g.dims[2];
+  std::vector<long> offsets;
+  const int zr = nz > 1 ? 1 : 0;
+  for (int dz = -zr; dz <= zr; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int cls = std::abs(dx) + std::abs(dy) + std::abs(dz);
+        if (cls > 0 && g.w[std::size_t(cls - 1)] != 0.0) offsets.push_back(dx + nx * (dy + ny * dz));
+      }
+  std::vector<std::uint8_t> state(g.sites(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    state[std::size_t(g.site[i])] = std::uint8_t(kPresent | (p.kind[i] == Kind::Inlet    ? kInlet
+                                                             : p.kind[i] == Kind::Outlet ? kOutlet
+                                                                                         : 0));
+  // The padding layer is never present, so a site's neighbours are always inside the box.
+  std::vector<std::int64_t> queue;
+  auto flood = [&](std::uint8_t seed, std::uint8_t mark) {
+    queue.clear();
+    for (std::size_t s = 0; s < state.size(); ++s)
+      if (state[s] & seed) {
+        state[s] |= mark;
+        queue.push_back(std::int64_t(s));
+      }
+    for (std::size_t q = 0; q < queue.size(); ++q)
+      for (long off : offsets) {
+        std::uint8_t& t = state[std::size_t(queue[q] + off)];
+        if ((t & kPresent) && !(t & mark)) {
+          t |= mark;
+          queue.push_back(queue[q] + off);
+        }
+      }
+  };
+  flood(kInlet, kFromInlet);
+  flood(kOutlet, kFromOutlet);
+  Connectivity c;
+  c.open.assign(p.size(), false);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::uint8_t s = state[std::size_t(g.site[i])];
+    if (p.kind[i] != Kind::Fluid) continue;
+    if (s & (kFromInlet | kFromOutlet)) {
+      c.open[i] = true;
+      if ((s & kFromInlet) && (s & kFromOutlet)) c.spans = true;
+    } else
+      ++c.closed_count;
+  }
+  return c;
+}
+
+}  // namespace poresph::detail

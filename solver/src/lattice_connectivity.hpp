@@ -1,0 +1,17 @@
+#pragma once
+// findConnectivity (connectivity.hpp) for a uniform lattice set, by flood fill on its dense box:
+// two particles are connected when they interact, i.e. when the weight class of their offset is
+// nonzero (0 < r < 2h). One breadth-first search from the inlet sites and one from the outlet
+// sites through every present site; a fluid particle is open when either reaches it, and the set
+// spans when some fluid particle is reached by both searches. Gives the same answer as the cell-list
+// union-find, in a fraction of its time and memory (one byte per site).
+//
+//   const Connectivity c = latticeConnectivity(particles, *detectLattice(particles, h, D_e));
+#include "lattice_detect.hpp"
+#include "poresph/connectivity.hpp"
+
+namespace poresph::detail {
+
+Connectivity latticeConnectivity(const ParticleSet& particles, const LatticeGrid& grid);
+
+}  // namespace poresph::detail

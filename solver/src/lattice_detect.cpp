@@ -1,0 +1,60 @@
+// detectLattice: two passes over the positions (bounds, then site indices) so that no per-axis
+// index array is kept: at 8 x 10^6 particles that saves 200 MB.
+#include "lattice_detect.hpp"
+
+#include <cmath>
+
+#include "poresph/kernel.hpp"
+
+namespace poresph::detail {
+
+std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double D_e) {
+  const double dx = p.dx;
+  if (p.size() == 0 || h > dx * (1.0 + 1e-12)) return std::nullopt;  // the stencil would reach beyond the 3^d cube
+  const double v0 = p.volume[0], d0 = p.diffusivity[0];
+  auto index = [&](std::size_t i, int a, long& k) {
+    const double u = (p.position[i][a] - p.lo[a]) / dx - 0.5;
+    const double r = std::round(u);
+    k = long(r);
+    return std::abs(u - r) <= 1e-6;
+  };
+  std::array<long, 3> lo{0, 0, 0}, hi{0, 0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (std::abs(p.volume[i] - v0) > 1e-12 * v0 || p.diffusivity[i] != d0) return std::nullopt;
+    for (int a = 0; a < p.dim; ++a) {
+      long k = 0;
+      if (!index(i, a, k)) return std::nullopt;
+      lo[a] = i == 0 ? k : std::min(lo[a], k);
+      hi[a] = i == 0 ? k : std::max(hi[a], k);
+    }
+  }
+  LatticeGrid g;
+  for (int a = 0; a < p.dim; ++a) {
+    lo[a] -= 1;
+    g.dims[a] = hi[a] - lo[a] + 2;
+  }
+  if (double(g.dims[0]) * double(g.dims[1]) * double(g.dims[2]) > 64.0 * double(p.size()) + 1e6) return std::nullopt;
+  g.site.resize(p.size());
+  std::vector<std::uint8_t> taken(g.sites(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    std::array<long, 3> k{0, 0, 0};
+    for (int a = 0; a < p.dim; ++a) {
+      index(i, a, k[a]);
+      k[a] -= lo[a];
+    }
+    g.site[i] = k[0] + g.dims[0] * (k[1] + g.dims[1] * k[2]);
+    if (taken[std::size_t(g.site[i])]++) return std::nullopt;  // two particles on one site
+  }
+  // K = 4 D D / (D + D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
+  const CubicSpline kernel(p.dim, h);
+  const double D = D_e * d0, lim = kernel.support() * (1.0 - kSupportTolerance);
+  for (int cls = 1; cls <= 3; ++cls) {
+    const double r = std::sqrt(double(cls)) * dx;
+    if (r * r < lim * lim) g.w[std::size_t(cls - 1)] = v0 * 4.0 * D * D / (D + D) * kernel.F(r);
+  }
+  g.volume = v0;
+  g.diffusivity = d0;
+  return g;
+}
+
+}  // namespace poresph::detail

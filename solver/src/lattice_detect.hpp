@@ -1,0 +1,34 @@
+#pragma once
+// Recognises a particle set on the dx lattice with one volume and one diffusivity (what mkmedium
+// emits) and maps it onto a dense, padded box of sites, for the matrix-free steady and implicit
+// solvers. The rules are those of makeLatticeStepper (lattice_stencil.cpp): every position within
+// 1e-6 dx of a site centre, volumes within 1e-12, identical diffusivities, h <= dx, at most one
+// particle per site and a box at most 64 x the set (+ 1e6 sites).
+//
+//   std::optional<LatticeGrid> g = detectLattice(particles, h, D_e);
+//   if (g) site = g->site[i];   // dense index x + nx (y + ny z), one padding site on each side
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "poresph/particle_set.hpp"
+
+namespace poresph::detail {
+
+struct LatticeGrid {
+  std::array<long, 3> dims{1, 1, 1};  ///< dense box incl. one padding site each side (2-D: dims[2] = 1)
+  std::vector<std::int64_t> site;     ///< particle -> dense site index
+  double volume = 0.0;                ///< the particles' common volume [m^dim]
+  double diffusivity = 0.0;           ///< their common relative diffusivity
+  /// Pair weights V K F(r) [1/s] of the face (r = dx), edge (sqrt 2 dx) and corner (sqrt 3 dx)
+  /// neighbours; 0 for a class at r >= 2h (not interacting).
+  std::array<double, 3> w{0, 0, 0};
+  std::size_t sites() const { return std::size_t(dims[0] * dims[1] * dims[2]); }
+};
+
+/// The dense-box description of a uniform lattice set, or nothing (h > dx, off-lattice positions,
+/// mixed volumes or diffusivities, two particles on one site, a box too sparse to be worth it).
+std::optional<LatticeGrid> detectLattice(const ParticleSet& particles, double h, double D_e);
+
+}  // namespace poresph::detail

@@ -1,0 +1,487 @@
+// LatticeMultigrid: aggregation (block pieces connected by the level's couplings), Galerkin
+// coarse operators from the fine couplings, Chebyshev smoothing, the V-cycle.
+#include "multigrid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numeric>
+#include <stdexcept>
+#include <utility>
+
+#include <Eigen/SparseCholesky>
+#include <gsl/gsl_rng.h>
+#include <omp.h>
+
+#include "sph_operator.hpp"
+
+namespace poresph::detail {
+
+namespace {
+
+int threadsForSize(std::size_t n, int threads) { return n < 20000 ? 1 : threads; }
+
+/// fn(i0, i1) on one contiguous piece of [begin, end) per thread.
+template <class Fn>
+void parallelRange(std::size_t begin, std::size_t end, int threads, Fn&& fn) {
+  if (end <= begin) return;
+  const int nt = threadsForSize(end - begin, threads);
+  const std::size_t len = end - begin;
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
+    fn(begin + len * id / n, begin + len * (id + 1) / n);
+  }
+}
+
+struct Aggregation {
+  std::vector<int> agg;             // fine unknown -> coarse unknown
+  std::vector<std::int64_t> start;  // coarse unknown -> its range in members
+  std::vector<int> members;         // fine unknowns grouped by coarse unknown, ascending within each
+  std::vector<std::int64_t> key;    // coarse unknown -> its block on the coarse grid
+};
+
+/// Fine unknowns grouped by block (fkey), each block split into the pieces its couplings connect.
+/// couple(u, fn) calls fn(j, value) for the entries of row u (the diagonal included).
+template <class Couple>
+Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks, Couple&& couple, int threads) {
+  const std::size_t nf = fkey.size();
+  std::vector<std::int64_t> bstart(nblocks + 1, 0);
+  for (std::int64_t k : fkey) ++bstart[std::size_t(k) + 1];
+  std::partial_sum(bstart.begin(), bstart.end(), bstart.begin());
+  Aggregation ag;
+  ag.members.resize(nf);
+  {
+    std::vector<std::int64_t> fill(bstart.begin(), bstart.end() - 1);
+    for (std::size_t u = 0; u < nf; ++u) ag.members[std::size_t(fill[std::size_t(fkey[u])]++)] = int(u);
+  }
+  std::vector<int> label(nf), ncomp(nblocks, 0);
+#pragma omp parallel num_threads(threadsForSize(nf, threads))
+  {
+    std::vector<int> parent, first;
+#pragma omp for schedule(dynamic, 4096)
+    for (long B = 0; B < long(nblocks); ++B) {
+      const std::int64_t b0 = bstart[std::size_t(B)], b1 = bstart[std::size_t(B) + 1];
+      const int k = int(b1 - b0);
+      if (k == 0) continue;
+      const int* m = ag.members.data() + b0;
+      parent.resize(std::size_t(k));
+      std::iota(parent.begin(), parent.end(), 0);
+      auto find = [&](int a) {
+        while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
+        return a;
+      };
+      for (int a = 0; a < k; ++a)
+        couple(m[a], [&](int j, double v) {
+          if (j == m[a] || v == 0.0 || fkey[std::size_t(j)] != B) return;
+          const int b = int(std::lower_bound(m, m + k, j) - m);
+          const int ra = find(a), rb = find(b);
+          if (ra != rb) parent[std::size_t(std::max(ra, rb))] = std::min(ra, rb);
+        });
+      first.assign(std::size_t(k), -1);
+      int count = 0;
+      for (int a = 0; a < k; ++a) {
+        const int r = find(a);
+        if (first[std::size_t(r)] < 0) first[std::size_t(r)] = count++;
+        label[std::size_t(b0 + a)] = first[std::size_t(r)];
+      }
+      ncomp[std::size_t(B)] = count;
+    }
+  }
+  std::vector<std::int64_t> cbase(nblocks + 1, 0);
+  for (std::size_t B = 0; B < nblocks; ++B) cbase[B + 1] = cbase[B] + ncomp[B];
+  const std::size_t nc = std::size_t(cbase[nblocks]);
+  ag.agg.resize(nf);
+  ag.key.resize(nc);
+  ag.start.resize(nc + 1);
+  ag.start[nc] = std::int64_t(nf);
+  // A block's coarse unknowns own exactly its fine unknowns: sort each block's members by piece.
+#pragma omp parallel num_threads(threadsForSize(nf, threads))
+  {
+    std::vector<int> sorted;
+    std::vector<std::int64_t> at;
+#pragma omp for schedule(dynamic, 4096)
+    for (long B = 0; B < long(nblocks); ++B) {
+      const std::int64_t b0 = bstart[std::size_t(B)], b1 = bstart[std::size_t(B) + 1], c0 = cbase[std::size_t(B)];
+      const int pieces = ncomp[std::size_t(B)];
+      if (pieces == 0) continue;
+      at.assign(std::size_t(pieces) + 1, 0);
+      for (std::int64_t q = b0; q < b1; ++q) ++at[std::size_t(label[std::size_t(q)]) + 1];
+      std::partial_sum(at.begin(), at.end(), at.begin());
+      for (int c = 0; c < pieces; ++c) {
+        ag.key[std::size_t(c0 + c)] = B;
+        ag.start[std::size_t(c0 + c)] = b0 + at[std::size_t(c)];
+      }
+      sorted.resize(std::size_t(b1 - b0));
+      for (std::int64_t q = b0; q < b1; ++q) {
+        const int c = label[std::size_t(q)], u = ag.members[std::size_t(q)];
+        sorted[std::size_t(at[std::size_t(c)]++)] = u;
+        ag.agg[std::size_t(u)] = int(c0 + c);
+      }
+      std::copy(sorted.begin(), sorted.end(), ag.members.begin() + b0);
+    }
+  }
+  return ag;
+}
+
+/// P^T A P for the aggregation, A given by its rows (couple as in aggregate()).
+template <class Couple>
+RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
+  const std::size_t nc = ag.key.size();
+  const int nt = threadsForSize(ag.members.size(), threads);
+  std::vector<std::vector<int>> cols(static_cast<std::size_t>(nt));
+  std::vector<std::vector<double>> vals(static_cast<std::size_t>(nt));
+  std::vector<int> count(nc, 0);
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
+    std::vector<int> pos(nc, -1);
+    std::vector<std::pair<int, double>> row;
+    for (std::size_t I = nc * id / n; I < nc * (id + 1) / n; ++I) {
+      row.clear();
+      for (std::int64_t q = ag.start[I]; q < ag.start[I + 1]; ++q)
+        couple(ag.members[std::size_t(q)], [&](int j, double v) {
+          const int J = ag.agg[std::size_t(j)];
+          if (pos[std::size_t(J)] < 0) {
+            pos[std::size_t(J)] = int(row.size());
+            row.emplace_back(J, v);
+          } else {
+            row[std::size_t(pos[std::size_t(J)])].second += v;
+          }
+        });
+      for (const auto& e : row) pos[std::size_t(e.first)] = -1;
+      std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      for (const auto& [J, v] : row) {
+        cols[id].push_back(J);
+        vals[id].push_back(v);
+      }
+      count[I] = int(row.size());
+    }
+  }
+  RowMatrix K(static_cast<long>(nc), static_cast<long>(nc));
+  std::size_t nnz = 0;
+  for (const auto& c : cols) nnz += c.size();
+  K.resizeNonZeros(long(nnz));
+  int* outer = K.outerIndexPtr();
+  outer[0] = 0;
+  for (std::size_t I = 0; I < nc; ++I) outer[I + 1] = outer[I] + count[I];
+  std::size_t at = 0;
+  for (std::size_t t = 0; t < cols.size(); ++t) {
+    std::copy(cols[t].begin(), cols[t].end(), K.innerIndexPtr() + at);
+    std::copy(vals[t].begin(), vals[t].end(), K.valuePtr() + at);
+    at += cols[t].size();
+  }
+  return K;
+}
+
+/// Block grid one level coarser (2 x 2 x 2 blocks; an axis of extent 1 stays 1).
+std::array<long, 3> coarser(const std::array<long, 3>& g) { return {(g[0] + 1) / 2, (g[1] + 1) / 2, (g[2] + 1) / 2}; }
+
+}  // namespace
+
+struct LatticeMultigrid::Level {
+  RowMatrix K;                      // Galerkin P^T K P
+  Eigen::VectorXd mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
+  std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
+  std::vector<std::int64_t> key;    // block on this level's grid
+  std::array<long, 3> grid{1, 1, 1};
+  double lmaxK = 2.0, lmax = 2.0;
+  Eigen::VectorXd x, b, r, d, e;
+  std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
+  std::size_t size() const { return std::size_t(mass.size()); }
+
+  /// y = gamma y + delta (a mass + s K) x.
+  void apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma, double delta,
+             int threads) const {
+    const int* outer = K.outerIndexPtr();
+    const int* inner = K.innerIndexPtr();
+    const double* val = K.valuePtr();
+    const double* x = xv.data();
+    double* y = yv.data();
+    parallelRange(0, size(), threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        double sum = 0.0;
+        for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
+        const double v = delta * (a * mass[long(i)] * x[i] + s * sum);
+        y[i] = gamma != 0.0 ? gamma * y[i] + v : v;
+      }
+    });
+  }
+};
+
+namespace {
+
+/// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
+/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch.
+template <class Apply, class InvD>
+void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& r,
+               Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms, std::size_t lo,
+               std::size_t hi, int threads) {
+  const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
+  const double sigma = theta / delta;
+  double rho = 1.0 / sigma;
+  parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) r[long(i)] = b[long(i)];
+  });
+  if (!zero_start) A(x, r, 1.0, -1.0);
+  parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      d[long(i)] = invd(i) * r[long(i)] / theta;
+      x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
+    }
+  });
+  for (int k = 1; k < ms.degree; ++k) {
+    A(d, r, 1.0, -1.0);
+    const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
+    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
+        x[long(i)] += d[long(i)];
+      }
+    });
+    rho = rho_new;
+  }
+}
+
+/// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
+/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch.
+template <class Apply, class Diag, class Active>
+double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x, Eigen::VectorXd& y, std::size_t lo,
+                    std::size_t hi, int threads) {
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 12345);
+  x.setZero();
+  for (std::size_t i = lo; i < hi; ++i)
+    if (active(i)) x[long(i)] = gsl_rng_uniform(rng) - 0.5;
+  gsl_rng_free(rng);
+  double lambda = 0.0;
+  for (int it = 0; it < 12; ++it) {
+    A(x, y, 0.0, 0.0);  // y = K x
+    const double xKx = chunkedDot(x.data(), y.data(), lo, hi, threads);
+    // y <- D^{-1} y, and the D-norm of x for the Rayleigh quotient.
+    double xDx = 0.0;
+    for (std::size_t i = lo; i < hi; ++i)
+      if (active(i)) {
+        xDx += diag(i) * x[long(i)] * x[long(i)];
+        y[long(i)] /= diag(i);
+      }
+    lambda = xKx / xDx;
+    double yDy = 0.0;
+    for (std::size_t i = lo; i < hi; ++i)
+      if (active(i)) yDy += diag(i) * y[long(i)] * y[long(i)];
+    if (!(yDy > 0.0)) break;
+    x = y / std::sqrt(yDy);
+  }
+  return std::min(2.0, 1.1 * lambda);
+}
+
+}  // namespace
+
+LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings settings)
+    : op_(op), settings_(settings), threads_(op.threads()) {
+  const Eigen::VectorXd& dg = op.diag();
+  const std::array<long, 3> dims = op.dims();
+  const long nx = dims[0], ny = dims[1], nz = dims[2];
+  r0_.setZero(long(op.sites()));
+  d0_.setZero(long(op.sites()));
+  // Fine level: dynamic sites, numbered in site order; their blocks on the level-1 grid.
+  std::vector<std::int64_t> sites;
+  sites.reserve(op.dynamicCount());
+  for (std::size_t s = op.begin(); s < op.end(); ++s)
+    if (dg[long(s)] >= 0.0) sites.push_back(std::int64_t(s));
+  if (sites.empty()) return;
+  std::vector<int> unknown(op.sites(), -1);
+  for (std::size_t u = 0; u < sites.size(); ++u) unknown[std::size_t(sites[u])] = int(u);
+  const std::array<long, 3> grid1{(nx - 1) / 2, (ny - 1) / 2, nz > 1 ? (nz - 1) / 2 : 1};
+  std::vector<std::int64_t> fkey(sites.size());
+  for (std::size_t u = 0; u < sites.size(); ++u) {
+    const long s = long(sites[u]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
+    fkey[u] = (x - 1) / 2 + grid1[0] * ((y - 1) / 2 + grid1[1] * (nz > 1 ? (z - 1) / 2 : 0));
+  }
+  const auto& nbr = op.neighbours();
+  auto couple0 = [&](int u, auto&& fn) {
+    const std::int64_t s = sites[std::size_t(u)];
+    fn(u, dg[long(s)]);
+    for (const auto& [off, w] : nbr) {
+      const std::int64_t t = s + off;
+      if (dg[long(t)] >= 0.0) fn(unknown[std::size_t(t)], -w);
+    }
+  };
+  {
+    Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);
+    auto L = std::make_unique<Level>();
+    L->K = galerkin(ag, couple0, threads_);
+    L->grid = grid1;
+    L->key = std::move(ag.key);
+    L->start = std::move(ag.start);
+    L->child.resize(ag.members.size());
+    for (std::size_t q = 0; q < ag.members.size(); ++q) L->child[q] = sites[std::size_t(ag.members[q])];
+    L->mass.resize(long(L->key.size()));
+    for (std::size_t I = 0; I < L->key.size(); ++I) L->mass[long(I)] = double(L->start[I + 1] - L->start[I]);
+    coarse_.push_back(std::move(L));
+  }
+  std::vector<int>().swap(unknown);
+  while (coarse_.back()->size() > settings_.coarsest && coarse_.size() < 40) {
+    const Level& F = *coarse_.back();
+    const std::array<long, 3> g = coarser(F.grid);
+    std::vector<std::int64_t> key(F.size());
+    for (std::size_t u = 0; u < F.size(); ++u) {
+      const std::int64_t k = F.key[u];
+      const long x = long(k % F.grid[0]), y = long((k / F.grid[0]) % F.grid[1]), z = long(k / (F.grid[0] * F.grid[1]));
+      key[u] = x / 2 + g[0] * (y / 2 + g[1] * (z / 2));
+    }
+    const int* outer = F.K.outerIndexPtr();
+    const int* inner = F.K.innerIndexPtr();
+    const double* val = F.K.valuePtr();
+    auto couple = [&](int u, auto&& fn) {
+      for (int p = outer[u]; p < outer[u + 1]; ++p) fn(inner[p], val[p]);
+    };
+    Aggregation ag = aggregate(key, std::size_t(g[0] * g[1] * g[2]), couple, threads_);
+    if (double(ag.key.size()) > 0.9 * double(F.size())) break;  // no real coarsening left
+    auto L = std::make_unique<Level>();
+    L->K = galerkin(ag, couple, threads_);
+    L->grid = g;
+    L->key = std::move(ag.key);
+    L->start = std::move(ag.start);
+    L->child.assign(ag.members.begin(), ag.members.end());
+    L->mass.setZero(long(L->key.size()));
+    for (std::size_t I = 0; I < L->key.size(); ++I)
+      for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) L->mass[long(I)] += F.mass[long(L->child[std::size_t(q)])];
+    coarse_.push_back(std::move(L));
+  }
+  // Spectral bounds of D^{-1} K per level (fine level on its dense vectors).
+  lmax_fine_ = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y, double, double) { op_.apply(x, y, 0.0, 1.0, 0.0, 1.0); },
+                            [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
+                            r0_, d0_, op.begin(), op.end(), threads_);
+  for (auto& L : coarse_) {
+    const std::size_t n = L->size();
+    L->kdiag = L->K.diagonal();
+    L->x.setZero(long(n));
+    L->b.setZero(long(n));
+    L->r.setZero(long(n));
+    L->d.setZero(long(n));
+    L->invD.setZero(long(n));
+    Level& Lr = *L;
+    L->lmaxK = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y, double, double) { Lr.apply(x, y, 0.0, 1.0, 0.0, 1.0, threads_); },
+                            [&](std::size_t i) { return Lr.kdiag[long(i)]; }, [&](std::size_t i) { return Lr.kdiag[long(i)] > 0.0; },
+                            L->x, L->r, 0, n, threads_);
+    L->x.setZero();
+    L->r.setZero();
+  }
+  r0_.setZero();
+  d0_.setZero();
+}
+
+LatticeMultigrid::~LatticeMultigrid() = default;
+
+std::size_t LatticeMultigrid::levels() const { return coarse_.size() + 1; }
+
+std::size_t LatticeMultigrid::unknowns(std::size_t level) const {
+  return level == 0 ? op_.dynamicCount() : coarse_[level - 1]->size();
+}
+
+std::size_t LatticeMultigrid::bytes() const {
+  std::size_t b = std::size_t(r0_.size() + d0_.size()) * sizeof(double);
+  for (const auto& L : coarse_)
+    b += std::size_t(L->K.nonZeros()) * (sizeof(double) + sizeof(int)) + L->size() * (8 * sizeof(double) + 2 * 8 + 4) +
+         L->child.size() * 8;
+  return b;
+}
+
+void LatticeMultigrid::setShift(double a, double s) {
+  if (a == a_ && s == s_) return;
+  a_ = a;
+  s_ = s;
+  for (auto& L : coarse_) {
+    L->lmax = a > 0.0 ? std::max(1.0, L->lmaxK) : L->lmaxK;
+    for (long i = 0; i < L->invD.size(); ++i) {
+      const double D = a * L->mass[i] + s * L->kdiag[i];
+      L->invD[i] = D > 0.0 ? 1.0 / D : 0.0;
+    }
+  }
+  if (coarse_.empty()) return;
+  Level& C = *coarse_.back();
+  Eigen::SparseMatrix<double> A = s * C.K;
+  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * C.mass[i];
+  C.direct = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(A);
+  if (C.direct->info() != Eigen::Success)
+    throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
+}
+
+void LatticeMultigrid::smoothFine(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
+  const double* dg = op_.diag().data();
+  const double a = a_, s = s_;
+  const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
+  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d) { op_.apply(in, out, a, s, g, d); },
+            [&](std::size_t i) {
+              const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
+              return D > 0.0 ? 1.0 / D : 0.0;
+            },
+            b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end(), threads_);
+}
+
+void LatticeMultigrid::smoothCoarse(Level& L, bool zero_start) {
+  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d) { L.apply(in, out, a_, s_, g, d, threads_); },
+            [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0, L.size(),
+            threads_);
+}
+
+void LatticeMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
+  if (coarse_.empty()) {
+    z.setZero();
+    return;
+  }
+  cycle(0, r, z);
+}
+
+void LatticeMultigrid::cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  // l = 0: the fine level (b, x dense); else coarse level l (its own b and x).
+  const bool fine = l == 0;
+  Level* L = fine ? nullptr : coarse_[l - 1].get();
+  if (!fine && l == coarse_.size()) {
+    L->x = L->direct->solve(L->b);
+    return;
+  }
+  Level& C = *coarse_[l];
+  Eigen::VectorXd& res = fine ? r0_ : L->r;
+  if (fine)
+    smoothFine(b, x, true);
+  else
+    smoothCoarse(*L, true);
+  // Residual, restricted by summing over each coarse unknown's children.
+  const std::size_t lo = fine ? op_.begin() : 0, hi = fine ? op_.end() : L->size();
+  parallelRange(lo, hi, threads_, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) res[long(i)] = b[long(i)];
+  });
+  if (fine)
+    op_.apply(x, res, a_, s_, 1.0, -1.0);
+  else
+    L->apply(x, res, a_, s_, 1.0, -1.0, threads_);
+  parallelRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t I = i0; I < i1; ++I) {
+      double sum = 0.0;
+      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
+      C.b[long(I)] = sum;
+    }
+  });
+  cycle(l + 1, C.b, C.x);
+  if (settings_.cycles > 1 && l + 1 < coarse_.size()) {
+    // Second coarse cycle on the coarse residual: x_c += B (b_c - A_c x_c), still symmetric.
+    C.e = C.x;
+    C.apply(C.x, C.b, a_, s_, 1.0, -1.0, threads_);
+    cycle(l + 1, C.b, C.x);
+    C.x += C.e;
+  }
+  parallelRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t I = i0; I < i1; ++I)
+      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += settings_.overcorrect * C.x[long(I)];
+  });
+  if (fine)
+    smoothFine(b, x, false);
+  else
+    smoothCoarse(*L, false);
+}
+
+}  // namespace poresph::detail
