@@ -42,9 +42,11 @@ struct StepperInput {
 
 std::unique_ptr<Stepper> makeSparseStepper(const StepperInput& in);
 
-/// BDF2 or Crank-Nicolson (implicit_stepper.cpp) on the general sparse operator; `tolerance` is
-/// CG's relative residual per step.
-std::unique_ptr<Stepper> makeImplicitStepper(const StepperInput& in, Integrator scheme, double tolerance);
+/// BDF2 or Crank-Nicolson (implicit_stepper.cpp); `tolerance` is CG's relative residual per step.
+/// Uniform lattice sets (lattice_detect.hpp) get the matrix-free operator with multigrid CG unless
+/// allow_lattice is false; any other set the general sparse operator with Jacobi CG.
+std::unique_ptr<Stepper> makeImplicitStepper(const StepperInput& in, Integrator scheme, double tolerance,
+                                             bool allow_lattice = true);
 
 /// nullptr when the set is not a uniform lattice or the stencil does not apply (h > dx).
 std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in);

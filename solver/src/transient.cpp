@@ -147,7 +147,7 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   if (r.n_fluid_open > 0) {
     const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads, s.single_precision};
     if (implicit)
-      stepper = detail::makeImplicitStepper(in, s.integrator, s.cg_tolerance);
+      stepper = detail::makeImplicitStepper(in, s.integrator, s.cg_tolerance, !s.general_path);
     else if (!s.general_path)
       stepper = detail::makeLatticeStepper(in);
     r.lattice_path = !implicit && stepper != nullptr;
