@@ -116,33 +116,28 @@ struct PlaneStep {
   T *hn, *kn;
   const T *hb, *k, *c, *dg;  // predictor: H below (H above is hn), K, C, diag -> C~
   T* ct;
-  const long* xe;  // per row of the own plane: end of the dynamic range (0: none)
   T *hct, *kct;    // H, K of C~
   const T *qb, *qa, *qk, *qc, *qdg;  // corrector: H of C~ below and above, K, C~, diag -> C in place
   T* out;
-  const long *qxb, *qxe;
 };
+
+// Rows per chunk of the interleaved passes: long enough loops to amortise their set-up, short
+// enough that the chunk's rows of all the arrays stay in L1.
+constexpr long kChunkRows = 8;
 
 template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
-  const long sx = p.sx;
-  for (long y = 1; y < p.ny; ++y) {
-    if (y < p.ny - 1) {
-      const long o = sx * y;
-      if (p.cn) sumsRow(p.cn + o, sx, p.hn + o, p.kn + o, p.w, 0, sx);
-      if (p.ct) {
-        if (p.xe[y] == 0)
-          std::copy_n(p.c + o, sx, p.ct + o);  // held and empty sites only: C~ = C
-        else
-          updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, sx);
-      }
-    }
-    if (y > 1) {
-      const long r = y - 1, o = sx * r;
-      if (p.ct) sumsRow(p.ct + o, sx, p.hct + o, p.kct + o, p.w, 0, sx);
-      if (p.out && p.qxe[r] > 0)
-        updateRow3(p.qb + o, p.qa + o, p.qk + o, p.qc + o, p.qdg + o, p.out + o, p.w, true, p.qxb[r], p.qxe[r]);
-    }
+  const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
+  for (long a = 1; a < last; a += kChunkRows) {
+    // Rows [a, b) of the plane above and the own plane, then the lagging rows [la, lb) of C~'s
+    // sums and the corrector (row y needs C~ of row y + 1). Each pass is one loop over the rows'
+    // sites, padding included: held and empty sites keep their value through the same arithmetic.
+    const long b = std::min(a + kChunkRows, last), la = std::max(1L, a - 1), lb = b == last ? last : b - 1;
+    const long o = sx * a, n = sx * (b - a), lo = sx * la, ln = sx * (lb - la);
+    if (p.cn) sumsRow(p.cn + o, sx, p.hn + o, p.kn + o, p.w, 0, n);
+    if (p.ct) updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
+    if (p.ct) sumsRow(p.ct + lo, sx, p.hct + lo, p.kct + lo, p.w, 0, ln);
+    if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
 }
 
@@ -342,13 +337,10 @@ class LatticeStepper final : public Stepper {
         if (!padding(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
         if (!padding(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
-          p.xe = s_.xe_.data() + ny_ * z;
           p.hct = hct(z), p.kct = kct(z);
         }
         if (z > z0_) {
           p.qb = hct(z - 2), p.qa = hct(z), p.qk = kct(z - 1), p.qc = ct(z - 1), p.qdg = dg(z - 1), p.out = c(z - 1);
-          p.qxb = s_.xb_.data() + ny_ * (z - 1);
-          p.qxe = s_.xe_.data() + ny_ * (z - 1);
         }
         planeStep(p);
       }
