@@ -66,21 +66,28 @@ struct Weights {
   T w1, w2, w3, dt;
 };
 
-// Row kernels over x in [x0, x1), inlined into the cloned functions below. sumsRow: H and K of
-// one row from the rows py before and after; updateRow3: the 3-D predictor (out = C + dt f) or
+// Row kernels over x in [x0, x1), inlined into the cloned functions below. pairRow: the pair
+// sums q = c[x-1] + c[x+1] (each row's are shared by three rows of sums); sumsRow: H and K of a
+// row from the rows py before and after and their pair sums; updateRow3: the 3-D predictor (out = C + dt f) or
 // corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the
 // own plane; updateRow2: the 2-D 9-point update. Held and empty sites carry diag < 0 and keep
 // their value.
 #define PORESPH_INLINE inline __attribute__((always_inline))
 
 template <class T>
-PORESPH_INLINE void sumsRow(const T* __restrict c, long py, T* __restrict H, T* __restrict K, Weights<T> w, long x0,
-                            long x1) {
-  const T *n = c - py, *s = c + py;
+PORESPH_INLINE void pairRow(const T* __restrict c, T* __restrict q, long x0, long x1) {
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) q[x] = c[x - 1] + c[x + 1];
+}
+
+template <class T>
+PORESPH_INLINE void sumsRow(const T* __restrict c, const T* __restrict q, long py, T* __restrict H, T* __restrict K,
+                            Weights<T> w, long x0, long x1) {
+  const T *n = c - py, *s = c + py, *qn = q - py, *qs = q + py;
 #pragma omp simd
   for (long x = x0; x < x1; ++x) {
-    const T p1 = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
-    const T p2 = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
+    const T p1 = q[x] + (n[x] + s[x]);
+    const T p2 = qn[x] + qs[x];
     H[x] = w.w1 * c[x] + (w.w2 * p1 + w.w3 * p2);
     K[x] = w.w1 * p1 + w.w2 * p2;
   }
@@ -117,6 +124,7 @@ struct PlaneStep {
   const T *hb, *k, *c, *dg;  // predictor: H below (H above is hn), K, C, diag -> C~
   T* ct;
   T *hct, *kct;    // H, K of C~
+  T *pn, *pt;      // pair sums of C above and of C~ (zero on the padding rows)
   const T *qb, *qa, *qk, *qc, *qdg;  // corrector: H of C~ below and above, K, C~, diag -> C in place
   T* out;
 };
@@ -128,15 +136,26 @@ constexpr long kChunkRows = 8;
 template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
   const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
+  long pn = 1, pt = 1;                     // the next rows of pair sums due
   for (long a = 1; a < last; a += kChunkRows) {
     // Rows [a, b) of the plane above and the own plane, then the lagging rows [la, lb) of C~'s
     // sums and the corrector (row y needs C~ of row y + 1). Each pass is one loop over the rows'
     // sites, padding included: held and empty sites keep their value through the same arithmetic.
     const long b = std::min(a + kChunkRows, last), la = std::max(1L, a - 1), lb = b == last ? last : b - 1;
     const long o = sx * a, n = sx * (b - a), lo = sx * la, ln = sx * (lb - la);
-    if (p.cn) sumsRow(p.cn + o, sx, p.hn + o, p.kn + o, p.w, 0, n);
-    if (p.ct) updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
-    if (p.ct) sumsRow(p.ct + lo, sx, p.hct + lo, p.kct + lo, p.w, 0, ln);
+    if (p.cn) {
+      const long e = std::min(b + 1, last);
+      pairRow(p.cn, p.pn, sx * pn, sx * e);
+      pn = e;
+      sumsRow(p.cn + o, p.pn + o, sx, p.hn + o, p.kn + o, p.w, 0, n);
+    }
+    if (p.ct) {
+      updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
+      const long e = std::min(lb + 1, last);
+      pairRow(p.ct, p.pt, sx * pt, sx * e);
+      pt = e;
+      sumsRow(p.ct + lo, p.pt + lo, sx, p.hct + lo, p.kct + lo, p.w, 0, ln);
+    }
     if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
 }
@@ -311,7 +330,7 @@ class LatticeStepper final : public Stepper {
    public:
     Wavefront(LatticeStepper& s, int id, int nt)
         : s_(s), id_(id), nt_(nt), sx_(s.stride_), ny_(s.ny_), nz_(s.nz_), plane_(s.plane_),
-          z0_(1 + (nz_ - 2) * id / nt), z1_(1 + (nz_ - 2) * (id + 1) / nt), ring_(std::size_t(12 * plane_)) {}
+          z0_(1 + (nz_ - 2) * id / nt), z1_(1 + (nz_ - 2) * (id + 1) / nt), ring_(std::size_t(14 * plane_)) {}
 
     // Copies this block's two bottom and two top planes of C (this step's input) for the neighbours.
     void publish(long parity) {
@@ -327,13 +346,13 @@ class LatticeStepper final : public Stepper {
       for (long z = zlo - 1; z <= zlo; ++z)
         if (!padding(z)) {
           PlaneStep<T> p{};
-          p.sx = sx_, p.ny = ny_, p.w = w;
+          p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0);
           p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
           planeStep(p);
         }
       for (long z = zlo; z <= zhi; ++z) {
         PlaneStep<T> p{};
-        p.sx = sx_, p.ny = ny_, p.w = w;
+        p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0), p.pt = pairs(1);
         if (!padding(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
         if (!padding(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
@@ -363,6 +382,7 @@ class LatticeStepper final : public Stepper {
     T* ct(long z) const { return padding(z) ? s_.zero_.data() : slot(5, 2, z); }
     T* hct(long z) const { return padding(z) ? s_.zero_.data() : slot(7, 3, z); }
     T* kct(long z) const { return slot(10, 2, z); }
+    T* pairs(int k) const { return ring_.data() + plane_ * (12 + k); }  // pair sums of one plane
 
     const T* dg(long z) const { return s_.diag_.data() + plane_ * z; }
 
