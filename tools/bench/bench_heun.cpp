@@ -1,9 +1,16 @@
 // bench modes of the explicit (Heun) paths: ops, paper, stream (see bench.cpp for usage).
+// `stream` states the machine's ceilings: memory bandwidth (a STREAM-style triad) and one core's
+// peak rates of 512-bit FMAs, L1 loads and stores, the operations the lattice stencil is made of.
 #include <omp.h>
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <vector>
 
 #include "bench_common.hpp"
@@ -64,6 +71,88 @@ int runOps(const Args& a) {
   return 0;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+// One core's peak rates in operations per ns (AVX-512, 8 doubles each): 12 independent FMA chains
+// (more than latency x pipes), 8 independent sums of loads from a 16 KB (L1-resident) array, and
+// stores to it. CPU time of the calling thread, best of 5.
+namespace {
+
+double threadSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+template <class F>
+double bestRate(double ops, F&& f) {
+  double best = 1e30;
+  for (int rep = 0; rep < 5; ++rep) {
+    const double t0 = threadSeconds();
+    f();
+    best = std::min(best, threadSeconds() - t0);
+  }
+  return ops / best / 1e9;
+}
+
+__attribute__((target("avx512f"))) double fmaChains(long n) {
+  __m512d a0 = _mm512_set1_pd(1.0), a1 = a0, a2 = a0, a3 = a0, a4 = a0, a5 = a0, a6 = a0, a7 = a0, a8 = a0,
+          a9 = a0, a10 = a0, a11 = a0;
+  const __m512d m = _mm512_set1_pd(0.999999), b = _mm512_set1_pd(1e-7);
+  for (long k = 0; k < n; ++k) {
+    a0 = _mm512_fmadd_pd(a0, m, b), a1 = _mm512_fmadd_pd(a1, m, b), a2 = _mm512_fmadd_pd(a2, m, b);
+    a3 = _mm512_fmadd_pd(a3, m, b), a4 = _mm512_fmadd_pd(a4, m, b), a5 = _mm512_fmadd_pd(a5, m, b);
+    a6 = _mm512_fmadd_pd(a6, m, b), a7 = _mm512_fmadd_pd(a7, m, b), a8 = _mm512_fmadd_pd(a8, m, b);
+    a9 = _mm512_fmadd_pd(a9, m, b), a10 = _mm512_fmadd_pd(a10, m, b), a11 = _mm512_fmadd_pd(a11, m, b);
+  }
+  const __m512d s = _mm512_add_pd(_mm512_add_pd(_mm512_add_pd(a0, a1), _mm512_add_pd(a2, a3)),
+                                  _mm512_add_pd(_mm512_add_pd(a4, a5), _mm512_add_pd(a6, a7)));
+  return _mm512_reduce_add_pd(_mm512_add_pd(s, _mm512_add_pd(_mm512_add_pd(a8, a9), _mm512_add_pd(a10, a11))));
+}
+
+__attribute__((target("avx512f"))) double loadSums(const double* p, long len, long n) {
+  __m512d s[8];
+  for (auto& v : s) v = _mm512_setzero_pd();
+  for (long k = 0; k < n; ++k)
+    for (long i = 0; i < len; i += 64)
+      for (int j = 0; j < 8; ++j) s[j] = _mm512_add_pd(s[j], _mm512_load_pd(p + i + 8 * j));
+  __m512d t = s[0];
+  for (int j = 1; j < 8; ++j) t = _mm512_add_pd(t, s[j]);
+  return _mm512_reduce_add_pd(t);
+}
+
+__attribute__((target("avx512f"))) void storeRuns(double* p, long len, long n) {
+  const __m512d v = _mm512_set1_pd(1.0);
+  for (long k = 0; k < n; ++k) {
+    for (long i = 0; i < len; i += 8) _mm512_store_pd(p + i, v);
+    asm volatile("" : : "r"(p) : "memory");  // keep every pass
+  }
+}
+
+void corePeaks() {
+  if (!__builtin_cpu_supports("avx512f")) {
+    std::printf("core peaks: no AVX-512 on this CPU, not measured\n");
+    return;
+  }
+  const long n = 20000000, len = 2048, passes = 100000;  // 16 KB array
+  double* buf = static_cast<double*>(std::aligned_alloc(64, len * sizeof(double)));
+  std::fill_n(buf, len, 1.0);
+  double sink = 0.0;
+  const double fma = bestRate(12.0 * double(n), [&] { sink += fmaChains(n); });
+  const double load = bestRate(double(len / 8) * double(passes), [&] { sink += loadSums(buf, len, passes); });
+  const double store = bestRate(double(len / 8) * double(passes), [&] { storeRuns(buf, len, passes); });
+  std::printf("core peaks (1 thread, AVX-512, CPU time): %.2f FMA/ns (%.0f Gflop/s), %.2f loads/ns, %.2f stores/ns "
+              "(512-bit each)%s\n",
+              fma, 16.0 * fma, load, store, sink == 0.5 ? " " : "");
+  std::free(buf);
+}
+
+}  // namespace
+#else
+namespace {
+void corePeaks() { std::printf("core peaks: measured on x86-64 only\n"); }
+}  // namespace
+#endif
+
 int runStream(const Args& a) {
   const int threads = int(get(a, "threads", 2));
   const std::size_t n = std::size_t(get(a, "mb", 256) * 1e6 / 8.0);
@@ -77,6 +166,7 @@ int runStream(const Args& a) {
   }
   std::printf("stream triad threads=%d: %.1f GB/s (best of 5, 3 x %.0f MB, write-allocate not counted)\n", threads,
               3.0 * 8.0 * double(n) / best / 1e9, 8.0 * double(n) / 1e6);
+  corePeaks();
   return z[n / 2] == 7.0 ? 0 : 1;
 }
 
