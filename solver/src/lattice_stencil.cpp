@@ -123,7 +123,8 @@ struct PlaneStep {
   T *hn, *kn;
   const T *hb, *k, *c, *dg;  // predictor: H below (H above is hn), K, C, diag -> C~
   T* ct;
-  T *hct, *kct;    // H, K of C~
+  bool copy;       // the own plane has no dynamic site: C~ = C
+  T *hct, *kct;    // H, K of C~ (null: not needed)
   T *pn, *pt;      // pair sums of C above and of C~ (zero on the padding rows)
   const T *qb, *qa, *qk, *qc, *qdg;  // corrector: H of C~ below and above, K, C~, diag -> C in place
   T* out;
@@ -150,7 +151,12 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
       sumsRow(p.cn + o, p.pn + o, sx, p.hn + o, p.kn + o, p.w, 0, n);
     }
     if (p.ct) {
-      updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
+      if (p.copy)
+        std::copy_n(p.c + o, n, p.ct + o);
+      else
+        updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
+    }
+    if (p.hct) {
       const long e = std::min(lb + 1, last);
       pairRow(p.ct, p.pt, sx * pt, sx * e);
       pt = e;
@@ -257,6 +263,8 @@ class LatticeStepper final : public Stepper {
         xe_[std::size_t(r)] = (xe_[std::size_t(r)] + kLanes - 1) / kLanes * kLanes;
       }
     if (!planar) {
+      dynamic_plane_.assign(std::size_t(nz_), 0);
+      for (std::size_t i : dynamic_) dynamic_plane_[std::size_t(site_[i] / plane_)] = 1;
       // Each thread's block needs two planes of its own (its neighbours read two planes of it).
       threads_ = int(std::min<long>(threads_, std::max(1L, (nz_ - 2) / 2)));
       halo_ = AlignedArray<T>(std::size_t(8 * threads_ * plane_));
@@ -344,21 +352,24 @@ class LatticeStepper final : public Stepper {
       // Sums of C on the two planes below the first predictor plane (through the same cloned
       // kernel as the wavefront, so that the neighbour computing these planes gets the same bits).
       for (long z = zlo - 1; z <= zlo; ++z)
-        if (!padding(z)) {
+        if (needed(z)) {
           PlaneStep<T> p{};
           p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0);
           p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
           planeStep(p);
         }
+      // Planes without dynamic sites (the boundary layers) need no corrector, a copy for C~
+      // and, away from dynamic planes, nothing at all.
       for (long z = zlo; z <= zhi; ++z) {
         PlaneStep<T> p{};
         p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0), p.pt = pairs(1);
-        if (!padding(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
-        if (!padding(z)) {
+        if (needed(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
+        if (needed(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
+          p.copy = !dynamic(z);
           p.hct = hct(z), p.kct = kct(z);
         }
-        if (z > z0_) {
+        if (z > z0_ && dynamic(z - 1)) {
           p.qb = hct(z - 2), p.qa = hct(z), p.qk = kct(z - 1), p.qc = ct(z - 1), p.qdg = dg(z - 1), p.out = c(z - 1);
         }
         planeStep(p);
@@ -367,6 +378,9 @@ class LatticeStepper final : public Stepper {
 
    private:
     bool padding(long z) const { return z <= 0 || z >= nz_ - 1; }
+    bool dynamic(long z) const { return !padding(z) && s_.dynamic_plane_[std::size_t(z)]; }
+    // Sums of C and C~ on plane z are read by the stages of planes z-1 .. z+1.
+    bool needed(long z) const { return !padding(z) && (dynamic(z - 1) || dynamic(z) || dynamic(z + 1)); }
     T* c(long z) const { return s_.c_.data() + plane_ * z; }
     T* halo(long parity, int id, int k) const { return s_.halo_.data() + plane_ * (4 * (2 * id + parity) + k); }
     // Old C of plane z: own planes and the padding from the state, the neighbours' from their copies.
@@ -401,6 +415,7 @@ class LatticeStepper final : public Stepper {
   AlignedArray<T> ct_;        // 2-D: C~ on the dense sites
   AlignedArray<T> halo_;      // 3-D: per thread and step parity, its two bottom and two top planes of C
   AlignedArray<T> zero_;      // 3-D: C~ and the sums on a padding plane
+  std::vector<std::uint8_t> dynamic_plane_;  // 3-D: planes holding dynamic sites
   std::vector<long> xb_, xe_;  // per row: x range of dynamic sites, whole vectors
   std::size_t interactions_ = 0;
 };
