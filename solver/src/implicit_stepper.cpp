@@ -66,7 +66,7 @@ class GeneralSystem {
   }
 
   Eigen::VectorXd initial() const { return c0_; }
-  Eigen::VectorXd mass(const Eigen::VectorXd& x) const { return v_.cwiseProduct(x); }
+  void massTimes(Eigen::VectorXd& x) const { x.array() *= v_.array(); }
   Eigen::VectorXd stiffness(const Eigen::VectorXd& x) const { return K_ * x; }
   const Eigen::VectorXd& source() const { return f_; }
   std::size_t interactions() const { return sys_.interactions; }
@@ -104,10 +104,10 @@ class GeneralSystem {
 /// A uniform lattice set: dense vectors over the padded box, M = I after dividing by V.
 class LatticeSystem {
  public:
-  LatticeSystem(const StepperInput& in, const LatticeGrid& grid, double tolerance)
+  LatticeSystem(const StepperInput& in, LatticeGrid grid, double tolerance)
       : op_(grid, *in.dynamic, *in.c, threadsFor(in.particles->size(), in.threads)),
         pcg_(op_),
-        site_(grid.site),
+        site_(std::move(grid.site)),
         dynamic_(*in.dynamic),
         c_in_(in.c),
         tolerance_(tolerance) {}
@@ -119,7 +119,7 @@ class LatticeSystem {
       if (dynamic_[i]) c[site_[i]] = (*c_in_)[i];
     return c;
   }
-  Eigen::VectorXd mass(const Eigen::VectorXd& x) const { return x; }
+  void massTimes(Eigen::VectorXd&) const {}  // M = I
   Eigen::VectorXd stiffness(const Eigen::VectorXd& x) const {
     Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
     op_.apply(x, y, 0.0, 1.0, 0.0, 1.0);
@@ -182,41 +182,52 @@ class ImplicitStepper final : public Stepper {
   System& sys() { return *sys_; }
   const System& sys() const { return *sys_; }
 
+  // rhs_ and x_ are kept between steps: allocating (and first touching) dense vectors each step
+  // would cost page faults comparable to the solve.
   void backwardEuler(double h) {
-    Eigen::VectorXd rhs = sys().mass(c_) + h * sys().source();
-    Eigen::VectorXd x = c_;
-    solve(1.0, h, rhs, x);
-    h_prev_ = h;
+    rhs_ = c_;
+    sys().massTimes(rhs_);
+    rhs_ += h * sys().source();
+    x_ = c_;
+    solve(1.0, h);
   }
 
   void bdf2(double h) {
     const double w = h / h_prev_;
     const double a0 = (1.0 + 2.0 * w) / (1.0 + w);
-    Eigen::VectorXd rhs = sys().mass((1.0 + w) * c_ - (w * w / (1.0 + w)) * c_prev_) + h * sys().source();
-    Eigen::VectorXd x = c_ + w * (c_ - c_prev_);  // guess: linear extrapolation
-    solve(a0, h, rhs, x);
-    h_prev_ = h;
+    rhs_ = (1.0 + w) * c_ - (w * w / (1.0 + w)) * c_prev_;
+    sys().massTimes(rhs_);
+    rhs_ += h * sys().source();
+    x_ = c_ + w * (c_ - c_prev_);  // guess: linear extrapolation
+    solve(a0, h);
   }
 
   void crankNicolson(double h) {
-    Eigen::VectorXd rhs = sys().mass(c_) - (0.5 * h) * sys().stiffness(c_) + h * sys().source();
-    Eigen::VectorXd x = c_ + (h / h_prev_) * (c_ - c_prev_);
-    solve(1.0, 0.5 * h, rhs, x);
-    h_prev_ = h;
+    rhs_ = c_;
+    sys().massTimes(rhs_);
+    rhs_ += h * sys().source() - (0.5 * h) * sys().stiffness(c_);
+    x_ = c_ + (h / h_prev_) * (c_ - c_prev_);
+    // The system has step h / 2 but the state advances by h.
+    iterations_ += sys().solve(1.0, 0.5 * h, rhs_, x_);
+    rotate(h);
   }
 
-  /// Solves (a M + s K) x = rhs from the guess in x; the previous state moves to c_prev_.
-  void solve(double a, double s, Eigen::VectorXd& rhs, Eigen::VectorXd& x) {
-    iterations_ += sys().solve(a, s, rhs, x);
+  /// Solves (a M + s K) x = rhs_ from the guess in x_, then advances the state by s.
+  void solve(double a, double s) {
+    iterations_ += sys().solve(a, s, rhs_, x_);
+    rotate(s);
+  }
+
+  void rotate(double h) {
     ++solves_;
-    rhs.resize(0);  // free it before the state vectors rotate
     c_prev_.swap(c_);
-    c_.swap(x);
+    c_.swap(x_);
+    h_prev_ = h;
   }
 
   std::unique_ptr<System> sys_;
   Integrator scheme_;
-  Eigen::VectorXd c_, c_prev_;
+  Eigen::VectorXd c_, c_prev_, rhs_, x_;
   double h_prev_ = 0.0;  ///< size of the last solve's step (0 before the first)
   int rannacher_left_ = 2;
   long iterations_ = 0, solves_ = 0;
@@ -227,8 +238,8 @@ class ImplicitStepper final : public Stepper {
 std::unique_ptr<Stepper> makeImplicitStepper(const StepperInput& in, Integrator scheme, double tolerance,
                                              bool allow_lattice) {
   if (allow_lattice)
-    if (const std::optional<LatticeGrid> grid = detectLattice(*in.particles, in.h, in.D_e))
-      return std::make_unique<ImplicitStepper<LatticeSystem>>(std::make_unique<LatticeSystem>(in, *grid, tolerance),
+    if (std::optional<LatticeGrid> grid = detectLattice(*in.particles, in.h, in.D_e))
+      return std::make_unique<ImplicitStepper<LatticeSystem>>(std::make_unique<LatticeSystem>(in, std::move(*grid), tolerance),
                                                               scheme);
   return std::make_unique<ImplicitStepper<GeneralSystem>>(std::make_unique<GeneralSystem>(in, tolerance), scheme);
 }

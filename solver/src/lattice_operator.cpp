@@ -73,43 +73,53 @@ LatticeOperator::LatticeOperator(const LatticeGrid& g, const std::vector<bool>& 
   // The 2-D sweep has no corner class.
   if (nz == 1) w_[2] = 0.0;
   const std::size_t n = sites();
-  // Held values on the sites of held particles (NaN marks an empty site), then diag and b.
-  Eigen::VectorXd value = Eigen::VectorXd::Constant(long(n), std::numeric_limits<double>::quiet_NaN());
+  // diag_ = 0 marks dynamic sites, -1 the rest; b_ holds the held values meanwhile (NaN on empty
+  // sites), read only on held sites while the row pass writes only dynamic ones.
   diag_ = Eigen::VectorXd::Constant(long(n), -1.0);
+  b_ = Eigen::VectorXd::Constant(long(n), std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i = 0; i < g.site.size(); ++i) {
     const auto s = g.site[i];
     if (dynamic[i]) {
       diag_[s] = 0.0;
-      value[s] = 0.0;
+      b_[s] = 0.0;
       ++dynamic_count_;
     } else {
-      value[s] = held[i];
+      b_[s] = held[i];
     }
   }
-  b_.setZero(long(n));
-  begin_ = n;
-  end_ = 0;
-  xb_.assign(std::size_t(ny * nz), 0);
-  xe_.assign(std::size_t(ny * nz), 0);
-  for (std::size_t s = 0; s < n; ++s) {
-    if (diag_[long(s)] < 0.0) continue;
-    double d = 0.0, src = 0.0;
-    for (const auto& [off, w] : nbr_) {
-      const long j = long(s) + off;
-      if (std::isnan(value[j])) continue;
-      d += w;
-      ++interactions_;
-      if (diag_[j] < 0.0) src += w * value[j];
+  const long rows = ny * nz;
+  xb_.assign(std::size_t(rows), 0);
+  xe_.assign(std::size_t(rows), 0);
+  std::size_t pairs = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : pairs)
+  for (long r = 0; r < rows; ++r) {
+    for (long x = 0; x < nx; ++x) {
+      const long s = r * nx + x;
+      if (diag_[s] < 0.0) continue;
+      double d = 0.0, src = 0.0;
+      for (const auto& [off, w] : nbr_) {
+        const long j = s + off;
+        if (std::isnan(b_[j])) continue;
+        d += w;
+        ++pairs;
+        if (diag_[j] < 0.0) src += w * b_[j];
+      }
+      diag_[s] = d;
+      b_[s] = src;
+      if (xe_[std::size_t(r)] == 0) xb_[std::size_t(r)] = std::int32_t(x);
+      xe_[std::size_t(r)] = std::int32_t(x + 1);
     }
-    diag_[long(s)] = d;
-    b_[long(s)] = src;
-    begin_ = std::min(begin_, s);
-    end_ = s + 1;
-    const long x = long(s) % nx, r = long(s) / nx;
-    if (xe_[std::size_t(r)] == 0) xb_[std::size_t(r)] = std::int32_t(x);
-    xe_[std::size_t(r)] = std::int32_t(x + 1);
   }
-  if (begin_ > end_) begin_ = end_ = 0;
+  interactions_ = pairs;
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (long s = 0; s < long(n); ++s)
+    if (diag_[s] < 0.0) b_[s] = 0.0;
+  begin_ = end_ = 0;
+  for (long r = 0; r < rows; ++r)
+    if (xe_[std::size_t(r)] > 0) {
+      if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
+      end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
+    }
 }
 
 void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,

@@ -244,6 +244,25 @@ void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd
   }
 }
 
+/// sum_i f(i) over [lo, hi) in fixed chunks added in order: independent of the thread count.
+template <class Fn>
+double chunkedSum(std::size_t lo, std::size_t hi, int threads, Fn&& f) {
+  constexpr std::size_t kChunk = 8192;
+  if (hi <= lo) return 0.0;
+  const std::size_t chunks = (hi - lo + kChunk - 1) / kChunk;
+  std::vector<double> part(chunks, 0.0);
+  parallelRange(0, chunks, chunks < 4 ? 1 : threads, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c) {
+      double sum = 0.0;
+      for (std::size_t i = lo + c * kChunk; i < std::min(hi, lo + (c + 1) * kChunk); ++i) sum += f(i);
+      part[c] = sum;
+    }
+  });
+  double sum = 0.0;
+  for (double p : part) sum += p;
+  return sum;
+}
+
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
 /// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch.
 template <class Apply, class Diag, class Active>
@@ -257,21 +276,20 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x,
   gsl_rng_free(rng);
   double lambda = 0.0;
   for (int it = 0; it < 12; ++it) {
-    A(x, y, 0.0, 0.0);  // y = K x
+    A(x, y);  // y = K x (0 off the active entries)
     const double xKx = chunkedDot(x.data(), y.data(), lo, hi, threads);
-    // y <- D^{-1} y, and the D-norm of x for the Rayleigh quotient.
-    double xDx = 0.0;
-    for (std::size_t i = lo; i < hi; ++i)
-      if (active(i)) {
-        xDx += diag(i) * x[long(i)] * x[long(i)];
-        y[long(i)] /= diag(i);
-      }
+    const double xDx = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
     lambda = xKx / xDx;
-    double yDy = 0.0;
-    for (std::size_t i = lo; i < hi; ++i)
-      if (active(i)) yDy += diag(i) * y[long(i)] * y[long(i)];
+    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i)
+        if (active(i)) y[long(i)] /= diag(i);
+    });
+    const double yDy = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
     if (!(yDy > 0.0)) break;
-    x = y / std::sqrt(yDy);
+    const double scale = 1.0 / std::sqrt(yDy);
+    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
+    });
   }
   return std::min(2.0, 1.1 * lambda);
 }
@@ -351,7 +369,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     coarse_.push_back(std::move(L));
   }
   // Spectral bounds of D^{-1} K per level (fine level on its dense vectors).
-  lmax_fine_ = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y, double, double) { op_.apply(x, y, 0.0, 1.0, 0.0, 1.0); },
+  lmax_fine_ = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { op_.apply(x, y, 0.0, 1.0, 0.0, 1.0); },
                             [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
                             r0_, d0_, op.begin(), op.end(), threads_);
   for (auto& L : coarse_) {
@@ -363,7 +381,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->d.setZero(long(n));
     L->invD.setZero(long(n));
     Level& Lr = *L;
-    L->lmaxK = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y, double, double) { Lr.apply(x, y, 0.0, 1.0, 0.0, 1.0, threads_); },
+    L->lmaxK = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { Lr.apply(x, y, 0.0, 1.0, 0.0, 1.0, threads_); },
                             [&](std::size_t i) { return Lr.kdiag[long(i)]; }, [&](std::size_t i) { return Lr.kdiag[long(i)] > 0.0; },
                             L->x, L->r, 0, n, threads_);
     L->x.setZero();

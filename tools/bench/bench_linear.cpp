@@ -57,7 +57,14 @@ int runSteady(const Args& a) {
 }
 
 int runImplicit(const Args& a) {
-  const auto set = porousColumn(60, 60, 88, 0.45, 7);
+  // The paper's column by default; sites=N: the N^3 porous column of the steady mode.
+  const int n = int(get(a, "sites", 0));
+  const auto set = n > 0 ? porousColumn(n, n, n, 0.45, 7) : porousColumn(60, 60, 88, 0.45, 7);
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) fluid += set.kind[i] == poresph::Kind::Fluid ? 1 : 0;
+  std::printf("implicit on %s: %zu fluid particles, %zu in all; peak RSS with the particle set %.1f MB\n",
+              n > 0 ? (std::to_string(n) + "^3 sites").c_str() : "the paper's column", fluid, set.size(),
+              peakRssBytes() / 1e6);
   poresph::TransientSettings s;
   s.threads = int(get(a, "threads", 1));
   s.output_tv = {get(a, "tv", 0.2)};
@@ -72,6 +79,7 @@ int runImplicit(const Args& a) {
   const std::string integ = a.count("integrator") ? a.at("integrator") : "bdf2";
   s.integrator = integ == "cn" ? poresph::Integrator::CrankNicolson : poresph::Integrator::BDF2;
   s.cg_tolerance = get(a, "tol", 1e-6);
+  s.general_path = get(a, "general", 0) != 0;
   // Either dt factors (x Heun's step) or steps per unit T_v (spt=...).
   const bool per_tv = a.count("spt") != 0;
   std::string list = per_tv ? a.at("spt") : a.count("factors") ? a.at("factors") : "10,50,200";
@@ -89,7 +97,8 @@ int runImplicit(const Args& a) {
     if (tau_heun > 0.0) std::printf(", rel. diff from Heun %+.2e", (tau - tau_heun) / tau_heun);
     std::printf("\n");
   }
-  std::printf("  peak RSS %.1f MB\n", peakRssBytes() / 1e6);
+  std::printf("  peak RSS %.1f MB, %.0f bytes per fluid particle\n", peakRssBytes() / 1e6,
+              peakRssBytes() / double(fluid));
   return 0;
 }
 
@@ -97,7 +106,9 @@ int runOpsImplicit(const Args& a) {
   const OpsColumn col = opsColumn(a);
   const poresph::detail::StepperInput in{&col.set, &col.conn.open, &col.c, 1e-9, col.set.dx, int(get(a, "threads", 2))};
   const auto t0 = Clock::now();
-  auto stepper = poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-6));
+  const bool general = get(a, "general", 0) != 0;
+  auto stepper = poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-6), !general);
+  std::printf("implicit operator: %s\n", general ? "general (assembled, Jacobi CG)" : "lattice if the set is one (matrix-free, multigrid CG)");
   const double t_build = seconds(t0);
   const double dt = 0.125 * col.set.dx * col.set.dx / 1e-9 * get(a, "factor", 50);
   return timeImplicit(*stepper, dt, long(get(a, "steps", 200)), col.open, col.t_conn, t_build, col.n);
