@@ -447,10 +447,13 @@ void LatticeMultigrid::smoothCoarse(Level& L, bool zero_start) {
 
 void LatticeMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
-  if (coarse_.empty()) {
-    z.setZero();
-    return;
+  if (z.size() != r.size() || coarse_.empty()) {
+    z.setZero(r.size());
+    if (coarse_.empty()) return;
   }
+  // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
+  z.head(long(op_.begin())).setZero();
+  z.tail(z.size() - long(op_.end())).setZero();
   cycle(0, r, z);
 }
 

@@ -51,7 +51,7 @@ class LatticeMultigrid {
 
   /// Precondition a I + s K from now on (refactors the coarsest level when (a, s) changes).
   void setShift(double a, double s);
-  /// z = B r: one cycle from z = 0. r must vanish off the dynamic sites; so will z.
+  /// z = B r: one cycle (z's old content is ignored). r must vanish off the dynamic sites; so will z.
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
 
   /// Levels including the fine one, and the unknowns of each.

@@ -1,0 +1,132 @@
+// The lattice multigrid preconditioner and its CG: the cycle is a symmetric positive definite
+// operator (what CG needs), the lattice operator equals the assembled general one, CG on a shifted
+// system (a I + s K) matches Eigen's sparse Cholesky, and iteration counts stay flat as the
+// medium grows (a broken hierarchy shows as counts that grow with size).
+#include <gtest/gtest.h>
+#include <gsl/gsl_rng.h>
+
+#include <Eigen/SparseCholesky>
+#include <cmath>
+#include <cstdio>
+
+#include "../../solver/src/lattice_connectivity.hpp"
+#include "../../solver/src/lattice_detect.hpp"
+#include "../../solver/src/lattice_operator.hpp"
+#include "../../solver/src/lattice_pcg.hpp"
+#include "../../solver/src/multigrid.hpp"
+#include "../../solver/src/sph_operator.hpp"
+#include "lattice_column.hpp"
+
+namespace {
+
+using namespace poresph;
+
+/// A porous column: staggered blocks and one-site baffles with holes.
+ParticleSet medium(int n, int nz) {
+  return test::latticeColumn(3, {n, n, nz}, 2e-4, 2, [n](int i, int j, int k) {
+    const bool block = (i % 5 < 2) && (j % 5 < 3) && (k % 7 < 4);
+    const bool baffle = k % 9 == 8 && !((i + k) % n < 3);
+    return block || baffle;
+  });
+}
+
+struct Problem {
+  ParticleSet set;
+  detail::LatticeGrid grid;
+  Connectivity conn;
+  std::vector<double> held;
+};
+
+Problem problem(int n, int nz) {
+  Problem p{medium(n, nz), {}, {}, {}};
+  p.grid = *detail::detectLattice(p.set, p.set.dx, 1e-9);
+  p.conn = detail::latticeConnectivity(p.set, p.grid);
+  p.held.resize(p.set.size());
+  for (std::size_t i = 0; i < p.set.size(); ++i) p.held[i] = p.set.kind[i] == Kind::Inlet ? 1.0 : 0.0;
+  return p;
+}
+
+Eigen::VectorXd randomOnDynamic(const detail::LatticeOperator& op, unsigned long seed) {
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
+  for (long s = 0; s < x.size(); ++s)
+    if (op.diag()[s] >= 0.0) x[s] = gsl_rng_uniform(rng) - 0.5;
+  gsl_rng_free(rng);
+  return x;
+}
+
+}  // namespace
+
+TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
+  const Problem p = problem(24, 36);
+  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  detail::LatticeMultigrid mg(op);
+  for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 2e-3}}) {
+    mg.setShift(a, s);
+    const Eigen::VectorXd x = randomOnDynamic(op, 1), y = randomOnDynamic(op, 2);
+    Eigen::VectorXd bx = Eigen::VectorXd::Constant(x.size(), 7.0), by;  // old contents must not matter
+    mg.apply(x, bx);
+    mg.apply(y, by);
+    EXPECT_NEAR(x.dot(by), y.dot(bx), 1e-10 * std::abs(x.dot(by))) << "a = " << a;
+    EXPECT_GT(x.dot(bx), 0.0);
+    EXPECT_GT(y.dot(by), 0.0);
+    EXPECT_GE(mg.levels(), 3u);
+  }
+}
+
+TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
+  const Problem p = problem(10, 14);
+  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  const detail::SphSystem sys = detail::buildSphSystem(p.set, p.conn.open, p.held, 1e-9, p.set.dx, 1);
+  ASSERT_EQ(std::size_t(sys.A.rows()), op.dynamicCount());
+  EXPECT_EQ(sys.interactions, op.interactions());
+  const Eigen::VectorXd x = randomOnDynamic(op, 3);
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
+  op.apply(x, y, 0.0, 1.0, 0.0, 1.0);  // K x = -A x
+  Eigen::VectorXd xc(sys.A.rows());
+  for (long r = 0; r < sys.A.rows(); ++r) xc[r] = x[p.grid.site[sys.particle[std::size_t(r)]]];
+  const Eigen::VectorXd yc = -(sys.A * xc);
+  for (long r = 0; r < sys.A.rows(); ++r) {
+    const std::size_t i = sys.particle[std::size_t(r)];
+    EXPECT_NEAR(y[p.grid.site[i]], yc[r], 1e-12 * yc.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(op.source()[p.grid.site[i]], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
+  const Problem p = problem(12, 16);
+  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  const detail::SphSystem sys = detail::buildSphSystem(p.set, p.conn.open, p.held, 1e-9, p.set.dx, 1);
+  const double a = 1.5, s = 400.0;  // a I + dt K with dt = 400 s (about 300 x Heun's step)
+  Eigen::SparseMatrix<double> A = -s * sys.A;
+  for (long r = 0; r < A.rows(); ++r) A.coeffRef(r, r) += a;
+  const Eigen::VectorXd b = randomOnDynamic(op, 4);
+  Eigen::VectorXd bc(A.rows());
+  for (long r = 0; r < A.rows(); ++r) bc[r] = b[p.grid.site[sys.particle[std::size_t(r)]]];
+  const Eigen::VectorXd xc = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(A).solve(bc);
+  detail::LatticePcg pcg(op);
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+  const auto res = pcg.solve(a, s, b, x, 1e-12, 200);
+  EXPECT_TRUE(res.converged);
+  EXPECT_LT(res.iterations, 20);
+  for (long r = 0; r < A.rows(); ++r)
+    EXPECT_NEAR(x[p.grid.site[sys.particle[std::size_t(r)]]], xc[r], 1e-10 * xc.cwiseAbs().maxCoeff());
+}
+
+TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
+  int first = 0;
+  for (int n : {12, 24, 48}) {
+    const Problem p = problem(n, n + n / 2);
+    const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+    detail::LatticePcg pcg(op);
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
+    const auto r = pcg.solve(0.0, 1.0, op.source(), x, 1e-10, 300);
+    std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2, pcg.multigrid().levels(),
+                r.iterations);
+    EXPECT_TRUE(r.converged);
+    if (first == 0) first = r.iterations;
+    EXPECT_LE(r.iterations, first + 8);
+    EXPECT_LT(r.iterations, 30);
+  }
+}
