@@ -66,12 +66,24 @@ struct Weights {
   T w1, w2, w3, dt;
 };
 
+// Per site, instead of its diagonal: the numbers of present face, edge and corner neighbours
+// (bits 0-2, 3-6, 7-10), or kHeld for held, empty and padding sites. Four bytes instead of eight
+// a site (the two-thread step is bound by memory bandwidth), and the diagonal w1 n1 + w2 n2 +
+// w3 n3 costs a few integer operations. (Two-byte codes defeat GCC 12's vectoriser.)
+using Code = std::int32_t;
+constexpr Code kHeld = 0x8000;
+
+template <class T>
+inline __attribute__((always_inline)) T diagonal(Code k, Weights<T> w) {
+  return w.w1 * T(k & 7) + (w.w2 * T((k >> 3) & 15) + w.w3 * T((k >> 7) & 15));
+}
+
 // Row kernels over x in [x0, x1), inlined into the cloned functions below. pairRow: the pair
 // sums q = c[x-1] + c[x+1] (each row's are shared by three rows of sums); sumsRow: H and K of a
 // row from the rows py before and after and their pair sums; updateRow3: the 3-D predictor (out = C + dt f) or
 // corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the
-// own plane; updateRow2: the 2-D 9-point update. Held and empty sites carry diag < 0 and keep
-// their value.
+// own plane; updateRow2: the 2-D 9-point update. Held and empty sites (code kHeld) keep their
+// value.
 #define PORESPH_INLINE inline __attribute__((always_inline))
 
 template <class T>
@@ -95,18 +107,22 @@ PORESPH_INLINE void sumsRow(const T* __restrict c, const T* __restrict q, long p
 
 template <class T>
 PORESPH_INLINE void updateRow3(const T* __restrict hb, const T* __restrict ht, const T* __restrict k,
-                               const T* __restrict c, const T* __restrict dg, T* __restrict out, Weights<T> w,
+                               const T* __restrict c, const Code* __restrict dg, T* __restrict out, Weights<T> w,
                                bool corrector, long x0, long x1) {
   if (corrector) {
 #pragma omp simd
     for (long x = x0; x < x1; ++x) {
-      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x];
+      const Code code = dg[x];
+      const T g = (k[x] + (hb[x] + ht[x])) - diagonal(code, w) * c[x];
+      const T f = T(1 - (code >> 15)) * g;  // 0 on held sites (kHeld is bit 15)
       out[x] = T(0.5) * (out[x] + c[x] + w.dt * f);
     }
   } else {
 #pragma omp simd
     for (long x = x0; x < x1; ++x) {
-      const T f = dg[x] < T(0) ? T(0) : (k[x] + (hb[x] + ht[x])) - dg[x] * c[x];
+      const Code code = dg[x];
+      const T g = (k[x] + (hb[x] + ht[x])) - diagonal(code, w) * c[x];
+      const T f = T(1 - (code >> 15)) * g;  // 0 on held sites (kHeld is bit 15)
       out[x] = c[x] + w.dt * f;
     }
   }
@@ -121,12 +137,14 @@ struct PlaneStep {
   Weights<T> w;
   const T* cn;  // C above -> its H, K
   T *hn, *kn;
-  const T *hb, *k, *c, *dg;  // predictor: H below (H above is hn), K, C, diag -> C~
+  const T *hb, *k, *c;  // predictor: H below (H above is hn), K, C, codes -> C~
+  const Code* dg;
   T* ct;
   bool copy;       // the own plane has no dynamic site: C~ = C
   T *hct, *kct;    // H, K of C~ (null: not needed)
   T *pn, *pt;      // pair sums of C above and of C~ (zero on the padding rows)
-  const T *qb, *qa, *qk, *qc, *qdg;  // corrector: H of C~ below and above, K, C~, diag -> C in place
+  const T *qb, *qa, *qk, *qc;  // corrector: H of C~ below and above, K, C~, codes -> C in place
+  const Code* qdg;
   T* out;
 };
 
@@ -167,14 +185,16 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
 }
 
 template <class T>
-PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const T* __restrict dg, T* __restrict out, Weights<T> w,
+PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const Code* __restrict dg, T* __restrict out, Weights<T> w,
                                bool corrector, long x0, long x1) {
   const T *n = c - py, *s = c + py;
 #pragma omp simd
   for (long x = x0; x < x1; ++x) {
     const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
     const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
-    const T f = dg[x] < T(0) ? T(0) : w.w1 * face + w.w2 * diagonal - dg[x] * c[x];
+    const Code code = dg[x];
+    const T g = w.w1 * face + w.w2 * diagonal - poresph::detail::diagonal(code, w) * c[x];
+    const T f = T(1 - (code >> 15)) * g;
     out[x] = corrector ? T(0.5) * (out[x] + c[x] + w.dt * f) : c[x] + w.dt * f;
   }
 }
@@ -191,7 +211,7 @@ PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const T* __restri
 
 #define PORESPH_CLONED_KERNELS(T) \
 PORESPH_CLONES void planeStep(const PlaneStep<T>& p) { planeStepImpl(p); } \
-PORESPH_CLONES void rowUpdate2(const T* c, long py, const T* dg, T* out, Weights<T> w, bool corrector, long x0, \
+PORESPH_CLONES void rowUpdate2(const T* c, long py, const Code* dg, T* out, Weights<T> w, bool corrector, long x0, \
                                long x1) { \
   updateRow2(c, py, dg, out, w, corrector, x0, x1); \
 }
@@ -219,8 +239,8 @@ class LatticeStepper final : public Stepper {
     for (std::size_t i = 0; i < p.size(); ++i)
       site_[i] = idx[i][0] + stride_ * ((idx[i][1] + 1) + ny_ * (planar ? 0 : idx[i][2] + 1));
     c_ = AlignedArray<T>(cells);
-    diag_ = AlignedArray<T>(cells);
-    std::fill_n(diag_.data(), cells, T(-1));
+    code_ = AlignedArray<Code>(cells);
+    std::fill_n(code_.data(), cells, kHeld);
     std::vector<std::uint8_t> present(cells, 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
       c_[std::size_t(site_[i])] = T((*in.c)[i]);
@@ -230,7 +250,7 @@ class LatticeStepper final : public Stepper {
     const int zr = planar ? 0 : 1;
     for (std::size_t i : dynamic_) {
       const long s = site_[i];
-      double d = 0.0;
+      std::array<int, 3> count{0, 0, 0};
       for (int dz = -zr; dz <= zr; ++dz)
         for (int dy = -1; dy <= 1; ++dy)
           for (int dx = -1; dx <= 1; ++dx) {
@@ -238,17 +258,27 @@ class LatticeStepper final : public Stepper {
             if (cls == 0 || w_[cls - 1] == 0.0) continue;
             const long j = s + dx + stride_ * (dy + ny_ * dz);  // a 2-D corner may fall off the array
             if (j >= 0 && j < long(cells) && present[std::size_t(j)]) {
-              d += w_[cls - 1];
+              ++count[std::size_t(cls - 1)];
               ++interactions_;
             }
           }
-      diag_[std::size_t(s)] = T(d);
+      code_[std::size_t(s)] = Code(count[0] | count[1] << 3 | count[2] << 7);
     }
-    // Per row (y, z), the x range holding dynamic sites, widened to whole vectors; rows without
-    // any are skipped (their sites are held or empty and keep their value).
-    const long rows = ny_ * nz_;
-    xb_.assign(std::size_t(rows), 0);
-    xe_.assign(std::size_t(rows), 0);
+    if (!planar) {
+      dynamic_plane_.assign(std::size_t(nz_), 0);
+      for (std::size_t i : dynamic_) dynamic_plane_[std::size_t(site_[i] / plane_)] = 1;
+      // Each thread's block needs two planes of its own (its neighbours read two planes of it).
+      threads_ = int(std::min<long>(threads_, std::max(1L, (nz_ - 2) / 2)));
+      halo_ = AlignedArray<T>(std::size_t(8 * threads_ * plane_));
+      zero_ = AlignedArray<T>(std::size_t(plane_));
+      return;
+    }
+    ct_ = AlignedArray<T>(cells);
+    std::copy_n(c_.data(), cells, ct_.data());
+    // 2-D: per row, the x range holding dynamic sites, widened to whole vectors; rows without any
+    // are skipped (their sites are held or empty and keep their value).
+    xb_.assign(std::size_t(ny_), 0);
+    xe_.assign(std::size_t(ny_), 0);
     for (std::size_t i : dynamic_) {
       const long s = site_[i], x = s % stride_, r = s / stride_;
       long& b = xb_[std::size_t(r)];
@@ -257,22 +287,11 @@ class LatticeStepper final : public Stepper {
       b = std::min(b, x);
       e = std::max(e, x + 1);
     }
-    for (long r = 0; r < rows; ++r)
+    for (long r = 0; r < ny_; ++r)
       if (xe_[std::size_t(r)] > 0) {
         xb_[std::size_t(r)] = xb_[std::size_t(r)] / kLanes * kLanes;
         xe_[std::size_t(r)] = (xe_[std::size_t(r)] + kLanes - 1) / kLanes * kLanes;
       }
-    if (!planar) {
-      dynamic_plane_.assign(std::size_t(nz_), 0);
-      for (std::size_t i : dynamic_) dynamic_plane_[std::size_t(site_[i] / plane_)] = 1;
-      // Each thread's block needs two planes of its own (its neighbours read two planes of it).
-      threads_ = int(std::min<long>(threads_, std::max(1L, (nz_ - 2) / 2)));
-      halo_ = AlignedArray<T>(std::size_t(8 * threads_ * plane_));
-      zero_ = AlignedArray<T>(std::size_t(plane_));
-    } else {
-      ct_ = AlignedArray<T>(cells);
-      std::copy_n(c_.data(), cells, ct_.data());
-    }
   }
 
   void advance(long steps, double dt, double dt_last) override {
@@ -316,7 +335,7 @@ class LatticeStepper final : public Stepper {
   // (in = C~, out = C), each a full sweep; thread id of nt takes a contiguous block of rows.
   void sweep2(int id, int nt, const T* in, T* out, Weights<T> w, bool corrector) {
     const long rows = ny_ - 2;
-    const T* dg = diag_.data();
+    const Code* dg = code_.data();
     for (long y = 1 + rows * id / nt; y < 1 + rows * (id + 1) / nt; ++y) {
       const long o = stride_ * y;
       if (xe_[std::size_t(y)] > 0)
@@ -329,7 +348,7 @@ class LatticeStepper final : public Stepper {
   // z, and the corrector on plane z-1, which overwrites C there in place (no later work of this
   // step reads old C below z). The four passes are interleaved row by row, so each input row is
   // still in L1 when the next pass reads it; C~ and the sums live in per-thread rings of two or
-  // three planes (L2). A step thus streams C in and out once and the diagonal once. At the
+  // three planes (L2). A step thus streams C in and out once and the codes once. At the
   // block's ends the thread recomputes C~ on the neighbours' edge planes from copies of their old
   // C that each thread publishes before the step (two planes per side, double-buffered by step
   // parity, so one barrier per step suffices). Every site's arithmetic is the same whichever
@@ -398,7 +417,7 @@ class LatticeStepper final : public Stepper {
     T* kct(long z) const { return slot(10, 2, z); }
     T* pairs(int k) const { return ring_.data() + plane_ * (12 + k); }  // pair sums of one plane
 
-    const T* dg(long z) const { return s_.diag_.data() + plane_ * z; }
+    const Code* dg(long z) const { return s_.code_.data() + plane_ * z; }
 
     const LatticeStepper& s_;
     int id_, nt_;
@@ -411,12 +430,13 @@ class LatticeStepper final : public Stepper {
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;
   int threads_;
-  AlignedArray<T> c_, diag_;  // dense sites; diag < 0 marks held, empty and padding sites
+  AlignedArray<T> c_;         // dense sites
+  AlignedArray<Code> code_;   // dense sites: neighbour counts, or kHeld
   AlignedArray<T> ct_;        // 2-D: C~ on the dense sites
   AlignedArray<T> halo_;      // 3-D: per thread and step parity, its two bottom and two top planes of C
   AlignedArray<T> zero_;      // 3-D: C~ and the sums on a padding plane
   std::vector<std::uint8_t> dynamic_plane_;  // 3-D: planes holding dynamic sites
-  std::vector<long> xb_, xe_;  // per row: x range of dynamic sites, whole vectors
+  std::vector<long> xb_, xe_;  // 2-D, per row: x range of dynamic sites, whole vectors
   std::size_t interactions_ = 0;
 };
 
