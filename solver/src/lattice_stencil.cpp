@@ -130,7 +130,7 @@ PORESPH_INLINE void updateRow3(const T* __restrict hb, const T* __restrict ht, c
 
 /// One plane step of the 3-D wavefront (see LatticeStepper::Wavefront): sums of C on the plane
 /// above, the predictor on the own plane and the sums of its C~, the corrector on the plane below,
-/// interleaved row by row. A null pointer skips a pass (padding planes, the block's ends).
+/// interleaved by chunks of rows. A null pointer skips a pass (padding planes, the block's ends).
 template <class T>
 struct PlaneStep {
   long sx, ny;
@@ -346,9 +346,9 @@ class LatticeStepper final : public Stepper {
   // 3-D: one sweep per Heun step. Thread id owns planes [z0, z1) of C and walks them upwards: at
   // plane z it computes H, K of C on plane z+1, the predictor C~ on plane z, H, K of C~ on plane
   // z, and the corrector on plane z-1, which overwrites C there in place (no later work of this
-  // step reads old C below z). The four passes are interleaved row by row, so each input row is
-  // still in L1 when the next pass reads it; C~ and the sums live in per-thread rings of two or
-  // three planes (L2). A step thus streams C in and out once and the codes once. At the
+  // step reads old C below z). The four passes are interleaved by chunks of rows, so each input
+  // row is still in L1 when the next pass reads it; C~ and the sums live in per-thread rings of
+  // two or three planes (L2). A step thus streams C in and out once and the codes once. At the
   // block's ends the thread recomputes C~ on the neighbours' edge planes from copies of their old
   // C that each thread publishes before the step (two planes per side, double-buffered by step
   // parity, so one barrier per step suffices). Every site's arithmetic is the same whichever
