@@ -14,8 +14,9 @@
 //  - lattice sets (lattice_detect.hpp): V uniform, so M = V I and the system divided by V is
 //    (a I + dt K~) x = rhs / V with K~ = -A matrix-free (lattice_operator.hpp), solved by CG with the
 //    aggregation multigrid preconditioner (multigrid.hpp). Its coarse levels hold K and M apart,
-//    so a step-size change costs nothing but refactoring the small coarsest level. About 200
-//    bytes per open particle in all, against 730 for the assembled operator.
+//    so a step-size change costs nothing but refactoring the small coarsest level. About 360 to
+//    480 bytes per open particle at the peak (particle set included), against 730 to 1,000 for
+//    the assembled operator.
 //  - any other set: the general sparse operator (sph_operator.hpp) and Eigen's CG with a Jacobi
 //    preconditioner; the matrix and preconditioner are rebuilt only when the step size changes.
 // Row-parallel products and fixed-order dot products keep the result independent of threads.

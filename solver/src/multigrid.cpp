@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include <Eigen/SparseCholesky>
@@ -368,24 +369,22 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) L->mass[long(I)] += F.mass[long(L->child[std::size_t(q)])];
     coarse_.push_back(std::move(L));
   }
-  // Spectral bounds of D^{-1} K per level (fine level on its dense vectors).
+  // Spectral bound of D^{-1} K on the fine level (on its dense vectors).
   lmax_fine_ = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { op_.apply(x, y, 0.0, 1.0, 0.0, 1.0); },
                             [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
                             r0_, d0_, op.begin(), op.end(), threads_);
+  // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
+  // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
+  // would cost as much as the fine level's estimate and gain nothing.
   for (auto& L : coarse_) {
-    const std::size_t n = L->size();
+    const long n = long(L->size());
     L->kdiag = L->K.diagonal();
-    L->x.setZero(long(n));
-    L->b.setZero(long(n));
-    L->r.setZero(long(n));
-    L->d.setZero(long(n));
-    L->invD.setZero(long(n));
-    Level& Lr = *L;
-    L->lmaxK = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { Lr.apply(x, y, 0.0, 1.0, 0.0, 1.0, threads_); },
-                            [&](std::size_t i) { return Lr.kdiag[long(i)]; }, [&](std::size_t i) { return Lr.kdiag[long(i)] > 0.0; },
-                            L->x, L->r, 0, n, threads_);
-    L->x.setZero();
-    L->r.setZero();
+    L->x.setZero(n);
+    L->b.setZero(n);
+    L->r.setZero(n);
+    L->d.setZero(n);
+    L->invD.setZero(n);
+    L->lmaxK = 2.0;
   }
   r0_.setZero();
   d0_.setZero();

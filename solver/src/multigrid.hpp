@@ -9,7 +9,7 @@
 //    stored as Eigen sparse matrices. The shift (a, s) only combines them, so changing the step
 //    size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
-//    from a few power iterations times 1.1 (and at most the Gershgorin bound 2); the same
+//    from 12 power iterations times 1.1 on the fine level, the Gershgorin bound 2 below; the same
 //    polynomial before and after the coarse correction, so the cycle is symmetric and serves as
 //    a CG preconditioner.
 //  - Cycle: W (two coarse cycles per visit; with 2 x 2 x 2 aggregates a coarse level has 1/6 to
