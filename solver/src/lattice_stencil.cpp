@@ -185,8 +185,8 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
 }
 
 template <class T>
-PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const Code* __restrict dg, T* __restrict out, Weights<T> w,
-                               bool corrector, long x0, long x1) {
+PORESPH_INLINE void updateRow2(const T* __restrict c, long py, const Code* __restrict dg, T* __restrict out,
+                               Weights<T> w, bool corrector, long x0, long x1) {
   const T *n = c - py, *s = c + py;
 #pragma omp simd
   for (long x = x0; x < x1; ++x) {
