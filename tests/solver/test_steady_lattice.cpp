@@ -121,6 +121,20 @@ TEST(SteadyLattice, TwoDimensionsAndNarrowKernelMatchTheGeneralPath) {
   EXPECT_NEAR(a.tau, b.tau, 1e-8 * b.tau);
 }
 
+TEST(SteadyLattice, GradientAlongXMatchesTheGeneralPath) {
+  // The gradient along x in 3-D and in 2-D: the operator, aggregation and closed-form open flux
+  // must not assume z.
+  const auto p3 = latticeColumn(3, {30, 12, 10}, 2e-4, 0, [](int i, int j, int k) {
+    return (i % 7 < 3) && ((j + k) % 4 < 2) && i > 1 && i < 28;
+  });
+  const Pair r3 = solveBoth(p3);
+  EXPECT_TRUE(r3.lattice.lattice_path);
+  EXPECT_NEAR(r3.lattice.tau, r3.general.tau, 1e-8 * r3.general.tau);
+  const auto p2 = latticeColumn(2, {60, 30, 1}, 1e-4, 0, [](int i, int j, int) { return (i % 9 < 4) && (j % 6 < 4); });
+  const Pair r2 = solveBoth(p2);
+  EXPECT_NEAR(r2.lattice.tau, r2.general.tau, 1e-8 * r2.general.tau);
+}
+
 TEST(SteadyLattice, OneThreadEqualsTwoThreads) {
   const auto p = sphereColumn(40, 48, 0.5, 11);  // large enough that both threads work
   poresph::SteadySettings s;
