@@ -311,13 +311,15 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     if (dg[long(s)] >= 0.0) sites.push_back(std::int64_t(s));
   if (sites.empty()) return;
   std::vector<int> unknown(op.sites(), -1);
-  for (std::size_t u = 0; u < sites.size(); ++u) unknown[std::size_t(sites[u])] = int(u);
   const std::array<long, 3> grid1{(nx - 1) / 2, (ny - 1) / 2, nz > 1 ? (nz - 1) / 2 : 1};
   std::vector<std::int64_t> fkey(sites.size());
-  for (std::size_t u = 0; u < sites.size(); ++u) {
-    const long s = long(sites[u]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
-    fkey[u] = (x - 1) / 2 + grid1[0] * ((y - 1) / 2 + grid1[1] * (nz > 1 ? (z - 1) / 2 : 0));
-  }
+  parallelRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
+    for (std::size_t u = u0; u < u1; ++u) {
+      const long s = long(sites[u]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
+      unknown[std::size_t(s)] = int(u);
+      fkey[u] = (x - 1) / 2 + grid1[0] * ((y - 1) / 2 + grid1[1] * (nz > 1 ? (z - 1) / 2 : 0));
+    }
+  });
   const auto& nbr = op.neighbours();
   auto couple0 = [&](int u, auto&& fn) {
     const std::int64_t s = sites[std::size_t(u)];
@@ -335,7 +337,9 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
     L->child.resize(ag.members.size());
-    for (std::size_t q = 0; q < ag.members.size(); ++q) L->child[q] = sites[std::size_t(ag.members[q])];
+    parallelRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
+      for (std::size_t q = q0; q < q1; ++q) L->child[q] = sites[std::size_t(ag.members[q])];
+    });
     L->mass.resize(long(L->key.size()));
     for (std::size_t I = 0; I < L->key.size(); ++I) L->mass[long(I)] = double(L->start[I + 1] - L->start[I]);
     coarse_.push_back(std::move(L));
