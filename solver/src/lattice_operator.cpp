@@ -29,7 +29,7 @@ PORESPH_OP_CLONES
 void row3(const double* __restrict c, const double* __restrict n, const double* __restrict s,
           const double* __restrict b, const double* __restrict t, const double* __restrict nb,
           const double* __restrict nt, const double* __restrict sb, const double* __restrict st,
-          const double* __restrict dg, double* __restrict y, Coef k, long x0, long x1) {
+          const double* __restrict dg, const double* base, double* y, Coef k, long x0, long x1) {
   const bool keep = k.gamma != 0.0;
 #pragma omp simd
   for (long x = x0; x < x1; ++x) {
@@ -39,13 +39,13 @@ void row3(const double* __restrict c, const double* __restrict n, const double* 
     const double corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
     const double kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
     const double ax = k.delta * (k.a * c[x] + k.s * kx);
-    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * y[x] + ax : ax;
+    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * base[x] + ax : ax;
   }
 }
 
 PORESPH_OP_CLONES
 void row2(const double* __restrict c, const double* __restrict n, const double* __restrict s,
-          const double* __restrict dg, double* __restrict y, Coef k, long x0, long x1) {
+          const double* __restrict dg, const double* base, double* y, Coef k, long x0, long x1) {
   const bool keep = k.gamma != 0.0;
 #pragma omp simd
   for (long x = x0; x < x1; ++x) {
@@ -53,7 +53,7 @@ void row2(const double* __restrict c, const double* __restrict n, const double* 
     const double diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
     const double kx = dg[x] * c[x] - (k.w1 * face + k.w2 * diagonal);
     const double ax = k.delta * (k.a * c[x] + k.s * kx);
-    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * y[x] + ax : ax;
+    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * base[x] + ax : ax;
   }
 }
 
@@ -123,11 +123,12 @@ LatticeOperator::LatticeOperator(const LatticeGrid& g, const std::vector<bool>& 
 }
 
 void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
-                            double delta) const {
+                            double delta, const Eigen::VectorXd* basev) const {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
   const double* x = xv.data();
   const double* dg = diag_.data();
   double* y = yv.data();
+  const double* base = basev ? basev->data() : y;
   const Coef k{a, s, gamma, delta, w_[0], w_[1], w_[2]};
   const long rows = ny * nz;
   const int nt = rows * nx < 40000 ? 1 : threads_;
@@ -138,9 +139,9 @@ void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, doub
     const long x0 = xb_[std::size_t(r)], x1 = xe_[std::size_t(r)];
     if (nz > 1)
       row3(x + o, x + o - nx, x + o + nx, x + o - plane, x + o + plane, x + o - nx - plane, x + o - nx + plane,
-           x + o + nx - plane, x + o + nx + plane, dg + o, y + o, k, x0, x1);
+           x + o + nx - plane, x + o + nx + plane, dg + o, base + o, y + o, k, x0, x1);
     else
-      row2(x + o, x + o - nx, x + o + nx, dg + o, y + o, k, x0, x1);
+      row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
   }
 }
 

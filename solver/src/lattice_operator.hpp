@@ -5,7 +5,7 @@
 //   (K x)_i = diag_i x_i - sum_{j dynamic} w_c(ij) x_j   on dynamic sites i, 0 elsewhere,
 // diag_i = sum of w over every particle around i (dynamic or held), b_i = sum over held j of w C_j.
 // The implicit and steady systems are  (a I + s K) x = rhs;  apply() computes
-//   y = gamma y + delta (a I + s K) x
+//   y = gamma base + delta (a I + s K) x   (base = y, or b for a residual)
 // with one 27-point (3-D) or 9-point (2-D) sweep, vectorised, rows split statically over the
 // threads (each site's arithmetic is fixed, so the thread count cannot change a result).
 // Dense vectors hold 0 on every site that is not dynamic; every operation here keeps it so.
@@ -29,9 +29,10 @@ class LatticeOperator {
   LatticeOperator(const LatticeGrid& grid, const std::vector<bool>& dynamic, const std::vector<double>& held,
                   int threads);
 
-  /// y = gamma y + delta (a I + s K) x on dynamic sites (y must not alias x); gamma = 0 ignores y's
-  /// old values.
-  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta) const;
+  /// y = gamma base + delta (a I + s K) x on dynamic sites, base = y when null (y must not alias
+  /// x); gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta,
+             const Eigen::VectorXd* base = nullptr) const;
 
   std::size_t sites() const { return std::size_t(dims_[0] * dims_[1] * dims_[2]); }
   const std::array<long, 3>& dims() const { return dims_; }

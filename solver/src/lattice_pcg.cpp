@@ -45,8 +45,7 @@ LatticePcg::Result LatticePcg::solve(double a, double s, const Eigen::VectorXd& 
     return out;
   }
   mg_.setShift(a, s);
-  r_ = b;
-  op_.apply(x, r_, a, s, 1.0, -1.0);
+  op_.apply(x, r_, a, s, 1.0, -1.0, &b);
   double rnorm = std::sqrt(chunkedDot(r, r, lo, hi, nt));
   const double threshold = tolerance * bnorm;
   if (rnorm <= threshold) {

@@ -192,20 +192,21 @@ struct LatticeMultigrid::Level {
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
 
-  /// y = gamma y + delta (a mass + s K) x.
+  /// y = gamma base + delta (a mass + s K) x, base = y when null.
   void apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma, double delta,
-             int threads) const {
+             int threads, const Eigen::VectorXd* basev = nullptr) const {
     const int* outer = K.outerIndexPtr();
     const int* inner = K.innerIndexPtr();
     const double* val = K.valuePtr();
     const double* x = xv.data();
     double* y = yv.data();
+    const double* base = basev ? basev->data() : y;
     parallelRange(0, size(), threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         double sum = 0.0;
         for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
         const double v = delta * (a * mass[long(i)] * x[i] + s * sum);
-        y[i] = gamma != 0.0 ? gamma * y[i] + v : v;
+        y[i] = gamma != 0.0 ? gamma * base[i] + v : v;
       }
     });
   }
@@ -215,6 +216,7 @@ namespace {
 
 /// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
 /// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch.
+/// A(in, out, gamma, delta, base) computes out = gamma base + delta A in (base = out when null).
 template <class Apply, class InvD>
 void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& r,
                Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms, std::size_t lo,
@@ -222,18 +224,17 @@ void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd
   const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
-  parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) r[long(i)] = b[long(i)];
-  });
-  if (!zero_start) A(x, r, 1.0, -1.0);
+  // From x = 0 the first residual is b itself: no sweep, no copy.
+  if (!zero_start) A(x, r, 1.0, -1.0, &b);
+  const Eigen::VectorXd& r0 = zero_start ? b : r;
   parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
-      d[long(i)] = invd(i) * r[long(i)] / theta;
+      d[long(i)] = invd(i) * r0[long(i)] / theta;
       x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
     }
   });
   for (int k = 1; k < ms.degree; ++k) {
-    A(d, r, 1.0, -1.0);
+    A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
     const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
     parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
@@ -434,7 +435,9 @@ void LatticeMultigrid::smoothFine(const Eigen::VectorXd& b, Eigen::VectorXd& x, 
   const double* dg = op_.diag().data();
   const double a = a_, s = s_;
   const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
-  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d) { op_.apply(in, out, a, s, g, d); },
+  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              op_.apply(in, out, a, s, g, d, base);
+            },
             [&](std::size_t i) {
               const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
               return D > 0.0 ? 1.0 / D : 0.0;
@@ -443,7 +446,9 @@ void LatticeMultigrid::smoothFine(const Eigen::VectorXd& b, Eigen::VectorXd& x, 
 }
 
 void LatticeMultigrid::smoothCoarse(Level& L, bool zero_start) {
-  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d) { L.apply(in, out, a_, s_, g, d, threads_); },
+  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              L.apply(in, out, a_, s_, g, d, threads_, base);
+            },
             [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0, L.size(),
             threads_);
 }
@@ -475,14 +480,10 @@ void LatticeMultigrid::cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::Vec
   else
     smoothCoarse(*L, true);
   // Residual, restricted by summing over each coarse unknown's children.
-  const std::size_t lo = fine ? op_.begin() : 0, hi = fine ? op_.end() : L->size();
-  parallelRange(lo, hi, threads_, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) res[long(i)] = b[long(i)];
-  });
   if (fine)
-    op_.apply(x, res, a_, s_, 1.0, -1.0);
+    op_.apply(x, res, a_, s_, 1.0, -1.0, &b);
   else
-    L->apply(x, res, a_, s_, 1.0, -1.0, threads_);
+    L->apply(x, res, a_, s_, 1.0, -1.0, threads_, &b);
   parallelRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t I = i0; I < i1; ++I) {
       double sum = 0.0;
