@@ -42,7 +42,7 @@ class AlignedArray {
  public:
   static constexpr std::size_t kGuard = kVectorBytes / sizeof(T);
   AlignedArray() = default;
-  explicit AlignedArray(std::size_t n) : n_(n) {
+  explicit AlignedArray(std::size_t n) {
     const std::size_t bytes = (n + 2 * kGuard) * sizeof(T);
     void* p = std::aligned_alloc(kVectorBytes, (bytes + kVectorBytes - 1) / kVectorBytes * kVectorBytes);
     if (!p) throw std::bad_alloc();
@@ -50,7 +50,6 @@ class AlignedArray {
     std::fill_n(mem_.get(), n + 2 * kGuard, T(0));
   }
   T* data() const { return mem_.get() + kGuard; }
-  std::size_t size() const { return n_; }
   T& operator[](std::size_t i) const { return data()[i]; }
 
  private:
@@ -58,7 +57,6 @@ class AlignedArray {
     void operator()(T* p) const { std::free(p); }
   };
   std::unique_ptr<T, Free> mem_;
-  std::size_t n_ = 0;
 };
 
 template <class T>
@@ -80,10 +78,10 @@ inline __attribute__((always_inline)) T diagonal(Code k, Weights<T> w) {
 
 // Row kernels over x in [x0, x1), inlined into the cloned functions below. pairRow: the pair
 // sums q = c[x-1] + c[x+1] (each row's are shared by three rows of sums); sumsRow: H and K of a
-// row from the rows py before and after and their pair sums; updateRow3: the 3-D predictor (out = C + dt f) or
-// corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the
-// own plane; updateRow2: the 2-D 9-point update. Held and empty sites (code kHeld) keep their
-// value.
+// row from the rows py before and after and their pair sums; updateRow3: the 3-D predictor
+// (out = C + dt f) or corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and
+// above and K of the own plane; updateRow2: the 2-D 9-point update. Held and empty sites (code
+// kHeld) get f = 0 and so keep their value exactly.
 #define PORESPH_INLINE inline __attribute__((always_inline))
 
 template <class T>
