@@ -187,7 +187,7 @@ struct LatticeMultigrid::Level {
   std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
   std::vector<std::int64_t> key;    // block on this level's grid
   std::array<long, 3> grid{1, 1, 1};
-  double lmaxK = 2.0, lmax = 2.0;
+  double lmax = 2.0;               // upper end of the smoothing interval (Gershgorin)
   Eigen::VectorXd x, b, r, d, e;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
@@ -389,7 +389,6 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->r.setZero(n);
     L->d.setZero(n);
     L->invD.setZero(n);
-    L->lmaxK = 2.0;
   }
   r0_.setZero();
   d0_.setZero();
@@ -403,20 +402,11 @@ std::size_t LatticeMultigrid::unknowns(std::size_t level) const {
   return level == 0 ? op_.dynamicCount() : coarse_[level - 1]->size();
 }
 
-std::size_t LatticeMultigrid::bytes() const {
-  std::size_t b = std::size_t(r0_.size() + d0_.size()) * sizeof(double);
-  for (const auto& L : coarse_)
-    b += std::size_t(L->K.nonZeros()) * (sizeof(double) + sizeof(int)) + L->size() * (8 * sizeof(double) + 2 * 8 + 4) +
-         L->child.size() * 8;
-  return b;
-}
-
 void LatticeMultigrid::setShift(double a, double s) {
   if (a == a_ && s == s_) return;
   a_ = a;
   s_ = s;
   for (auto& L : coarse_) {
-    L->lmax = a > 0.0 ? std::max(1.0, L->lmaxK) : L->lmaxK;
     for (long i = 0; i < L->invD.size(); ++i) {
       const double D = a * L->mass[i] + s * L->kdiag[i];
       L->invD[i] = D > 0.0 ? 1.0 / D : 0.0;

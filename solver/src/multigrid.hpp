@@ -57,8 +57,6 @@ class LatticeMultigrid {
   /// Levels including the fine one, and the unknowns of each.
   std::size_t levels() const;
   std::size_t unknowns(std::size_t level) const;
-  /// Bytes held by the coarse levels, the fine-level scratch vectors included.
-  std::size_t bytes() const;
 
  private:
   struct Level;
