@@ -1,9 +1,12 @@
-// Closed-pore detection: union-find over the interaction graph (pairs with 0 < r < 2h), then a
-// fluid particle is open when its component holds a boundary particle.
+// Closed-pore detection. Uniform lattice sets (what mkmedium writes): a flood fill on the dense
+// box (lattice_connectivity.cpp), 7 times faster than the general method at 256^3 and one byte per
+// site. Any other set: union-find over the interaction graph (pairs with 0 < r < 2h) from a cell
+// list; a fluid particle is open when its component holds a boundary particle.
 #include "poresph/connectivity.hpp"
 
 #include <numeric>
 
+#include "lattice_connectivity.hpp"
 #include "neighbours.hpp"
 #include "validate.hpp"
 
@@ -25,9 +28,9 @@ struct DisjointSets {
 };
 }  // namespace
 
-Connectivity findConnectivity(const ParticleSet& particles, double h) {
-  detail::validateParticles(particles);
-  detail::requirePositive(h, "smoothing length h");
+namespace detail {
+
+Connectivity unionFindConnectivity(const ParticleSet& particles, double h) {
   const std::size_t n = particles.size();
   detail::CellList cells(particles.position, particles.dim, 2.0 * h);
   DisjointSets sets(n);
@@ -53,6 +56,16 @@ Connectivity findConnectivity(const ParticleSet& particles, double h) {
     }
   }
   return c;
+}
+
+}  // namespace detail
+
+Connectivity findConnectivity(const ParticleSet& particles, double h) {
+  detail::validateParticles(particles);
+  detail::requirePositive(h, "smoothing length h");
+  // Only which weight classes interact matters here, not the weights: any positive D_e will do.
+  if (const auto grid = detail::detectLattice(particles, h, 1.0)) return detail::latticeConnectivity(particles, *grid);
+  return detail::unionFindConnectivity(particles, h);
 }
 
 }  // namespace poresph

@@ -1,5 +1,6 @@
 #pragma once
-// findConnectivity (connectivity.hpp) for a uniform lattice set, by flood fill on its dense box:
+// The two implementations behind findConnectivity (connectivity.hpp), which picks the first when
+// the set is a uniform lattice. latticeConnectivity: flood fill on the set's dense box:
 // two particles are connected when they interact, i.e. when the weight class of their offset is
 // nonzero (0 < r < 2h). One breadth-first search from the inlet sites and one from the outlet
 // sites through every present site; a fluid particle is open when either reaches it, and the set
@@ -13,5 +14,8 @@
 namespace poresph::detail {
 
 Connectivity latticeConnectivity(const ParticleSet& particles, const LatticeGrid& grid);
+
+/// Any particle set: union-find over the pairs with 0 < r < 2h from a cell list (connectivity.cpp).
+Connectivity unionFindConnectivity(const ParticleSet& particles, double h);
 
 }  // namespace poresph::detail

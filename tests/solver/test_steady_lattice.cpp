@@ -154,7 +154,7 @@ TEST(SteadyLattice, FloodFillConnectivityEqualsTheCellListUnionFind) {
       const auto grid = poresph::detail::detectLattice(p, h * p.dx, 1e-9);
       ASSERT_TRUE(grid.has_value());
       const auto a = poresph::detail::latticeConnectivity(p, *grid);
-      const auto b = poresph::findConnectivity(p, h * p.dx);
+      const auto b = poresph::detail::unionFindConnectivity(p, h * p.dx);
       EXPECT_EQ(a.open, b.open) << "h = " << h;
       EXPECT_EQ(a.closed_count, b.closed_count);
       EXPECT_EQ(a.spans, b.spans);
