@@ -5,16 +5,19 @@
 //       `particles` open fluid particles, times `steps` Heun steps (2 operator evaluations each)
 //       and prints particle-neighbour interactions per second and seconds per 1,000 steps;
 //       path=implicit times `steps` BDF2 steps of `factor` x Heun's dt instead (after the
-//       backward-Euler start) and prints CG iterations per step.
-//   bench steady sites=100 threads=2
-//       solveSteady on a porous sites^3 column (n ~ 0.45), timed.
+//       backward-Euler start) and prints CG iterations per step (general=1: the assembled
+//       Jacobi-CG operator instead of the lattice multigrid one; tol= CG's relative residual).
+//   bench steady sites=100 threads=2 general=0|1 tol=1e-10
+//       solveSteady on a porous sites^3 column (n ~ 0.45), timed (general=1: the assembled path).
 //   bench stream threads=2 mb=256
 //       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,250 Heun steps).
 //   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 | spt=50,100,200 tol=1e-6 heun=1 tv=0.2
-//       the paper's column with the implicit integrator at each dt = factor x Heun's step (or each
+//                  sites=0 general=0|1
+//       the paper's column (sites=N: the N^3 column of the steady mode; general=1: the assembled
+//       operator) with the implicit integrator at each dt = factor x Heun's step (or each
 //       number of steps per unit T_v): steps,
 //       CG iterations, wall and CPU time, fitted tau and its difference from Heun's (heun=1 runs
 //       the Heun reference on the lattice path first).
@@ -36,11 +39,14 @@ int main(int argc, char** argv) {
     if (mode == "stream") return runStream(args);
     if (mode == "steady") return runSteady(args);
     if (mode == "implicit") return runImplicit(args);
-    std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200]\n"
-                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6] [heun=1]\n"
-                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2]\n"
+    std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200] [float=0|1]\n"
+                         "                  [factor=50] [general=0|1] [tol=1e-6]\n"
+                         "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6]\n"
+                         "                      [heun=1] [tv=0.2] [sites=0] [general=0|1]\n"
+                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2] [float=0|1]\n"
                          "       bench stream [threads=2] [mb=256]\n"
-                         "       bench steady [sites=100] [threads=2]\n");
+                         "       bench steady [sites=100] [threads=2] [general=0|1] [tol=1e-10]\n"
+                         "(see the comment at the top of tools/bench/bench.cpp)\n");
     return 2;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench: %s\n", e.what());

@@ -3,11 +3,14 @@
 /// Transient SPH diffusion of METHOD.md section 3: C = 1 on the open fluid particles at t = 0,
 /// boundary particles held at C = 0, integrated with Heun's predictor-corrector; slice-averaged
 /// profiles recorded at the requested time factors T_v = D_e t / L^2.
-/// Heun is the default; BDF2 and Crank-Nicolson are implicit (preconditioned CG each step on the
-/// general sparse operator), their step not bound by beta: see docs/PERFORMANCE.md for choosing dt.
-/// Two implementations of the explicit operator, chosen automatically: a fixed-weight stencil when every
-/// particle sits on the dx lattice with one volume and one diffusivity and h <= dx, else the general
-/// sparse operator over a cell-list neighbour search (any positions, per-particle D and V).
+/// Heun is the default; BDF2 and Crank-Nicolson are implicit (one preconditioned CG solve per
+/// step), their step not bound by beta: see docs/PERFORMANCE.md for choosing dt.
+/// Two implementations of every integrator, chosen automatically: when every particle sits on the
+/// dx lattice with one volume and one diffusivity and h <= dx, a fixed-weight stencil on a dense
+/// box (Heun: one fused sweep per step; implicit: matrix-free CG with an aggregation-multigrid
+/// preconditioner); else the general sparse operator over a cell-list neighbour search (any
+/// positions, per-particle D and V; implicit: Jacobi-preconditioned CG). `general_path` forces
+/// the second.
 ///
 /// \code
 ///   poresph::TransientSettings s;
@@ -58,7 +61,7 @@ struct TransientSettings {
                                     ///< dynamic (for sets without boundary particles, e.g. conservation checks)
   bool profile_closed = false;      ///< also average closed fluid particles (at their initial C) into the
                                     ///< profiles, as the paper did: shows how closed pores spoil the fit
-  bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice stencil applies
+  bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice path applies
   bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
                                     ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
                                     ///< general path.
