@@ -288,6 +288,23 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
   }
 }
 
+TEST(SphdiffCli, FloatStateGivesTheSameTauToAboutTenToTheMinusFive) {
+  const fs::path dir = freshDir("float");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  const std::string common = (dir / "medium.vdb").string() + " --tv 0.05,0.1 --no-steady --quiet --report ";
+  const RunResult d = sphdiff(dir, common + (dir / "double.json").string());
+  const RunResult f = sphdiff(dir, common + (dir / "float.json").string() + " --float-state");
+  ASSERT_EQ(d.status, 0) << d.err;
+  ASSERT_EQ(f.status, 0) << f.err;
+  const nlohmann::json jd = nlohmann::json::parse(slurp(dir / "double.json"));
+  const nlohmann::json jf = nlohmann::json::parse(slurp(dir / "float.json"));
+  EXPECT_FALSE(jd["settings"]["float_state"].get<bool>());
+  EXPECT_TRUE(jf["settings"]["float_state"].get<bool>());
+  const double td = jd["tau"].get<double>(), tf = jf["tau"].get<double>();
+  EXPECT_NE(td, tf);  // the flag reached the solver
+  EXPECT_NEAR(tf, td, 1e-4 * td);
+}
+
 TEST(SphdiffCli, N1CheckRunsTheControlColumn) {
   const fs::path dir = freshDir("n1");
   const RunResult r = sphdiff(dir, "--n1-check --dim 2 --csv-prefix " + (dir / "n1").string());

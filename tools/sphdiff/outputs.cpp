@@ -143,6 +143,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"tau_at", o.analysis.tau_at != 0.0 ? json(o.analysis.tau_at) : json(nullptr)},
                    {"steady", o.analysis.steady},
                    {"profile_closed", t.profile_closed},
+                   {"float_state", t.single_precision},
                    {"threads", t.threads},
                    {"rule", {{"max_slope", o.analysis.rule.max_slope},
                              {"min_r2", o.analysis.rule.min_r2},
