@@ -1,9 +1,9 @@
 #pragma once
 // Recognises a particle set on the dx lattice with one volume and one diffusivity (what mkmedium
-// emits) and maps it onto a dense, padded box of sites, for the matrix-free steady and implicit
-// solvers. The rules are those of makeLatticeStepper (lattice_stencil.cpp): every position within
-// 1e-6 dx of a site centre, volumes within 1e-12, identical diffusivities, h <= dx, at most one
-// particle per site and a box at most 64 x the set (+ 1e6 sites).
+// emits) and maps it onto a dense, padded box of sites: the one set of rules behind every lattice
+// path (the Heun stencil, the implicit and steady matrix-free solvers, the flood-fill
+// connectivity). Every position within 1e-6 dx of a site centre, volumes within 1e-12, identical
+// diffusivities, h <= dx, at most one particle per site and a box at most 64 x the set (+ 1e6 sites).
 //
 //   std::optional<LatticeGrid> g = detectLattice(particles, h, D_e);
 //   if (g) site = g->site[i];   // dense index x + nx (y + ny z), one padding site on each side

@@ -20,11 +20,12 @@
 #include <cstdlib>
 #include <memory>
 #include <new>
+#include <optional>
 #include <vector>
 
 #include <omp.h>
 
-#include "poresph/kernel.hpp"
+#include "lattice_detect.hpp"
 #include "sph_operator.hpp"
 #include "stepper.hpp"
 #include "team_barrier.hpp"
@@ -222,20 +223,20 @@ class LatticeStepper final : public Stepper {
   static constexpr long kLanes = long(kVectorBytes / sizeof(T));
 
  public:
-  /// idx: lattice index of each particle (0-based, x fastest); n: the lattice's extent.
-  LatticeStepper(const StepperInput& in, const std::vector<std::array<long, 3>>& idx, std::array<long, 3> n,
-                 std::array<double, 3> w, int threads)
-      : w_(w), threads_(threads) {
+  /// grid: the set's dense box (lattice_detect.hpp), whose site numbering is rebased onto this
+  /// stepper's padded rows.
+  LatticeStepper(const StepperInput& in, LatticeGrid grid, int threads) : w_(grid.w), threads_(threads) {
     const ParticleSet& p = *in.particles;
-    const bool planar = n[2] == 1;
-    stride_ = (n[0] + 1 + kLanes - 1) / kLanes * kLanes;  // at least one padding site per row
-    ny_ = n[1] + 2;
-    nz_ = planar ? 1 : n[2] + 2;
+    const long gx = grid.dims[0], gy = grid.dims[1];
+    const bool planar = grid.dims[2] == 1;
+    stride_ = (gx - 1 + kLanes - 1) / kLanes * kLanes;  // at least one padding site per row
+    ny_ = gy;
+    nz_ = grid.dims[2];
     plane_ = stride_ * ny_;
     const std::size_t cells = std::size_t(plane_ * nz_);
-    site_.resize(p.size());
-    for (std::size_t i = 0; i < p.size(); ++i)
-      site_[i] = idx[i][0] + stride_ * ((idx[i][1] + 1) + ny_ * (planar ? 0 : idx[i][2] + 1));
+    // The box pads x on both sides; here x = 0 is the first real site and the row's tail pads it.
+    site_ = std::move(grid.site);
+    for (std::int64_t& s : site_) s = s % gx - 1 + stride_ * (s / gx);
     c_ = AlignedArray<T>(cells);
     code_ = AlignedArray<Code>(cells);
     std::fill_n(code_.data(), cells, kHeld);
@@ -424,7 +425,7 @@ class LatticeStepper final : public Stepper {
   };
 
   long stride_ = 0, ny_ = 0, nz_ = 0, plane_ = 0;  // row stride, rows and planes (padding included)
-  std::vector<long> site_;                                  // particle -> dense site
+  std::vector<std::int64_t> site_;                          // particle -> dense site
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;
   int threads_;
@@ -441,47 +442,11 @@ class LatticeStepper final : public Stepper {
 }  // namespace
 
 std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in) {
-  const ParticleSet& p = *in.particles;
-  const double dx = p.dx;
-  if (in.h > dx * (1.0 + 1e-12)) return nullptr;  // the stencil would reach beyond the 3^d cube
-  const double v0 = p.volume[0], d0 = p.diffusivity[0];
-  std::vector<std::array<long, 3>> idx(p.size());
-  std::array<long, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (std::abs(p.volume[i] - v0) > 1e-12 * v0 || p.diffusivity[i] != d0) return nullptr;
-    for (int a = 0; a < p.dim; ++a) {
-      const double u = (p.position[i][a] - p.lo[a]) / dx - 0.5;
-      const double k = std::round(u);
-      if (std::abs(u - k) > 1e-6) return nullptr;
-      idx[i][a] = long(k);
-    }
-    for (int a = 0; a < 3; ++a) {
-      lo[a] = i == 0 ? idx[i][a] : std::min(lo[a], idx[i][a]);
-      hi[a] = i == 0 ? idx[i][a] : std::max(hi[a], idx[i][a]);
-    }
-  }
-  std::array<long, 3> n{1, 1, 1};
-  for (int a = 0; a < p.dim; ++a) n[a] = hi[a] - lo[a] + 1;
-  // A dense array far larger than the set (a sparse scatter of lattice particles) is not worth it.
-  const double padded = double(n[0] + 8) * double(n[1] + 2) * double(p.dim == 3 ? n[2] + 2 : 1);
-  if (padded > 64.0 * double(p.size()) + 1e6) return nullptr;
-  std::vector<std::uint8_t> taken(std::size_t(n[0] * n[1] * n[2]), 0);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (int a = 0; a < 3; ++a) idx[i][a] -= lo[a];
-    if (taken[std::size_t(idx[i][0] + n[0] * (idx[i][1] + n[1] * idx[i][2]))]++)
-      return nullptr;  // two particles on one site: not a lattice set
-  }
-  // Weights V K F(r), K = 4 D D / (D + D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
-  const CubicSpline kernel(p.dim, in.h);
-  const double D = in.D_e * d0, lim = kernel.support() * (1.0 - kSupportTolerance);
-  std::array<double, 3> w{0, 0, 0};
-  for (int cls = 1; cls <= 3; ++cls) {
-    const double r = std::sqrt(double(cls)) * dx;
-    if (r * r < lim * lim) w[std::size_t(cls - 1)] = v0 * 4.0 * D * D / (D + D) * kernel.F(r);
-  }
-  const int threads = threadsFor(p.size(), in.threads);
-  if (in.single_precision) return std::make_unique<LatticeStepper<float>>(in, idx, n, w, threads);
-  return std::make_unique<LatticeStepper<double>>(in, idx, n, w, threads);
+  std::optional<LatticeGrid> grid = detectLattice(*in.particles, in.h, in.D_e);
+  if (!grid) return nullptr;
+  const int threads = threadsFor(in.particles->size(), in.threads);
+  if (in.single_precision) return std::make_unique<LatticeStepper<float>>(in, std::move(*grid), threads);
+  return std::make_unique<LatticeStepper<double>>(in, std::move(*grid), threads);
 }
 
 }  // namespace poresph::detail
