@@ -45,6 +45,7 @@ namespace {
 /// The general sparse operator: unknowns in cell-list order, K assembled, Jacobi CG.
 class GeneralSystem {
  public:
+  static constexpr bool kLattice = false;
   GeneralSystem(const StepperInput& in, double tolerance)
       : sys_(buildSphSystem(*in.particles, *in.dynamic, *in.c, in.D_e, in.h, in.threads)) {
     const long n = sys_.A.rows();
@@ -105,6 +106,7 @@ class GeneralSystem {
 /// A uniform lattice set: dense vectors over the padded box, M = I after dividing by V.
 class LatticeSystem {
  public:
+  static constexpr bool kLattice = true;
   LatticeSystem(const StepperInput& in, LatticeGrid grid, double tolerance)
       : op_(grid, *in.dynamic, *in.c, threadsFor(in.particles->size(), in.threads)),
         pcg_(op_),
@@ -178,6 +180,7 @@ class ImplicitStepper final : public Stepper {
   std::size_t interactions() const override { return sys().interactions(); }
   long linearIterations() const override { return iterations_; }
   long linearSolves() const override { return solves_; }
+  bool onLattice() const override { return System::kLattice; }
 
  private:
   System& sys() { return *sys_; }

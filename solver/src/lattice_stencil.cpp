@@ -324,6 +324,7 @@ class LatticeStepper final : public Stepper {
   }
 
   std::size_t interactions() const override { return interactions_; }
+  bool onLattice() const override { return true; }
 
  private:
   Weights<T> weights(long k, long steps, double dt, double dt_last) const {

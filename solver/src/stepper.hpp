@@ -4,7 +4,7 @@
 //   C~ = C + dt f(C),   C(t + dt) = (C + C~ + dt f(C~)) / 2,
 // has two implementations: the general sparse operator (any particle set) and the lattice stencil
 // (particles on the dx lattice with uniform volume and diffusivity). The implicit schemes (BDF2,
-// Crank-Nicolson) run on the general sparse operator.
+// Crank-Nicolson) run on the matrix-free lattice operator for such sets, else on the general one.
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -28,6 +28,9 @@ class Stepper {
   /// Implicit steppers: linear solves and CG iterations so far (0 for Heun).
   virtual long linearSolves() const { return 0; }
   virtual long linearIterations() const { return 0; }
+  /// True when the operator runs on the dense lattice (the Heun stencil, or the implicit schemes'
+  /// matrix-free operator); false for the general sparse operator.
+  virtual bool onLattice() const { return false; }
 };
 
 /// Both steppers start from c[i] on dynamic particles and hold every other particle at c[j].

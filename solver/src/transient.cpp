@@ -150,8 +150,8 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
       stepper = detail::makeImplicitStepper(in, s.integrator, s.cg_tolerance, !s.general_path);
     else if (!s.general_path)
       stepper = detail::makeLatticeStepper(in);
-    r.lattice_path = !implicit && stepper != nullptr;
     if (!stepper) stepper = detail::makeSparseStepper(in);
+    r.lattice_path = stepper->onLattice();
     r.n_interactions = stepper->interactions();
   }
 

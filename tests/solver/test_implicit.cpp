@@ -72,11 +72,31 @@ TEST(Implicit, InlineCirclesTauWithinHalfPercentOfHeunAtTenToHundredTimesFewerSt
     std::printf("%s: %ld steps (Heun %ld), %ld CG iterations, tau %.6f (Heun %.6f), rel. diff %.2e\n", name(integ),
                 r.steps, heun.steps, r.cg_iterations, tau, tau_h, (tau - tau_h) / tau_h);
     EXPECT_LE(double(r.steps) * factor, double(heun.steps) + factor);
-    EXPECT_FALSE(r.lattice_path);
+    EXPECT_TRUE(r.lattice_path);  // the in-line array is a uniform lattice set: matrix-free multigrid CG
     EXPECT_EQ(r.integrator, integ);
     EXPECT_LT(std::abs(tau - tau_h) / tau_h, 0.005) << name(integ);
     EXPECT_NEAR(r.profiles[0].tv, 0.2, 0.0);
     }
+}
+
+// lattice_path names the operator that ran: the lattice one for a lattice set unless general_path
+// forces the sparse one, for either implicit scheme; both give the same profile to CG's tolerance.
+TEST(Implicit, LatticePathReportsTheOperatorThatRan) {
+  const auto p = inlineCircles();
+  for (Integrator integ : {Integrator::BDF2, Integrator::CrankNicolson}) {
+    poresph::TransientSettings s;
+    s.output_tv = {0.05};
+    s.integrator = integ;
+    s.dt_factor = 100.0;
+    s.cg_tolerance = 1e-9;
+    const auto lattice = poresph::runTransient(p, s);
+    s.general_path = true;
+    const auto general = poresph::runTransient(p, s);
+    EXPECT_TRUE(lattice.lattice_path) << name(integ);
+    EXPECT_FALSE(general.lattice_path) << name(integ);
+    EXPECT_EQ(lattice.steps, general.steps);
+    EXPECT_LT(maxDiff(lattice.profiles[0], general.profiles[0]), 1e-6) << name(integ);
+  }
 }
 
 // Mass (sum of C over the open particles) falls at every output time, even at 100 x Heun's step,

@@ -81,7 +81,7 @@ struct TransientResult {
   std::vector<Profile> profiles;              ///< one per output time
   std::vector<std::vector<double>> snapshots; ///< per snapshot time: C of every particle (input order)
   std::vector<bool> open;                     ///< per particle: dynamic fluid (connected to a boundary)
-  bool lattice_path = false;                  ///< the lattice stencil ran (else the general sparse operator)
+  bool lattice_path = false;                  ///< the lattice operator ran (Heun stencil or implicit matrix-free CG)
   double dt = 0.0, beta = 0.0, h = 0.0;       ///< dt: the step used (implicit: before splitting intervals evenly)
   double dt_explicit = 0.0;                   ///< beta h^2 / D_max (= dt for Heun)
   Integrator integrator = Integrator::Heun;
