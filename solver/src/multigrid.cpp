@@ -1,5 +1,5 @@
 // LatticeMultigrid: aggregation (block pieces connected by the level's couplings), Galerkin
-// coarse operators from the fine couplings, Chebyshev smoothing, the V-cycle.
+// coarse operators from the fine couplings, Chebyshev smoothing, the W-cycle.
 #include "multigrid.hpp"
 
 #include <algorithm>

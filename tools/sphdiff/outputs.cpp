@@ -172,7 +172,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
     j["steady"] = {{"connected", r.steady->connected},   {"flux", r.steady->flux},
                    {"flux_open", r.steady->flux_open},   {"porosity_open", r.steady->porosity_open},
                    {"iterations", r.steady->iterations}, {"residual", r.steady->residual},
-                   {"wall_seconds", r.steady->wall_seconds}};
+                   {"lattice_path", r.steady->lattice_path}, {"wall_seconds", r.steady->wall_seconds}};
   else
     j["steady"] = nullptr;
 
@@ -207,6 +207,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
     j["transient"] = {{"dt", r.transient.dt},
                       {"beta", r.transient.beta},
                       {"integrator", integratorName(r.transient.integrator)},
+                      {"lattice_path", r.transient.lattice_path},
                       {"dt_explicit", r.transient.dt_explicit},
                       {"linear_solves", r.transient.linear_solves},
                       {"cg_iterations", r.transient.cg_iterations},

@@ -5,7 +5,7 @@
 /// with J_open the flux through the same column with no solid. Two paths, chosen automatically:
 ///  - lattice sets (every particle on the dx lattice, one volume, one diffusivity, h <= dx: what
 ///    mkmedium emits): flood-fill connectivity on the dense box, a matrix-free 27-point operator
-///    and conjugate gradients preconditioned by an aggregation multigrid V-cycle
+///    and conjugate gradients preconditioned by an aggregation multigrid W-cycle
 ///    (solver/src/multigrid.hpp); 100^3 sites in about a second, 256^3 in a few GB;
 ///  - any other set: the general sparse operator (cell-list neighbours) with Eigen's conjugate
 ///    gradients and a diagonal preconditioner.
