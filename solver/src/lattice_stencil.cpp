@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <optional>
@@ -77,30 +78,50 @@ inline __attribute__((always_inline)) T diagonal(Code k, Weights<T> w) {
   return w.w1 * T(k & 7) + (w.w2 * T((k >> 3) & 15) + w.w3 * T((k >> 7) & 15));
 }
 
-// Row kernels over x in [x0, x1), inlined into the cloned functions below. pairRow: the pair
-// sums q = c[x-1] + c[x+1] (each row's are shared by three rows of sums); sumsRow: H and K of a
-// row from the rows py before and after and their pair sums; updateRow3: the 3-D predictor
-// (out = C + dt f) or corrector (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and
-// above and K of the own plane; updateRow2: the 2-D 9-point update. Held and empty sites (code
-// kHeld) get f = 0 and so keep their value exactly.
+// Kernels inlined into the cloned functions below. sumsRows: H and K of rows of a plane;
+// updateRow3 (over x in [x0, x1)): the 3-D predictor (out = C + dt f) or corrector
+// (out = (out + C~ + dt f(C~)) / 2) from H of the planes below and above and K of the own plane;
+// updateRow2: the 2-D 9-point update. Held and empty sites (code kHeld) get f = 0 and so keep
+// their value exactly.
 #define PORESPH_INLINE inline __attribute__((always_inline))
 
+// H and K of the rows [a, b) of plane c, walked by columns of one vector: each row's C and pair
+// sum q = c[x-1] + c[x+1] are loaded once and kept in registers for the two rows after it, so a
+// vector costs three loads (C and its x neighbours) and two stores, against eight loads and three
+// stores for a row-by-row pass with a ring of pair sums (10 % less time a step). The vector
+// extension type spells the column walk out: GCC does not vectorise it from scalar loops.
 template <class T>
-PORESPH_INLINE void pairRow(const T* __restrict c, T* __restrict q, long x0, long x1) {
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) q[x] = c[x - 1] + c[x + 1];
-}
-
-template <class T>
-PORESPH_INLINE void sumsRow(const T* __restrict c, const T* __restrict q, long py, T* __restrict H, T* __restrict K,
-                            Weights<T> w, long x0, long x1) {
-  const T *n = c - py, *s = c + py, *qn = q - py, *qs = q + py;
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) {
-    const T p1 = q[x] + (n[x] + s[x]);
-    const T p2 = qn[x] + qs[x];
-    H[x] = w.w1 * c[x] + (w.w2 * p1 + w.w3 * p2);
-    K[x] = w.w1 * p1 + w.w2 * p2;
+PORESPH_INLINE void sumsRows(const T* __restrict c, long sx, T* __restrict H, T* __restrict K, Weights<T> w, long a,
+                             long b) {
+  typedef T V __attribute__((vector_size(kVectorBytes)));
+  constexpr long lanes = long(kVectorBytes / sizeof(T));
+  // Unaligned loads (the x neighbours) by memcpy; the value goes out by reference, since
+  // returning a 64-byte vector from a function not compiled for AVX-512 changes the ABI.
+  const auto load = [](V& v, const T* p) { std::memcpy(&v, p, sizeof v); };
+  const auto pair = [&](V& q, const T* p) {
+    V l, r;
+    load(l, p - 1);
+    load(r, p + 1);
+    q = l + r;
+  };
+  for (long x = 0; x < sx; x += lanes) {
+    const T* col = c + x;
+    V cm, c0, qm, q0;
+    load(cm, col + sx * (a - 1));
+    load(c0, col + sx * a);
+    pair(qm, col + sx * (a - 1));
+    pair(q0, col + sx * a);
+    for (long y = a; y < b; ++y) {
+      const T* r = col + sx * (y + 1);
+      V cp, qp;
+      load(cp, r);
+      pair(qp, r);
+      const V p1 = q0 + (cm + cp), p2 = qm + qp;
+      const V h = w.w1 * c0 + (w.w2 * p1 + w.w3 * p2), k = w.w1 * p1 + w.w2 * p2;
+      std::memcpy(H + sx * y + x, &h, sizeof h);
+      std::memcpy(K + sx * y + x, &k, sizeof k);
+      cm = c0, c0 = cp, qm = q0, q0 = qp;
+    }
   }
 }
 
@@ -141,7 +162,6 @@ struct PlaneStep {
   T* ct;
   bool copy;       // the own plane has no dynamic site: C~ = C
   T *hct, *kct;    // H, K of C~ (null: not needed)
-  T *pn, *pt;      // pair sums of C above and of C~ (zero on the padding rows)
   const T *qb, *qa, *qk, *qc;  // corrector: H of C~ below and above, K, C~, codes -> C in place
   const Code* qdg;
   T* out;
@@ -154,31 +174,20 @@ constexpr long kChunkRows = 8;
 template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
   const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
-  long pn = 1, pt = 1;                     // the next rows of pair sums due
   for (long a = 1; a < last; a += kChunkRows) {
     // Rows [a, b) of the plane above and the own plane, then the lagging rows [la, lb) of C~'s
     // sums and the corrector (row y needs C~ of row y + 1). Each pass is one loop over the rows'
     // sites, padding included: held and empty sites keep their value through the same arithmetic.
     const long b = std::min(a + kChunkRows, last), la = std::max(1L, a - 1), lb = b == last ? last : b - 1;
     const long o = sx * a, n = sx * (b - a), lo = sx * la, ln = sx * (lb - la);
-    if (p.cn) {
-      const long e = std::min(b + 1, last);
-      pairRow(p.cn, p.pn, sx * pn, sx * e);
-      pn = e;
-      sumsRow(p.cn + o, p.pn + o, sx, p.hn + o, p.kn + o, p.w, 0, n);
-    }
+    if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, a, b);
     if (p.ct) {
       if (p.copy)
         std::copy_n(p.c + o, n, p.ct + o);
       else
         updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
     }
-    if (p.hct) {
-      const long e = std::min(lb + 1, last);
-      pairRow(p.ct, p.pt, sx * pt, sx * e);
-      pt = e;
-      sumsRow(p.ct + lo, p.pt + lo, sx, p.hct + lo, p.kct + lo, p.w, 0, ln);
-    }
+    if (p.hct) sumsRows(p.ct, sx, p.hct, p.kct, p.w, la, lb);
     if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
 }
@@ -357,7 +366,7 @@ class LatticeStepper final : public Stepper {
    public:
     Wavefront(LatticeStepper& s, int id, int nt)
         : s_(s), id_(id), nt_(nt), sx_(s.stride_), ny_(s.ny_), nz_(s.nz_), plane_(s.plane_),
-          z0_(1 + (nz_ - 2) * id / nt), z1_(1 + (nz_ - 2) * (id + 1) / nt), ring_(std::size_t(14 * plane_)) {}
+          z0_(1 + (nz_ - 2) * id / nt), z1_(1 + (nz_ - 2) * (id + 1) / nt), ring_(std::size_t(12 * plane_)) {}
 
     // Copies this block's two bottom and two top planes of C (this step's input) for the neighbours.
     void publish(long parity) {
@@ -373,7 +382,7 @@ class LatticeStepper final : public Stepper {
       for (long z = zlo - 1; z <= zlo; ++z)
         if (needed(z)) {
           PlaneStep<T> p{};
-          p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0);
+          p.sx = sx_, p.ny = ny_, p.w = w;
           p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
           planeStep(p);
         }
@@ -381,7 +390,7 @@ class LatticeStepper final : public Stepper {
       // and, away from dynamic planes, nothing at all.
       for (long z = zlo; z <= zhi; ++z) {
         PlaneStep<T> p{};
-        p.sx = sx_, p.ny = ny_, p.w = w, p.pn = pairs(0), p.pt = pairs(1);
+        p.sx = sx_, p.ny = ny_, p.w = w;
         if (needed(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
         if (needed(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
@@ -415,7 +424,6 @@ class LatticeStepper final : public Stepper {
     T* ct(long z) const { return padding(z) ? s_.zero_.data() : slot(5, 2, z); }
     T* hct(long z) const { return padding(z) ? s_.zero_.data() : slot(7, 3, z); }
     T* kct(long z) const { return slot(10, 2, z); }
-    T* pairs(int k) const { return ring_.data() + plane_ * (12 + k); }  // pair sums of one plane
 
     const Code* dg(long z) const { return s_.code_.data() + plane_ * z; }
 
