@@ -45,12 +45,12 @@ std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double 
     g.site[i] = k[0] + g.dims[0] * (k[1] + g.dims[1] * k[2]);
     if (taken[std::size_t(g.site[i])]++) return std::nullopt;  // two particles on one site
   }
-  // K = 4 D D / (D + D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
+  // K = pairDiffusivity(D, D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
   const CubicSpline kernel(p.dim, h);
   const double D = D_e * d0, lim = kernel.support() * (1.0 - kSupportTolerance);
   for (int cls = 1; cls <= 3; ++cls) {
     const double r = std::sqrt(double(cls)) * dx;
-    if (r * r < lim * lim) g.w[std::size_t(cls - 1)] = v0 * 4.0 * D * D / (D + D) * kernel.F(r);
+    if (r * r < lim * lim) g.w[std::size_t(cls - 1)] = v0 * pairDiffusivity(D, D) * kernel.F(r);
   }
   g.volume = v0;
   g.diffusivity = d0;

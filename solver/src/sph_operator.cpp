@@ -64,7 +64,7 @@ SphSystem buildSphSystem(const ParticleSet& p, const std::vector<bool>& dynamic,
       row.clear();
       cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double dist) {
         const double Dj = D_e * p.diffusivity[j];
-        const double w = p.volume[j] * 4.0 * Di * Dj / (Di + Dj) * kernel.F(dist);
+        const double w = p.volume[j] * pairDiffusivity(Di, Dj) * kernel.F(dist);
         diag -= w;
         if (dynamic[j])
           row.emplace_back(int(s.unknown[j]), w);

@@ -58,7 +58,7 @@ double outletFlow(const ParticleSet& p, const std::vector<double>& c, double D_e
     const double Do = D_e * p.diffusivity[o];
     cells.forEachNeighbour(o, [&](std::size_t j, const Vec3&, double dist) {
       const double Dj = D_e * p.diffusivity[j];
-      flow += p.volume[o] * p.volume[j] * 4.0 * Do * Dj / (Do + Dj) * kernel.F(dist) * (c[j] - c[o]);
+      flow += p.volume[o] * p.volume[j] * pairDiffusivity(Do, Dj) * kernel.F(dist) * (c[j] - c[o]);
     });
   }
   return flow;
@@ -159,7 +159,7 @@ double openColumnFlowLinear(const ParticleSet& p, double D_e, double h) {
             r2 += double(d[a] * d[a]);
           }
         const double r = std::sqrt(r2) * p.dx;
-        if (r < lim) flow += v * v * 4.0 * D * D / (D + D) * kernel.F(r) * pairs;
+        if (r < lim) flow += v * v * pairDiffusivity(D, D) * kernel.F(r) * pairs;
       }
   return flow / double(N + 1);
 }

@@ -65,6 +65,10 @@ class CubicSpline {
   double norm_;
 };
 
+/// The pair coefficient of the diffusion operator (METHOD.md section 3, paper eq. 6): 4 D_i D_j /
+/// (D_i + D_j), twice the harmonic mean, so that interfaces between diffusivities are exact.
+inline double pairDiffusivity(double Di, double Dj) { return 4.0 * Di * Dj / (Di + Dj); }
+
 /// The lattice second moment M = sum_j F(r_j) x_j^2 over the sites of the unit cubic lattice
 /// (spacing 1, volume 1) around one site, for h = h_factor (in units of the spacing): in a
 /// particle set on the dx lattice the operator diffuses a smooth field with M D, not D
