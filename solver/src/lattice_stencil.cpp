@@ -22,6 +22,7 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 #include <omp.h>
@@ -85,44 +86,66 @@ inline __attribute__((always_inline)) T diagonal(Code k, Weights<T> w) {
 // their value exactly.
 #define PORESPH_INLINE inline __attribute__((always_inline))
 
-// H and K of the rows [a, b) of plane c, walked by columns of one vector: each row's C and pair
-// sum q = c[x-1] + c[x+1] are loaded once and kept in registers for the two rows after it, so a
-// vector costs three loads (C and its x neighbours) and two stores, against eight loads and three
-// stores for a row-by-row pass with a ring of pair sums (10 % less time a step). The vector
-// extension type spells the column walk out: GCC does not vectorise it from scalar loops.
+// H and K of the rows [a, b) of plane c from column x on, walked by columns of NC vectors: each
+// row's C and pair sum q = c[x-1] + c[x+1] are loaded once and kept in registers for the two rows
+// after it, and the x neighbours are shifted in from the aligned vectors beside the group, so a
+// vector costs (NC + 2) / NC aligned loads and two stores. (Unaligned loads of the neighbours
+// cross a cache line each: with them, one column at a time, a step took 12 % longer than four
+// columns with shifts.) The vector extension types spell the walk out: GCC does not vectorise
+// it from scalar loops.
+template <int NC, class T>
+PORESPH_INLINE void sumsColumns(const T* __restrict c, long sx, T* __restrict H, T* __restrict K, Weights<T> w,
+                                long a, long b, long x) {
+  typedef T V __attribute__((vector_size(kVectorBytes)));
+  using E = std::conditional_t<sizeof(T) == 8, std::int64_t, std::int32_t>;
+  typedef E I __attribute__((vector_size(kVectorBytes)));
+  constexpr long lanes = long(kVectorBytes / sizeof(T));
+  // The value goes out by reference, since returning a 64-byte vector from a function not
+  // compiled for AVX-512 changes the ABI.
+  const auto load = [](V& v, const T* p) { std::memcpy(&v, p, sizeof v); };
+  I lm, rm;
+  for (long i = 0; i < lanes; ++i) lm[i] = lanes - 1 + i, rm[i] = i + 1;
+  // One row of the NC columns: C and q, the x neighbours shifted in from aligned loads.
+  const auto row = [&](V (&cv)[NC], V (&q)[NC], const T* p) {
+    V l, r;
+    load(l, p - lanes);
+#pragma GCC unroll 8
+    for (int i = 0; i < NC; ++i) load(cv[i], p + i * lanes);
+    load(r, p + NC * lanes);
+#pragma GCC unroll 8
+    for (int i = 0; i < NC; ++i) {
+      const V& left = i == 0 ? l : cv[i - 1];
+      const V& right = i + 1 == NC ? r : cv[i + 1];
+      q[i] = __builtin_shuffle(left, cv[i], lm) + __builtin_shuffle(cv[i], right, rm);
+    }
+  };
+  const T* col = c + x;
+  V cm[NC], c0[NC], qm[NC], q0[NC];
+  row(cm, qm, col + sx * (a - 1));
+  row(c0, q0, col + sx * a);
+  for (long y = a; y < b; ++y) {
+    V cp[NC], qp[NC];
+    row(cp, qp, col + sx * (y + 1));
+#pragma GCC unroll 8
+    for (int i = 0; i < NC; ++i) {
+      const V p1 = q0[i] + (cm[i] + cp[i]), p2 = qm[i] + qp[i];
+      const V h = w.w1 * c0[i] + (w.w2 * p1 + w.w3 * p2), k = w.w1 * p1 + w.w2 * p2;
+      std::memcpy(H + sx * y + x + i * lanes, &h, sizeof h);
+      std::memcpy(K + sx * y + x + i * lanes, &k, sizeof k);
+      cm[i] = c0[i], c0[i] = cp[i], qm[i] = q0[i], q0[i] = qp[i];
+    }
+  }
+}
+
+// H and K of the rows [a, b) of plane c.
 template <class T>
 PORESPH_INLINE void sumsRows(const T* __restrict c, long sx, T* __restrict H, T* __restrict K, Weights<T> w, long a,
                              long b) {
-  typedef T V __attribute__((vector_size(kVectorBytes)));
+  constexpr int kColumns = 4;  // 2 and 8 (register spills) were slower
   constexpr long lanes = long(kVectorBytes / sizeof(T));
-  // Unaligned loads (the x neighbours) by memcpy; the value goes out by reference, since
-  // returning a 64-byte vector from a function not compiled for AVX-512 changes the ABI.
-  const auto load = [](V& v, const T* p) { std::memcpy(&v, p, sizeof v); };
-  const auto pair = [&](V& q, const T* p) {
-    V l, r;
-    load(l, p - 1);
-    load(r, p + 1);
-    q = l + r;
-  };
-  for (long x = 0; x < sx; x += lanes) {
-    const T* col = c + x;
-    V cm, c0, qm, q0;
-    load(cm, col + sx * (a - 1));
-    load(c0, col + sx * a);
-    pair(qm, col + sx * (a - 1));
-    pair(q0, col + sx * a);
-    for (long y = a; y < b; ++y) {
-      const T* r = col + sx * (y + 1);
-      V cp, qp;
-      load(cp, r);
-      pair(qp, r);
-      const V p1 = q0 + (cm + cp), p2 = qm + qp;
-      const V h = w.w1 * c0 + (w.w2 * p1 + w.w3 * p2), k = w.w1 * p1 + w.w2 * p2;
-      std::memcpy(H + sx * y + x, &h, sizeof h);
-      std::memcpy(K + sx * y + x, &k, sizeof k);
-      cm = c0, c0 = cp, qm = q0, q0 = qp;
-    }
-  }
+  long x = 0;
+  for (; x + kColumns * lanes <= sx; x += kColumns * lanes) sumsColumns<kColumns>(c, sx, H, K, w, a, b, x);
+  for (; x < sx; x += lanes) sumsColumns<1>(c, sx, H, K, w, a, b, x);
 }
 
 template <class T>

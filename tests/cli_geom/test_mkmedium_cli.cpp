@@ -11,6 +11,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
 
@@ -35,14 +37,18 @@ std::string tmp(const std::string& name) {
   return std::string(CLI_TMPDIR) + "/" + name;
 }
 
+// Capture files named by process: ctest runs the cases as parallel processes.
 Result mkmedium(const std::string& args) {
-  const std::string out = tmp("stdout.txt"), err = tmp("stderr.txt");
+  const std::string pid = std::to_string(getpid());
+  const std::string out = tmp("stdout_" + pid + ".txt"), err = tmp("stderr_" + pid + ".txt");
   const std::string cmd = std::string(MKMEDIUM_EXE) + " " + args + " >" + out + " 2>" + err;
   const int raw = std::system(cmd.c_str());
   Result r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
   r.out = slurp(out);
   r.err = slurp(err);
+  fs::remove(out);
+  fs::remove(err);
   return r;
 }
 
