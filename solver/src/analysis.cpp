@@ -127,7 +127,9 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   }
 
   r.slab = slabFrame(p, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
-  r.transient = runTransient(p, s.transient);
+  TransientSettings ts = s.transient;
+  ts.connectivity = conn;
+  r.transient = runTransient(p, ts);
   std::vector<TauSample> samples;
   for (const Profile& prof : r.transient.profiles) {
     TimePoint tp;
@@ -159,6 +161,7 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
     ss.h_factor = s.transient.h_factor;
     ss.tolerance = s.steady_tolerance;
     ss.threads = s.transient.threads;
+    ss.connectivity = conn;
     r.steady = solveSteady(p, ss);
     if (r.steady->connected && std::isfinite(r.steady->tau) && r.steady->tau > 0.0)
       r.steady_relative_difference = (r.tau - r.steady->tau) / r.steady->tau;

@@ -202,6 +202,9 @@ SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
   detail::requirePositive(s.h_factor, "h_factor");
   detail::requirePositive(s.tolerance, "steady tolerance");
   if (s.max_iterations < 0) throw std::invalid_argument("steady max_iterations must be >= 0");
+  if (s.connectivity && s.connectivity->open.size() != p.size())
+    throw std::invalid_argument("connectivity: given for " + std::to_string(s.connectivity->open.size()) +
+                                " particles, the set has " + std::to_string(p.size()));
   const double h = s.h_factor * p.dx;
   const int threads = detail::resolveThreads(s.threads);
   const double area = p.columnVolume() / p.length();
@@ -209,7 +212,9 @@ SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
   auto t = Clock::now();
   const std::optional<detail::LatticeGrid> grid =
       s.general_path ? std::nullopt : detail::detectLattice(p, h, s.D_e);
-  const Connectivity conn = grid ? detail::latticeConnectivity(p, *grid) : findConnectivity(p, h);
+  const Connectivity conn = s.connectivity ? *s.connectivity
+                            : grid         ? detail::latticeConnectivity(p, *grid)
+                                           : findConnectivity(p, h);
   SteadyResult r;
   r.connectivity_seconds = since(t);
   r.lattice_path = grid.has_value();

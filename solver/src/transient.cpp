@@ -22,6 +22,9 @@ double defaultBeta(int dim) { return dim == 2 ? 0.1 : 0.125; }
 namespace {
 
 void validateSettings(const ParticleSet& p, const TransientSettings& s, double beta) {
+  if (s.connectivity && s.connectivity->open.size() != p.size())
+    throw std::invalid_argument("connectivity: given for " + std::to_string(s.connectivity->open.size()) +
+                                " particles, the set has " + std::to_string(p.size()));
   detail::requirePositive(s.D_e, "D_e");
   detail::requirePositive(s.h_factor, "h_factor");
   if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !s.force_beta)) {
@@ -112,8 +115,7 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
   // Dynamic particles: fluid connected to a boundary (or every fluid particle when asked).
   std::vector<bool> dynamic(p.size(), false);
   if (s.exclude_closed) {
-    Connectivity conn = findConnectivity(p, r.h);
-    dynamic = conn.open;
+    dynamic = s.connectivity ? s.connectivity->open : findConnectivity(p, r.h).open;
   } else {
     for (std::size_t i = 0; i < p.size(); ++i) dynamic[i] = p.kind[i] == Kind::Fluid;
   }

@@ -22,7 +22,9 @@
 ///   if (r.connected) use(r.tau);        // n_open J_open / J
 /// \endcode
 #include <cstddef>
+#include <optional>
 
+#include "poresph/connectivity.hpp"
 #include "poresph/particle_set.hpp"
 
 namespace poresph {
@@ -34,6 +36,8 @@ struct SteadySettings {
   int max_iterations = 0;    ///< 0 = default: 2 n on the general path (Eigen's), 1000 on the lattice path
   int threads = 0;          ///< 0 = all cores; the result does not depend on it
   bool general_path = false; ///< use the general sparse operator even where the lattice path applies
+  std::optional<Connectivity> connectivity;  ///< findConnectivity(particles, h) when the caller has it; empty =
+                                             ///< found here
 };
 
 struct SteadyResult {

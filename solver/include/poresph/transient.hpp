@@ -21,8 +21,10 @@
 /// \endcode
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <vector>
 
+#include "poresph/connectivity.hpp"
 #include "poresph/particle_set.hpp"
 
 namespace poresph {
@@ -75,6 +77,8 @@ struct TransientSettings {
   double cg_tolerance = 1e-6;       ///< implicit: CG relative residual per step (moves tau by ~4e-6 relative
                                     ///< against 1e-8 on the paper column; 1e-4 is too loose: 1 %)
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
+  std::optional<Connectivity> connectivity;  ///< findConnectivity(particles, h) when the caller has it (analyse
+                                             ///< does); empty = found here
 };
 
 struct TransientResult {
