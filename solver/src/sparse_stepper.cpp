@@ -60,6 +60,7 @@ class SparseStepper final : public Stepper {
   }
 
   std::size_t interactions() const override { return sys_.interactions; }
+  bool onLattice() const override { return false; }
 
  private:
   SphSystem sys_;

@@ -30,7 +30,7 @@ class Stepper {
   virtual long linearIterations() const { return 0; }
   /// True when the operator runs on the dense lattice (the Heun stencil, or the implicit schemes'
   /// matrix-free operator); false for the general sparse operator.
-  virtual bool onLattice() const { return false; }
+  virtual bool onLattice() const = 0;
 };
 
 /// Both steppers start from c[i] on dynamic particles and hold every other particle at c[j].
