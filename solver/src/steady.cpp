@@ -202,9 +202,7 @@ SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
   detail::requirePositive(s.h_factor, "h_factor");
   detail::requirePositive(s.tolerance, "steady tolerance");
   if (s.max_iterations < 0) throw std::invalid_argument("steady max_iterations must be >= 0");
-  if (s.connectivity && s.connectivity->open.size() != p.size())
-    throw std::invalid_argument("connectivity: given for " + std::to_string(s.connectivity->open.size()) +
-                                " particles, the set has " + std::to_string(p.size()));
+  detail::requireMatchingConnectivity(p, s.connectivity);
   const double h = s.h_factor * p.dx;
   const int threads = detail::resolveThreads(s.threads);
   const double area = p.columnVolume() / p.length();

@@ -22,9 +22,7 @@ double defaultBeta(int dim) { return dim == 2 ? 0.1 : 0.125; }
 namespace {
 
 void validateSettings(const ParticleSet& p, const TransientSettings& s, double beta) {
-  if (s.connectivity && s.connectivity->open.size() != p.size())
-    throw std::invalid_argument("connectivity: given for " + std::to_string(s.connectivity->open.size()) +
-                                " particles, the set has " + std::to_string(p.size()));
+  detail::requireMatchingConnectivity(p, s.connectivity);
   detail::requirePositive(s.D_e, "D_e");
   detail::requirePositive(s.h_factor, "h_factor");
   if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !s.force_beta)) {

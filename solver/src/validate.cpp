@@ -17,6 +17,12 @@ std::string num(double v) {
   return s.str();
 }
 
+void requireMatchingConnectivity(const ParticleSet& p, const std::optional<Connectivity>& c) {
+  if (c && c->open.size() != p.size())
+    throw std::invalid_argument("connectivity: given for " + std::to_string(c->open.size()) +
+                                " particles, the set has " + std::to_string(p.size()));
+}
+
 void requirePositive(double value, const char* what) {
   if (!std::isfinite(value) || value <= 0.0) fail(std::string(what) + " = " + num(value) + " must be finite and > 0");
 }
