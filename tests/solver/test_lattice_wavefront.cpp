@@ -66,18 +66,22 @@ const double kDt = 0.125 * 2e-4 * 2e-4 / 1e-9;  // beta = 0.125 at h = dx
 }  // namespace
 
 TEST(LatticeWavefront, EqualsSparseStepperWithHeldValues) {
-  const Case k = porousCase(30, 27, 40, 3);  // 26,000 particles: two threads
-  const StepperInput in{&k.set, &k.dynamic, &k.c, 1e-9, k.set.dx, 1, false};
-  auto sparse = poresph::detail::makeSparseStepper(in);
-  auto fast = lattice(k, 2);
-  ASSERT_EQ(fast->interactions(), sparse->interactions());
-  const auto a = run(*fast, k, 40, kDt, 0.3 * kDt), b = run(*sparse, k, 40, kDt, 0.3 * kDt);
-  double moved = 0.0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    EXPECT_NEAR(a[i], b[i], 1e-12) << "particle " << i;
-    moved = std::max(moved, std::abs(a[i] - k.c[i]));
+  // Row strides of 32, 48 and 72 doubles: the plane sums walk groups of four vectors and single
+  // vectors for the rest of a row (none, two, one), and take the x neighbours across the joins.
+  for (int nx : {30, 45, 70}) {
+    const Case k = porousCase(nx, 27, 40, 3);  // 26,000 to 76,000 particles: two threads
+    const StepperInput in{&k.set, &k.dynamic, &k.c, 1e-9, k.set.dx, 1, false};
+    auto sparse = poresph::detail::makeSparseStepper(in);
+    auto fast = lattice(k, 2);
+    ASSERT_EQ(fast->interactions(), sparse->interactions());
+    const auto a = run(*fast, k, 40, kDt, 0.3 * kDt), b = run(*sparse, k, 40, kDt, 0.3 * kDt);
+    double moved = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_NEAR(a[i], b[i], 1e-12) << "nx " << nx << ", particle " << i;
+      moved = std::max(moved, std::abs(a[i] - k.c[i]));
+    }
+    EXPECT_GT(moved, 0.05);  // the comparison is not trivial
   }
-  EXPECT_GT(moved, 0.05);  // the comparison is not trivial
 }
 
 TEST(LatticeWavefront, FloatStateStaysCloseToDouble) {
