@@ -162,7 +162,7 @@ int main(int argc, char** argv) {
                "average closed pores (held at C_0) into the profiles, as the paper did");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--float-state", s.transient.single_precision,
-               "Heun on the lattice path: float state (about 1.8x faster, tau moves by ~1e-5)");
+               "Heun on the lattice path: float state (about 1.8x faster, tau moves by a few 1e-5)");
   app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");
   app.add_option("--csv-prefix", o.prefix, "path prefix of the CSV/VTK files (default: the report path without .json)");
   app.add_option("--snapshot-tv", snapshot_list, "T_v list at which to write particle C as legacy VTK");
