@@ -177,9 +177,20 @@ int runPaper(const Args& a) {
   s.general_path = a.count("path") && a.at("path") == "general";
   s.single_precision = get(a, "float", 0) != 0;
   s.output_tv = {get(a, "tv", 0.2)};
-  const double cpu0 = cpuSeconds();
-  const auto r = poresph::runTransient(set, s);
-  const double cpu = cpuSeconds() - cpu0;
+  const long runs = long(get(a, "runs", 1));
+  if (runs < 1) throw std::invalid_argument("runs must be >= 1");
+  // Each run from scratch; the details below are the last run's, the spread is over all of them
+  // (on a shared host one run is no figure: see docs/PERFORMANCE.md).
+  std::vector<double> walls;
+  poresph::TransientResult r;
+  double cpu = 0.0;
+  for (long k = 0; k < runs; ++k) {
+    const double cpu0 = cpuSeconds();
+    r = poresph::runTransient(set, s);
+    cpu = cpuSeconds() - cpu0;
+    walls.push_back(r.wall_seconds);
+    if (runs > 1) std::printf("run %ld: wall %.3f s\n", k + 1, r.wall_seconds);
+  }
   std::printf("paper column 60x60x88: path=%s%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
               r.lattice_path ? "lattice" : "general", s.single_precision && r.lattice_path ? " (float)" : "", s.threads,
               r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
@@ -191,6 +202,11 @@ int runPaper(const Args& a) {
   double mid = 0.0;
   for (std::size_t k = 0; k < r.profiles[0].C.size(); ++k) mid = std::max(mid, r.profiles[0].C[k]);
   std::printf("  max slice mean C at T_v = %g: %.6f\n", s.output_tv[0], mid);
+  if (runs > 1) {
+    std::sort(walls.begin(), walls.end());
+    std::printf("  wall over %ld runs: min %.3f s, median %.3f s, max %.3f s\n", runs, walls.front(),
+                walls[walls.size() / 2], walls.back());
+  }
   return 0;
 }
 
