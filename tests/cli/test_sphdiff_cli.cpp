@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -52,8 +53,9 @@ fs::path freshDir(const std::string& name) {
   return d;
 }
 
-RunResult sphdiff(const fs::path& dir, const std::string& args) {
-  const std::string cmd = std::string(SPHDIFF_EXE) + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
+// env: a prefix such as "env -u NAME" or "NAME=value" for the run's environment.
+RunResult sphdiff(const fs::path& dir, const std::string& args, const std::string& env = "") {
+  const std::string cmd = env + " " + SPHDIFF_EXE + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
                           (dir / "stderr.txt").string() + "'";
   const int raw = std::system(cmd.c_str());
   RunResult r;
@@ -303,6 +305,29 @@ TEST(SphdiffCli, FloatStateGivesTheSameTauToAboutTenToTheMinusFive) {
   const double td = jd["tau"].get<double>(), tf = jf["tau"].get<double>();
   EXPECT_NE(td, tf);  // the flag reached the solver
   EXPECT_NEAR(tf, td, 1e-4 * td);
+}
+
+TEST(SphdiffCli, HugePagesChangeNoResult) {
+  // sphdiff re-executes itself with glibc's huge-page tunable where THP is "madvise"; the
+  // report says so, and the numbers are the same bits as without (GLIBC_TUNABLES set to "").
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  const std::string modes((std::istreambuf_iterator<char>(thp)), std::istreambuf_iterator<char>());
+  const bool always = modes.find("[always]") != std::string::npos;
+  const bool madvise = modes.find("[madvise]") != std::string::npos;
+  const fs::path dir = freshDir("huge_pages");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  const std::string common = (dir / "medium.vdb").string() + " --tv 0.05,0.1 --quiet --report ";
+  const RunResult on = sphdiff(dir, common + (dir / "on.json").string(), "env -u GLIBC_TUNABLES");
+  const RunResult off = sphdiff(dir, common + (dir / "off.json").string(), "GLIBC_TUNABLES=");
+  ASSERT_EQ(on.status, 0) << on.err;
+  ASSERT_EQ(off.status, 0) << off.err;
+  const nlohmann::json jon = nlohmann::json::parse(slurp(dir / "on.json"));
+  const nlohmann::json joff = nlohmann::json::parse(slurp(dir / "off.json"));
+  EXPECT_EQ(jon["huge_pages"].get<bool>(), always || madvise) << modes;
+  EXPECT_EQ(joff["huge_pages"].get<bool>(), always) << modes;
+  EXPECT_EQ(jon["tau"].get<double>(), joff["tau"].get<double>());
+  EXPECT_EQ(jon["tau_steady"].get<double>(), joff["tau_steady"].get<double>());
+  EXPECT_EQ(jon["series"], joff["series"]);
 }
 
 TEST(SphdiffCli, N1CheckRunsTheControlColumn) {

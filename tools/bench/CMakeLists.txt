@@ -5,7 +5,7 @@ add_executable(poresph_bench bench.cpp bench_common.cpp bench_heun.cpp bench_lin
 set_target_properties(poresph_bench PROPERTIES OUTPUT_NAME bench)
 # bench.cpp times the operator directly through the solver's internal stepper interface.
 target_include_directories(poresph_bench PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
-target_link_libraries(poresph_bench PRIVATE poresph::solver GSL::gsl OpenMP::OpenMP_CXX)
+target_link_libraries(poresph_bench PRIVATE poresph::solver poresph_cli GSL::gsl OpenMP::OpenMP_CXX)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/pack.cmake)

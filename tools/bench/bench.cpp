@@ -28,10 +28,13 @@
 #include <string>
 
 #include "bench_common.hpp"
+#include "huge_pages.hpp"
 
 using namespace bench;
 
 int main(int argc, char** argv) {
+  poresph::cli::preferHugePages(argv);
+  std::printf("bench: malloc huge pages %s\n", poresph::cli::hugePagesInUse() ? "on" : "off");
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
     const auto args = parseArgs(argc, argv, 2);

@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "huge_pages.hpp"
 #include "options.hpp"
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/mesh_export.hpp"
@@ -233,6 +234,7 @@ std::string oneLine(std::string s) {
 }
 
 int main(int argc, char** argv) {
+  poresph::cli::preferHugePages(argv);
   try {
     return run(argc, argv);
   } catch (const std::invalid_argument& e) {  // BadInput and the libraries' parameter errors

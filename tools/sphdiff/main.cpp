@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "huge_pages.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
 #include "poresph/medium_file.hpp"
@@ -114,6 +115,7 @@ int runMedium(Options& o) {
 
 int main(int argc, char** argv) {
   using namespace poresph::sphdiff;
+  poresph::cli::preferHugePages(argv);
   Options o;
   o.command_line = joinCommandLine(argc, argv);
   poresph::AnalysisSettings& s = o.analysis;

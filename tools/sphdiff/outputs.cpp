@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "huge_pages.hpp"
 #include "poresph/slab_solution.hpp"
 #include "poresph/version.hpp"
 
@@ -102,6 +103,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
   j["command_line"] = o.command_line;
   j["date"] = utcNow();
   j["host"] = hostName();
+  j["huge_pages"] = poresph::cli::hugePagesInUse();
 
   json params;
   try {
