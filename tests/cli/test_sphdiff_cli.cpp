@@ -307,27 +307,30 @@ TEST(SphdiffCli, FloatStateGivesTheSameTauToAboutTenToTheMinusFive) {
   EXPECT_NEAR(tf, td, 1e-4 * td);
 }
 
-TEST(SphdiffCli, HugePagesChangeNoResult) {
-  // sphdiff re-executes itself with glibc's huge-page tunable where THP is "madvise"; the
-  // report says so, and the numbers are the same bits as without (GLIBC_TUNABLES set to "").
+TEST(SphdiffCli, RuntimeTuningChangesNoResult) {
+  // With neither variable set, sphdiff re-executes itself with glibc's huge-page tunable (where
+  // THP is "madvise") and the passive OpenMP wait policy; the report says so, and the numbers
+  // are the same bits as with both set otherwise by the caller.
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   const std::string modes((std::istreambuf_iterator<char>(thp)), std::istreambuf_iterator<char>());
   const bool always = modes.find("[always]") != std::string::npos;
   const bool madvise = modes.find("[madvise]") != std::string::npos;
-  const fs::path dir = freshDir("huge_pages");
+  const fs::path dir = freshDir("runtime_tuning");
   poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
   const std::string common = (dir / "medium.vdb").string() + " --tv 0.05,0.1 --quiet --report ";
-  const RunResult on = sphdiff(dir, common + (dir / "on.json").string(), "env -u GLIBC_TUNABLES");
-  const RunResult off = sphdiff(dir, common + (dir / "off.json").string(), "GLIBC_TUNABLES=");
-  ASSERT_EQ(on.status, 0) << on.err;
-  ASSERT_EQ(off.status, 0) << off.err;
-  const nlohmann::json jon = nlohmann::json::parse(slurp(dir / "on.json"));
-  const nlohmann::json joff = nlohmann::json::parse(slurp(dir / "off.json"));
-  EXPECT_EQ(jon["huge_pages"].get<bool>(), always || madvise) << modes;
-  EXPECT_EQ(joff["huge_pages"].get<bool>(), always) << modes;
-  EXPECT_EQ(jon["tau"].get<double>(), joff["tau"].get<double>());
-  EXPECT_EQ(jon["tau_steady"].get<double>(), joff["tau_steady"].get<double>());
-  EXPECT_EQ(jon["series"], joff["series"]);
+  const RunResult tuned = sphdiff(dir, common + (dir / "tuned.json").string(), "env -u GLIBC_TUNABLES -u OMP_WAIT_POLICY");
+  const RunResult given = sphdiff(dir, common + (dir / "given.json").string(), "GLIBC_TUNABLES= OMP_WAIT_POLICY=active");
+  ASSERT_EQ(tuned.status, 0) << tuned.err;
+  ASSERT_EQ(given.status, 0) << given.err;
+  const nlohmann::json a = nlohmann::json::parse(slurp(dir / "tuned.json"));
+  const nlohmann::json b = nlohmann::json::parse(slurp(dir / "given.json"));
+  EXPECT_EQ(a["huge_pages"].get<bool>(), always || madvise) << modes;
+  EXPECT_EQ(b["huge_pages"].get<bool>(), always) << modes;
+  EXPECT_EQ(a["omp_wait_policy"], "passive");
+  EXPECT_EQ(b["omp_wait_policy"], "active");
+  EXPECT_EQ(a["tau"].get<double>(), b["tau"].get<double>());
+  EXPECT_EQ(a["tau_steady"].get<double>(), b["tau_steady"].get<double>());
+  EXPECT_EQ(a["series"], b["series"]);
 }
 
 TEST(SphdiffCli, N1CheckRunsTheControlColumn) {

@@ -28,13 +28,15 @@
 #include <string>
 
 #include "bench_common.hpp"
-#include "huge_pages.hpp"
+#include "runtime_tuning.hpp"
 
 using namespace bench;
 
 int main(int argc, char** argv) {
-  poresph::cli::preferHugePages(argv);
-  std::printf("bench: malloc huge pages %s\n", poresph::cli::hugePagesInUse() ? "on" : "off");
+  poresph::cli::tuneRuntime(argv);
+  const std::string wait = poresph::cli::ompWaitPolicy();
+  std::printf("bench: malloc huge pages %s, OpenMP wait policy %s\n", poresph::cli::hugePagesInUse() ? "on" : "off",
+              wait.empty() ? "libgomp's default" : wait.c_str());
   try {
     const std::string mode = argc > 1 ? argv[1] : "";
     const auto args = parseArgs(argc, argv, 2);

@@ -10,12 +10,12 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "huge_pages.hpp"
 #include "options.hpp"
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/mesh_export.hpp"
 #include "poresph/geom/preview.hpp"
 #include "poresph/version.hpp"
+#include "runtime_tuning.hpp"
 #include "units.hpp"
 
 namespace {
@@ -234,7 +234,7 @@ std::string oneLine(std::string s) {
 }
 
 int main(int argc, char** argv) {
-  poresph::cli::preferHugePages(argv);
+  poresph::cli::tuneRuntime(argv);
   try {
     return run(argc, argv);
   } catch (const std::invalid_argument& e) {  // BadInput and the libraries' parameter errors

@@ -10,11 +10,11 @@
 #include <stdexcept>
 #include <string>
 
-#include "huge_pages.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
 #include "poresph/medium_file.hpp"
 #include "poresph/version.hpp"
+#include "runtime_tuning.hpp"
 
 namespace poresph::sphdiff {
 int runN1Check(const Options& o);  // n1_check.cpp
@@ -115,7 +115,7 @@ int runMedium(Options& o) {
 
 int main(int argc, char** argv) {
   using namespace poresph::sphdiff;
-  poresph::cli::preferHugePages(argv);
+  poresph::cli::tuneRuntime(argv);
   Options o;
   o.command_line = joinCommandLine(argc, argv);
   poresph::AnalysisSettings& s = o.analysis;

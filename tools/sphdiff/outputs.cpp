@@ -11,9 +11,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "huge_pages.hpp"
 #include "poresph/slab_solution.hpp"
 #include "poresph/version.hpp"
+#include "runtime_tuning.hpp"
 
 namespace poresph::sphdiff {
 namespace fs = std::filesystem;
@@ -104,6 +104,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
   j["date"] = utcNow();
   j["host"] = hostName();
   j["huge_pages"] = poresph::cli::hugePagesInUse();
+  j["omp_wait_policy"] = poresph::cli::ompWaitPolicy();
 
   json params;
   try {
