@@ -56,8 +56,13 @@ collect_runs "$OUT/validation_2d.csv" "set,dx_mm,seed"
 N1_STATUS=0
 run_n1_check "$OUT/n1" 2 || N1_STATUS=$?
 cp "$OUT/n1/n1_profiles.csv" "$OUT/n1_profiles.csv"
-sed -n "s/^T_v = \(.*\): max |C_SPH - C_eq11| = \(.*\), fitted tau = \(.*\), R^2 = \(.*\)/\1,\2,\3,\4/p" "$OUT/n1/n1_check.log" |
-  { echo tv,max_abs_error,tau,r2; cat; } >"$OUT/n1_summary.csv"
+# Its summary from sphdiff's CSVs (not its log): per T_v, max |C_SPH - C_eq11| over the profile
+# (C_free is eq. 11, the slab solution at tau = 1) and the fitted tau and R^2.
+awk -F, 'BEGIN { print "tv,max_abs_error,tau,r2" }
+  FNR == 1 { next }
+  NR == FNR { d = $3 - $5; if (d < 0) d = -d; if (!($1 in e) || d > e[$1]) e[$1] = d; next }
+  { printf "%s,%s,%s,%s\n", $1, ($1 in e) ? sprintf("%.6g", e[$1]) : "nan", $2, $3 }' \
+  "$OUT/n1/n1_profiles.csv" "$OUT/n1/n1_series.csv" >"$OUT/n1_summary.csv"
 cp "$OUT/cases/paper/report_profiles.csv" "$OUT/paper_profiles.csv" 2>/dev/null || true
 
 # References at each medium's porosity, for the table: Maxwell (2 - n) and PMM (n / sigma).

@@ -8,8 +8,14 @@
 #   collect_runs runs.csv        # one row per case: tags, report fields, times
 #
 # Cases are independent processes, so the pipeline runs JOBS of them at once with THREADS solver
-# threads each (default: one per core, one thread each). A case whose medium.vdb and report.json
-# already exist is not re-run (delete them, or use --fresh, to redo it).
+# threads each (default: one per core, one thread each).
+#
+# Case cache: a case that finished (status ok) is reused, not re-run, only when the file
+# $OUT/cases/ID/args that its run wrote last equals what this run would do: the tools' paths and
+# versions and the exact mkmedium and sphdiff argument lists (--threads included). A case with
+# changed arguments or tools, a failed, unconnected or interrupted case, and a case from before
+# this key existed run again (--fresh re-runs every case). The tables' numbers come from each
+# case's report.json (report_field), never from the tools' logs.
 
 set -euo pipefail
 
@@ -83,11 +89,14 @@ parse_common() {
   [[ -n $THREADS ]] || THREADS=1
   MKMEDIUM=$(find_tool mkmedium "$MKMEDIUM" "$BUILD_DIR/tools/mkmedium/mkmedium")
   SPHDIFF=$(find_tool sphdiff "$SPHDIFF" "$BUILD_DIR/tools/sphdiff/sphdiff")
+  MKMEDIUM_VERSION=$(tool_version "$MKMEDIUM")
+  SPHDIFF_VERSION=$(tool_version "$SPHDIFF")
   REPORT_FIELD=$(find_tool report_field "$REPORT_FIELD" "$BUILD_DIR/examples/report_field")
   POWERFIT=$(find_tool tau_powerfit "$POWERFIT" "$BUILD_DIR/examples/tau_powerfit")
   command -v gnuplot >/dev/null || { echo "$PIPELINE: gnuplot not found (tools/install-deps.sh installs it)" >&2; exit 2; }
-  export MKMEDIUM SPHDIFF REPORT_FIELD OUT THREADS FRESH KEEP_MEDIA MKMEDIUM_TIMEOUT
+  export MKMEDIUM SPHDIFF REPORT_FIELD MKMEDIUM_VERSION SPHDIFF_VERSION OUT THREADS FRESH KEEP_MEDIA MKMEDIUM_TIMEOUT
   : >"$OUT/cases.list"
+  CASES_RUN=0
   write_provenance
 }
 
@@ -107,6 +116,18 @@ find_tool() {
   fi
 }
 
+# tool_version TOOL: one line naming the tool's version, part of every case's cache key: its
+# --version output, else the first line of its --help (mkmedium's names the poresph version).
+tool_version() {
+  local v
+  if v=$("$1" --version 2>/dev/null) && [[ -n $v ]]; then
+    echo "${v%%$'\n'*}"
+  else
+    v=$("$1" --help 2>&1) || true
+    echo "${v%%$'\n'*}"
+  fi
+}
+
 # The machine, the source revision, the tools and the exact pipeline command.
 write_provenance() {
   {
@@ -114,26 +135,32 @@ write_provenance() {
     echo "started: $(date -u +%Y-%m-%dT%H:%M:%SZ)"
     echo "host: $(uname -srm), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg)"
     echo "source: $(git -C "$ROOT_DIR" rev-parse HEAD 2>/dev/null || echo unknown)$(git -C "$ROOT_DIR" diff --quiet HEAD -- 2>/dev/null || echo ' (modified)')"
-    echo "mkmedium: $MKMEDIUM: $("$MKMEDIUM" --help 2>&1 | head -1)"
-    echo "sphdiff: $SPHDIFF: $("$SPHDIFF" --help 2>&1 | head -1)"
+    echo "mkmedium: $MKMEDIUM: $MKMEDIUM_VERSION"
+    echo "sphdiff: $SPHDIFF: $SPHDIFF_VERSION"
     echo "gnuplot: $(gnuplot --version)"
     echo "jobs: $JOBS at once, $THREADS solver thread(s) each; mode: $( ((QUICK)) && echo quick || echo full)"
   } >"$OUT/provenance.txt"
 }
 
 # add_case ID TAGS MKMEDIUM_ARGS SPHDIFF_ARGS [keep]: "keep" keeps the case's medium.vdb. TAGS is the case's leading CSV columns (no commas
-# inside values); the argument strings are split on spaces (no value contains one).
+# inside values); the argument strings are split on spaces (no value contains one). The split
+# argument lists, with the tools' paths and versions, are the case's cache key (TAGS and "keep"
+# are not).
 add_case() {
   printf '%s|%s|%s|%s|%s\n' "$1" "$2" "$3" "$4" "${5:-}" >>"$OUT/cases.list"
 }
 
+# run_cases: runs the cases queued since the last run_cases (a pipeline in phases runs each case
+# once per invocation, also with --fresh).
 run_cases() {
-  local n t0
-  n=$(wc -l <"$OUT/cases.list")
+  local n t0 total
+  total=$(wc -l <"$OUT/cases.list")
+  n=$((total - CASES_RUN))
   t0=$(date +%s)
   echo "$PIPELINE: $n case(s), $JOBS at once, $THREADS thread(s) each -> $OUT" >&2
   local rc=0
-  tr '\n' '\0' <"$OUT/cases.list" | xargs -0 -r -P "$JOBS" -n 1 "$EXAMPLES_DIR/lib/run_case.sh" || rc=$?
+  tail -n +$((CASES_RUN + 1)) "$OUT/cases.list" | tr '\n' '\0' | xargs -0 -r -P "$JOBS" -n 1 "$EXAMPLES_DIR/lib/run_case.sh" || rc=$?
+  CASES_RUN=$total
   echo "pipeline_cases_seconds: $(($(date +%s) - t0))" >>"$OUT/provenance.txt"
   # Every command that ran, in case order, for the record.
   cut -d'|' -f1 "$OUT/cases.list" | while read -r id; do cat "$OUT/cases/$id/commands.sh"; done >"$OUT/commands.sh"
@@ -144,7 +171,10 @@ run_cases() {
 RUN_FIELDS="porosity porosity_open tau r2 tv_chosen tau_steady d_p d_eff_total n_particles"
 
 # collect_runs FILE TAGS_HEADER: one row per case (tags, closed-pore %, report fields, tau at every
-# output time, runtimes, status) and a long table FILE%.csv-series.csv (tags, tv, tau, r2).
+# output time, runtimes, status) and a long table FILE%.csv-series.csv (tags, tv, tau, r2). Every
+# number is from the case's report.json (closed_percent = 100 x medium.closed_pore_fraction, the
+# share of the pore space in closed pores) or its series.csv (report_field --series); nan for a
+# case without a report.
 collect_runs() {
   local file=$1 header=$2 series=${1%.csv}-series.csv first id tags rest tvs
   # The output times: those of the first case that has a series.
@@ -162,8 +192,9 @@ collect_runs() {
     local status=missing
     [[ -f $dir/status ]] && status=$(cat "$dir/status")
     local closed=nan fields times=",nan,nan,nan" taus=""
-    [[ -f $dir/mkmedium.log ]] && closed=$(sed -n 's/.*closed pores \([0-9.]*\)%.*/\1/p' "$dir/mkmedium.log" | head -1)
     if [[ -f $dir/report.json ]]; then
+      closed=$("$REPORT_FIELD" "$dir/report.json" medium.closed_pore_fraction |
+        awk '$1 ~ /^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$/ { printf "%.6g\n", 100 * $1; next } { print "nan" }')
       fields=$("$REPORT_FIELD" "$dir/report.json" $RUN_FIELDS)
       times=",$(cat "$dir/times"),$("$REPORT_FIELD" "$dir/report.json" wall_seconds)"
       for tv in $tvs; do
@@ -205,12 +236,12 @@ finish() {
   echo "$PIPELINE: done in $SECONDS s; results in $OUT" >&2
 }
 
-# The number of plates a plate case drew (from its mkmedium summary), for re-drawing the same
-# plates at another dx with --count.
+# The number of plates a plate case drew (its report's medium.generator_params.plates.plates_drawn,
+# which sphdiff copies from the medium file), for re-drawing the same plates at another dx with --count.
 plate_count() {
   local n
-  n=$(sed -n 's/^mkmedium: \([0-9][0-9]*\) plates drawn.*/\1/p' "$1/mkmedium.log" | head -1)
-  [[ -n $n ]] || { echo "$PIPELINE: no plate count in $1/mkmedium.log" >&2; return 1; }
+  n=$("$REPORT_FIELD" "$1/report.json" medium.generator_params.plates.plates_drawn 2>/dev/null) || n=""
+  [[ $n =~ ^[0-9]+$ ]] || { echo "$PIPELINE: no plate count in $1/report.json" >&2; return 1; }
   echo "$n"
 }
 
