@@ -30,6 +30,7 @@ include(GNUInstallDirs)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/include/poresph/version.hpp @ONLY)
 
+add_subdirectory(medium)
 add_subdirectory(solver)
 add_subdirectory(geom)
 add_subdirectory(tools)

@@ -7,6 +7,10 @@ function(poresph_add_tests dir)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest GTest::gtest_main)
+    if(dir STREQUAL "solver")  # the solver suites also drive internal classes (solver/src) directly
+      target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)
+      target_link_libraries(${name} PRIVATE OpenMP::OpenMP_CXX)
+    endif()
     target_compile_definitions(${name} PRIVATE
       PORESPH_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
       PORESPH_TOOLS_DIR="${PROJECT_BINARY_DIR}/tools")

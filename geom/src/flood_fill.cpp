@@ -10,14 +10,14 @@ namespace {
 
 /// Breadth-first search from the sites already in `queue`, marking reached pore sites in `mark`
 /// with `bit`. Sites enter the queue only once per bit.
-void spread(const SolidMask& m, const std::vector<std::array<int, 3>>& stencil, std::vector<std::uint8_t>& mark,
+void spread(const SolidMask& m, const std::vector<StencilOffset>& stencil, std::vector<std::uint8_t>& mark,
             std::uint8_t bit, std::vector<std::size_t>& queue) {
   const int nx = m.dims[0], ny = m.dims[1], nz = m.dims[2];
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const std::size_t idx = queue[head];
     const int i = int(idx % nx), j = int((idx / nx) % ny), k = int(idx / (std::size_t(nx) * ny));
     for (const auto& o : stencil) {
-      const int a = i + o[0], b = j + o[1], c = k + o[2];
+      const int a = i + o.d[0], b = j + o.d[1], c = k + o.d[2];
       if (a < 0 || a >= nx || b < 0 || b >= ny || c < 0 || c >= nz) continue;
       const std::size_t n = m.index(a, b, c);
       if (m.solid[n] || (mark[n] & bit)) continue;
@@ -28,20 +28,6 @@ void spread(const SolidMask& m, const std::vector<std::array<int, 3>>& stencil, 
 }
 
 }  // namespace
-
-std::vector<std::array<int, 3>> interactionStencil(int dim, double h_factor) {
-  const double reach2 = 4.0 * h_factor * h_factor;  // (2h/dx)^2
-  const int span = int(std::ceil(2.0 * h_factor));
-  std::vector<std::array<int, 3>> out;
-  const int cz = dim == 3 ? span : 0;
-  for (int c = -cz; c <= cz; ++c)
-    for (int b = -span; b <= span; ++b)
-      for (int a = -span; a <= span; ++a) {
-        const int d2 = a * a + b * b + c * c;
-        if (d2 > 0 && double(d2) < reach2) out.push_back({a, b, c});
-      }
-  return out;
-}
 
 FloodFill floodFill(const SolidMask& m, int dim, int axis, double h_factor) {
   if (dim != 2 && dim != 3) throw std::invalid_argument("dim: must be 2 or 3, got " + std::to_string(dim));

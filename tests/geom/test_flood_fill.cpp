@@ -36,11 +36,11 @@ poresph::SolidMask planted() {
 }  // namespace
 
 TEST(Stencil, MatchesTheInteractionRangeOfTheKernel) {
-  EXPECT_EQ(g::interactionStencil(3, 1.0).size(), 26u);  // r < 2h: (2, 0, 0) excluded
-  EXPECT_EQ(g::interactionStencil(2, 1.0).size(), 8u);
-  EXPECT_EQ(g::interactionStencil(3, 1.5).size(), 92u);  // a^2+b^2+c^2 in {1,2,3,4,5,6,8}
-  EXPECT_EQ(g::interactionStencil(2, 1.5).size(), 24u);
-  EXPECT_EQ(g::interactionStencil(3, 0.8).size(), 18u);  // faces and edges, no corners
+  EXPECT_EQ(poresph::interactionStencil(3, 1.0).size(), 26u);  // r < 2h: (2, 0, 0) excluded
+  EXPECT_EQ(poresph::interactionStencil(2, 1.0).size(), 8u);
+  EXPECT_EQ(poresph::interactionStencil(3, 1.5).size(), 92u);  // a^2+b^2+c^2 in {1,2,3,4,5,6,8}
+  EXPECT_EQ(poresph::interactionStencil(2, 1.5).size(), 24u);
+  EXPECT_EQ(poresph::interactionStencil(3, 0.8).size(), 18u);  // faces and edges, no corners
 }
 
 TEST(FloodFill, EmptyColumnIsAllOpenAndSpans) {

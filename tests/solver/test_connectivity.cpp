@@ -50,33 +50,23 @@ TEST(Connectivity, DiagonalContactConnectsAt26Neighbourhood) {
   EXPECT_THROW(poresph::findConnectivity(p, 0.0), std::invalid_argument);
 }
 
-TEST(Connectivity, GivenConnectivityIsUsedAsIsAndMustMatchTheSet) {
-  // runTransient and solveSteady take the caller's connectivity instead of finding it again
-  // (analyse passes its own): the same one gives the same answer, an altered one shows it was used.
+TEST(Connectivity, OneDiscretisationServesBothSolvers) {
+  // runTransient and solveSteady on a Discretisation built once (as analyse does) give the same
+  // answers as on the particle set, and refuse settings the discretisation was not built with.
   const auto p = latticeColumn(3, {6, 6, 12}, 2e-4, 2, [](int i, int j, int k) { return k == 6 && (i + j) % 3 == 0; });
-  const poresph::Connectivity found = poresph::findConnectivity(p, 2e-4);
   poresph::TransientSettings ts;
   ts.output_tv = {0.05};
-  const auto plain = poresph::runTransient(p, ts);
-  ts.connectivity = found;
-  const auto given = poresph::runTransient(p, ts);
-  EXPECT_EQ(given.profiles[0].C, plain.profiles[0].C);
-
-  poresph::Connectivity altered = found;
-  std::size_t dropped = 0;
-  for (std::size_t i = 0; i < p.size() && dropped < 5; ++i)
-    if (p.kind[i] == poresph::Kind::Fluid) altered.open[i] = false, ++dropped;
-  ts.connectivity = altered;
-  EXPECT_EQ(poresph::runTransient(p, ts).n_fluid_closed, plain.n_fluid_closed + 5);
-
+  const poresph::Discretisation disc(p, ts);
+  EXPECT_EQ(disc.connectivity().open, poresph::findConnectivity(p, 2e-4).open);
+  EXPECT_EQ(poresph::runTransient(disc, ts).profiles[0].C, poresph::runTransient(p, ts).profiles[0].C);
   poresph::SteadySettings ss;
-  const double tau = poresph::solveSteady(p, ss).tau;
-  ss.connectivity = found;
-  EXPECT_DOUBLE_EQ(poresph::solveSteady(p, ss).tau, tau);
+  EXPECT_EQ(poresph::solveSteady(disc, ss).tau, poresph::solveSteady(p, ss).tau);
 
-  poresph::Connectivity short_one = found;
-  short_one.open.pop_back();
-  ts.connectivity = ss.connectivity = short_one;
-  EXPECT_THROW(poresph::runTransient(p, ts), std::invalid_argument);
+  ts.D_e = 2e-9;
+  EXPECT_THROW(poresph::runTransient(disc, ts), std::invalid_argument);
+  ss.h_factor = 0.9;
+  EXPECT_THROW(poresph::solveSteady(disc, ss), std::invalid_argument);
+  ss.h_factor = 1.0;
+  ss.exclude_closed = false;
   EXPECT_THROW(poresph::solveSteady(p, ss), std::invalid_argument);
 }

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../../solver/src/sph_operator.hpp"
+#include "discretisation/general_operator.hpp"
 #include "lattice_column.hpp"
 #include "poresph/kernel.hpp"
 

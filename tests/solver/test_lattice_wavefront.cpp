@@ -11,22 +11,30 @@
 #include <memory>
 #include <vector>
 
-#include "../../solver/src/stepper.hpp"
+#include "poresph/discretisation.hpp"
+#include "time/stepper.hpp"
 #include "lattice_column.hpp"
 
 namespace {
 
 using poresph::detail::Stepper;
-using poresph::detail::StepperInput;
 
 // A porous column of nx x ny x nz sites (x widths deliberately not multiples of the vector length),
 // random solid sites, random initial C in [0, 1] on the fluid and held values 0.25 (inlet) and
 // 0.75 (outlet) on the boundary layers.
 struct Case {
   poresph::ParticleSet set;
-  std::vector<bool> dynamic;
   std::vector<double> c;
 };
+
+/// The cases' discretisation settings: every fluid particle dynamic, closed pores included.
+poresph::DiscretisationSettings settings(int threads, bool general) {
+  poresph::DiscretisationSettings s;
+  s.threads = threads;
+  s.general_path = general;
+  s.exclude_closed = false;
+  return s;
+}
 
 Case porousCase(int nx, int ny, int nz, unsigned long seed, bool all_dynamic = false) {
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
@@ -34,22 +42,35 @@ Case porousCase(int nx, int ny, int nz, unsigned long seed, bool all_dynamic = f
   Case k;
   k.set = poresph::test::latticeColumn(3, {nx, ny, nz}, 2e-4, 2,
                                        [rng](int, int, int) { return gsl_rng_uniform(rng) < 0.35; });
-  k.dynamic.resize(k.set.size());
   k.c.resize(k.set.size());
   for (std::size_t i = 0; i < k.set.size(); ++i) {
     const auto kind = k.set.kind[i];
-    k.dynamic[i] = all_dynamic || kind == poresph::Kind::Fluid;
     k.c[i] = kind == poresph::Kind::Fluid ? gsl_rng_uniform(rng) : kind == poresph::Kind::Inlet ? 0.25 : 0.75;
+    if (all_dynamic) k.set.kind[i] = poresph::Kind::Fluid;
   }
   gsl_rng_free(rng);
   return k;
 }
 
-std::unique_ptr<Stepper> lattice(const Case& k, int threads, bool single = false) {
-  const StepperInput in{&k.set, &k.dynamic, &k.c, 1e-9, k.set.dx, threads, single};
-  auto s = poresph::detail::makeLatticeStepper(in);
-  EXPECT_TRUE(s != nullptr);
-  return s;
+/// A stepper and the discretisation it runs on (which must outlive it).
+struct Run {
+  std::unique_ptr<poresph::Discretisation> disc;
+  std::unique_ptr<Stepper> stepper;
+  Stepper& operator*() const { return *stepper; }
+  Stepper* operator->() const { return stepper.get(); }
+};
+
+Run lattice(const Case& k, int threads, bool single = false) {
+  Run r{std::make_unique<poresph::Discretisation>(k.set, settings(threads, false)), nullptr};
+  EXPECT_TRUE(r.disc->onLattice());
+  r.stepper = poresph::detail::makeLatticeStepper(*r.disc, k.c, single);
+  return r;
+}
+
+Run sparse(const Case& k, int threads) {
+  Run r{std::make_unique<poresph::Discretisation>(k.set, settings(threads, true)), nullptr};
+  r.stepper = poresph::detail::makeSparseStepper(*r.disc, k.c);
+  return r;
 }
 
 std::vector<double> run(Stepper& s, const Case& k, long steps, double dt, double dt_last) {
@@ -70,11 +91,10 @@ TEST(LatticeWavefront, EqualsSparseStepperWithHeldValues) {
   // vectors for the rest of a row (none, two, one), and take the x neighbours across the joins.
   for (int nx : {30, 45, 70}) {
     const Case k = porousCase(nx, 27, 40, 3);  // 26,000 to 76,000 particles: two threads
-    const StepperInput in{&k.set, &k.dynamic, &k.c, 1e-9, k.set.dx, 1, false};
-    auto sparse = poresph::detail::makeSparseStepper(in);
+    auto general = sparse(k, 1);
     auto fast = lattice(k, 2);
-    ASSERT_EQ(fast->interactions(), sparse->interactions());
-    const auto a = run(*fast, k, 40, kDt, 0.3 * kDt), b = run(*sparse, k, 40, kDt, 0.3 * kDt);
+    ASSERT_EQ(fast->interactions(), general->interactions());
+    const auto a = run(*fast, k, 40, kDt, 0.3 * kDt), b = run(*general, k, 40, kDt, 0.3 * kDt);
     double moved = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) {
       ASSERT_NEAR(a[i], b[i], 1e-12) << "nx " << nx << ", particle " << i;

@@ -9,12 +9,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../../solver/src/lattice_connectivity.hpp"
-#include "../../solver/src/lattice_detect.hpp"
-#include "../../solver/src/lattice_operator.hpp"
-#include "../../solver/src/lattice_pcg.hpp"
-#include "../../solver/src/multigrid.hpp"
-#include "../../solver/src/sph_operator.hpp"
+#include "discretisation/general_operator.hpp"
+#include "discretisation/lattice_connectivity.hpp"
+#include "discretisation/lattice_detect.hpp"
+#include "discretisation/lattice_operator.hpp"
+#include "linear/multigrid.hpp"
+#include "linear/pcg.hpp"
 #include "lattice_column.hpp"
 
 namespace {
@@ -60,7 +60,7 @@ Eigen::VectorXd randomOnDynamic(const detail::LatticeOperator& op, unsigned long
 
 TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
   const Problem p = problem(24, 36);
-  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
   detail::LatticeMultigrid mg(op);
   for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 2e-3}}) {
     mg.setShift(a, s);
@@ -77,7 +77,7 @@ TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
 
 TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
   const Problem p = problem(10, 14);
-  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
   const detail::SphSystem sys = detail::buildSphSystem(p.set, p.conn.open, p.held, 1e-9, p.set.dx, 1);
   ASSERT_EQ(std::size_t(sys.A.rows()), op.dynamicCount());
   EXPECT_EQ(sys.interactions, op.interactions());
@@ -96,7 +96,7 @@ TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
 
 TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
   const Problem p = problem(12, 16);
-  const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
+  const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
   const detail::SphSystem sys = detail::buildSphSystem(p.set, p.conn.open, p.held, 1e-9, p.set.dx, 1);
   const double a = 1.5, s = 400.0;  // a I + dt K with dt = 400 s (about 300 x Heun's step)
   Eigen::SparseMatrix<double> A = -s * sys.A;
@@ -105,7 +105,7 @@ TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
   Eigen::VectorXd bc(A.rows());
   for (long r = 0; r < A.rows(); ++r) bc[r] = b[p.grid.site[sys.particle[std::size_t(r)]]];
   const Eigen::VectorXd xc = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(A).solve(bc);
-  detail::LatticePcg pcg(op);
+  detail::Pcg pcg(op);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
   const auto res = pcg.solve(a, s, b, x, 1e-12, 200);
   EXPECT_TRUE(res.converged);
@@ -118,12 +118,12 @@ TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
   int first = 0;
   for (int n : {12, 24, 48}) {
     const Problem p = problem(n, n + n / 2);
-    const detail::LatticeOperator op(p.grid, p.conn.open, p.held, 1);
-    detail::LatticePcg pcg(op);
+    const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
+    detail::Pcg pcg(op);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
     const auto r = pcg.solve(0.0, 1.0, op.source(), x, 1e-10, 300);
-    std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2, pcg.multigrid().levels(),
-                r.iterations);
+    std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2,
+                detail::LatticeMultigrid(op).levels(), r.iterations);
     EXPECT_TRUE(r.converged);
     if (first == 0) first = r.iterations;
     EXPECT_LE(r.iterations, first + 8);

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "../../solver/src/lattice_connectivity.hpp"
-#include "../../solver/src/lattice_detect.hpp"
+#include "discretisation/lattice_connectivity.hpp"
+#include "discretisation/lattice_detect.hpp"
 #include "lattice_column.hpp"
 #include "poresph/connectivity.hpp"
 #include "poresph/steady.hpp"

@@ -15,8 +15,9 @@
 
 #include "bench_common.hpp"
 #include "poresph/connectivity.hpp"
+#include "poresph/discretisation.hpp"
 #include "poresph/transient.hpp"
-#include "stepper.hpp"
+#include "time/stepper.hpp"
 
 namespace bench {
 
@@ -48,9 +49,13 @@ int runOps(const Args& a) {
   const int n = col.n;
   const double t_conn = col.t_conn;
   const bool single = get(a, "float", 0) != 0;
-  const poresph::detail::StepperInput in{&set, &col.conn.open, &col.c, 1e-9, set.dx, threads, single};
+  poresph::DiscretisationSettings ds;
+  ds.threads = threads;
+  ds.general_path = general;
   auto t0 = Clock::now();
-  auto stepper = general ? poresph::detail::makeSparseStepper(in) : poresph::detail::makeLatticeStepper(in);
+  const poresph::Discretisation disc(set, ds);  // the lattice detection and connectivity again
+  auto stepper = general ? poresph::detail::makeSparseStepper(disc, col.c)
+                         : poresph::detail::makeLatticeStepper(disc, col.c, single);
   const double t_build = seconds(t0);
   const double dt = 0.125 * set.dx * set.dx / 1e-9;
   stepper->step(dt);  // warm-up

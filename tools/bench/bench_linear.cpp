@@ -6,10 +6,11 @@
 
 #include "bench_common.hpp"
 #include "poresph/connectivity.hpp"
+#include "poresph/discretisation.hpp"
 #include "poresph/fit.hpp"
 #include "poresph/steady.hpp"
 #include "poresph/transient.hpp"
-#include "stepper.hpp"
+#include "time/stepper.hpp"
 
 namespace bench {
 
@@ -104,10 +105,13 @@ int runImplicit(const Args& a) {
 
 int runOpsImplicit(const Args& a) {
   const OpsColumn col = opsColumn(a);
-  const poresph::detail::StepperInput in{&col.set, &col.conn.open, &col.c, 1e-9, col.set.dx, int(get(a, "threads", 2))};
-  const auto t0 = Clock::now();
   const bool general = get(a, "general", 0) != 0;
-  auto stepper = poresph::detail::makeImplicitStepper(in, poresph::Integrator::BDF2, get(a, "tol", 1e-6), !general);
+  poresph::DiscretisationSettings ds;
+  ds.threads = int(get(a, "threads", 2));
+  ds.general_path = general;
+  const auto t0 = Clock::now();
+  const poresph::Discretisation disc(col.set, ds);
+  auto stepper = poresph::detail::makeImplicitStepper(disc, col.c, poresph::Integrator::BDF2, get(a, "tol", 1e-6));
   std::printf("implicit operator: %s\n", general ? "general (assembled, Jacobi CG)" : "lattice if the set is one (matrix-free, multigrid CG)");
   const double t_build = seconds(t0);
   const double dt = 0.125 * col.set.dx * col.set.dx / 1e-9 * get(a, "factor", 50);

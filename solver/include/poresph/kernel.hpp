@@ -14,6 +14,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "poresph/stencil.hpp"  // kSupportTolerance
+
 namespace poresph {
 
 /// sigma_d, the normalisation of the cubic spline in d = 1, 2, 3 dimensions.
@@ -26,10 +28,6 @@ inline double cubicSplineSigma(int dim) {
     default: throw std::invalid_argument("kernel dim = " + std::to_string(dim) + " must be 1, 2 or 3");
   }
 }
-
-/// Pairs closer than 2h (1 - kSupportTolerance) interact. The margin keeps lattice pairs at exactly
-/// r = 2h (where dW/dr = 0) out of the interaction graph despite rounding in r.
-inline constexpr double kSupportTolerance = 1e-9;
 
 class CubicSpline {
  public:

@@ -2,13 +2,12 @@
 /// \file steady.hpp
 /// Steady-state tortuosity on the transient solver's own operator (METHOD.md section 7):
 /// C = 1 on inlet boundary particles, 0 on outlet ones; tau_ss = n_open J_open / J_medium,
-/// with J_open the flux through the same column with no solid. Two paths, chosen automatically:
-///  - lattice sets (every particle on the dx lattice, one volume, one diffusivity, h <= dx: what
-///    mkmedium emits): flood-fill connectivity on the dense box, a matrix-free 27-point operator
-///    and conjugate gradients preconditioned by an aggregation multigrid W-cycle
-///    (solver/src/multigrid.hpp); 100^3 sites in about a second, 256^3 in a few GB;
-///  - any other set: the general sparse operator (cell-list neighbours) with Eigen's conjugate
-///    gradients and a diagonal preconditioner.
+/// with J_open the flux through the same column with no solid. One conjugate-gradient solve on the
+/// Discretisation's operator (discretisation.hpp):
+///  - lattice sets (what mkmedium emits): the matrix-free 27-point operator, preconditioned by an
+///    aggregation multigrid W-cycle (solver/src/linear/multigrid.hpp); 100^3 sites in about a
+///    second, 256^3 in a few GB;
+///  - any other set: the assembled general operator with a Jacobi preconditioner.
 /// Both stop at ||b - K x|| <= tolerance ||b|| and give the same tau to ~1e-9.
 /// Closed pores are excluded. Not connected: connected = false, tau = +infinity,
 /// flux = 0 (flux_open is still computed). CG failing to reach `tolerance` throws std::runtime_error.
@@ -22,22 +21,17 @@
 ///   if (r.connected) use(r.tau);        // n_open J_open / J
 /// \endcode
 #include <cstddef>
-#include <optional>
 
-#include "poresph/connectivity.hpp"
+#include "poresph/discretisation.hpp"
 #include "poresph/particle_set.hpp"
 
 namespace poresph {
 
-struct SteadySettings {
-  double D_e = 1e-9;
-  double h_factor = 1.0;
+/// D_e, h_factor, threads and general_path (DiscretisationSettings) define the operator;
+/// exclude_closed must stay true (closed pores would make the system singular).
+struct SteadySettings : DiscretisationSettings {
   double tolerance = 1e-10;  ///< CG relative residual
-  int max_iterations = 0;    ///< 0 = default: 2 n on the general path (Eigen's), 1000 on the lattice path
-  int threads = 0;          ///< 0 = all cores; the result does not depend on it
-  bool general_path = false; ///< use the general sparse operator even where the lattice path applies
-  std::optional<Connectivity> connectivity;  ///< findConnectivity(particles, h) when the caller has it; empty =
-                                             ///< found here
+  int max_iterations = 0;    ///< 0 = default: 2 n on the general path, 1000 on the lattice path
 };
 
 struct SteadyResult {
@@ -50,10 +44,15 @@ struct SteadyResult {
   double residual = 0.0;      ///< its final relative residual
   bool lattice_path = false;  ///< the matrix-free lattice solver ran (else the general sparse operator)
   double wall_seconds = 0.0;
-  /// Where the wall time went: connectivity, operator (and multigrid) set-up, the CG solve, the outlet flux.
+  /// Where the wall time went: the discretisation (lattice detection, connectivity), operator and
+  /// preconditioner set-up, the CG solve, the outlet flux.
   double connectivity_seconds = 0.0, setup_seconds = 0.0, solve_seconds = 0.0, flux_seconds = 0.0;
 };
 
 SteadyResult solveSteady(const ParticleSet& particles, const SteadySettings& settings);
+
+/// The same on a discretisation already built (analyse() shares one with the transient); its
+/// settings must equal the DiscretisationSettings part of `settings` (std::invalid_argument).
+SteadyResult solveSteady(const Discretisation& discretisation, const SteadySettings& settings);
 
 }  // namespace poresph

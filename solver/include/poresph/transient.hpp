@@ -5,12 +5,10 @@
 /// profiles recorded at the requested time factors T_v = D_e t / L^2.
 /// Heun is the default; BDF2 and Crank-Nicolson are implicit (one preconditioned CG solve per
 /// step), their step not bound by beta: see docs/PERFORMANCE.md for choosing dt.
-/// Two implementations of every integrator, chosen automatically: when every particle sits on the
-/// dx lattice with one volume and one diffusivity and h <= dx, a fixed-weight stencil on a dense
-/// box (Heun: one fused sweep per step; implicit: matrix-free CG with an aggregation-multigrid
-/// preconditioner); else the general sparse operator over a cell-list neighbour search (any
-/// positions, per-particle D and V; implicit: Jacobi-preconditioned CG). `general_path` forces
-/// the second.
+/// Every integrator runs on a Discretisation (discretisation.hpp), which chooses between the
+/// lattice implementation (Heun: one fused stencil sweep per step; implicit: matrix-free CG with
+/// an aggregation-multigrid preconditioner) and the general sparse one (any positions,
+/// per-particle D and V; implicit: Jacobi-preconditioned CG). `general_path` forces the second.
 ///
 /// \code
 ///   poresph::TransientSettings s;
@@ -21,10 +19,9 @@
 /// \endcode
 #include <cstddef>
 #include <functional>
-#include <optional>
 #include <vector>
 
-#include "poresph/connectivity.hpp"
+#include "poresph/discretisation.hpp"
 #include "poresph/particle_set.hpp"
 
 namespace poresph {
@@ -50,20 +47,17 @@ struct TransientProgress {
 /// dt_factor times Heun's step, or L^2 / (D_e steps_per_tv).
 enum class Integrator { Heun, BDF2, CrankNicolson };
 
-struct TransientSettings {
-  double D_e = 1e-9;         ///< free-solution diffusivity [m^2/s]
-  double h_factor = 1.0;     ///< smoothing length h = h_factor * dx
+/// D_e, h_factor, threads, general_path and exclude_closed (DiscretisationSettings) define the
+/// operator; exclude_closed = false makes every fluid particle dynamic (for sets without boundary
+/// particles, e.g. conservation checks). Results are bit-identical for any thread count.
+struct TransientSettings : DiscretisationSettings {
   double beta = 0.0;         ///< dt = beta h^2 / D_max; 0 = default (0.125 in 3-D, 0.1 in 2-D)
   bool force_beta = false;   ///< allow beta >= 0.15 (unstable territory)
   std::vector<double> output_tv;    ///< output times, ascending, > 0
   std::vector<double> initial;      ///< optional per-particle initial C / C_0 of the fluid particles (empty = 1)
   std::vector<double> snapshot_tv;  ///< times at which to keep every particle's C (subset of output_tv)
-  int threads = 0;                  ///< 0 = all cores; results are bit-identical for any thread count
-  bool exclude_closed = true;       ///< drop fluid not connected to a boundary; false: every fluid particle is
-                                    ///< dynamic (for sets without boundary particles, e.g. conservation checks)
   bool profile_closed = false;      ///< also average closed fluid particles (at their initial C) into the
                                     ///< profiles, as the paper did: shows how closed pores spoil the fit
-  bool general_path = false;        ///< use the sparse neighbour-list operator even where the lattice path applies
   bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
                                     ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
                                     ///< general path.
@@ -77,8 +71,6 @@ struct TransientSettings {
   double cg_tolerance = 1e-6;       ///< implicit: CG relative residual per step (moves tau by ~4e-6 relative
                                     ///< against 1e-8 on the paper column; 1e-4 is too loose: 1 %)
   std::function<void(const TransientProgress&)> progress;  ///< called now and then, may be empty
-  std::optional<Connectivity> connectivity;  ///< findConnectivity(particles, h) when the caller has it (analyse
-                                             ///< does); empty = found here
 };
 
 struct TransientResult {
@@ -101,6 +93,14 @@ struct TransientResult {
 /// particle is open, no step is taken and every profile is empty (X, C, count of size 0).
 /// Output times are hit exactly: the last step before each is shortened.
 TransientResult runTransient(const ParticleSet& particles, const TransientSettings& settings);
+
+/// The same on a discretisation already built; its settings must equal the DiscretisationSettings
+/// part of `settings` (std::invalid_argument otherwise, so that no typed value is silently ignored).
+TransientResult runTransient(const Discretisation& discretisation, const TransientSettings& settings);
+
+/// Throws std::invalid_argument (one line naming the setting) unless runTransient can run these
+/// settings on the particles; runs nothing.
+void validateTransientSettings(const ParticleSet& particles, const TransientSettings& settings);
 
 /// Default beta for the dimension: 0.125 in 3-D, 0.1 in 2-D (the paper's choices).
 double defaultBeta(int dim);

@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "poresph/medium_file.hpp"
+#include "poresph/stencil.hpp"  // interactionStencil: which sites the fill joins
 
 namespace poresph::geom {
 
@@ -34,9 +35,6 @@ struct FloodFill {
 
   bool open(std::size_t site) const { return reach[site] != 0; }
 };
-
-/// Lattice offsets (a, b, c) with 0 < a^2 + b^2 + c^2 < (2 h_factor)^2 (c = 0 in 2-D).
-std::vector<std::array<int, 3>> interactionStencil(int dim, double h_factor);
 
 /// Flood fill of the pore space of `mask` from both end faces of gradient axis `axis`.
 /// Throws std::invalid_argument on dim not 2 or 3, axis outside [0, dim), h_factor <= 0, or a

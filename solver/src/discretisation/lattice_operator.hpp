@@ -10,7 +10,9 @@
 // threads (each site's arithmetic is fixed, so the thread count cannot change a result).
 // Dense vectors hold 0 on every site that is not dynamic; every operation here keeps it so.
 //
-//   LatticeOperator op(grid, dynamic, held, threads);
+// The held particles keep the steady problem's values: C = 1 on inlet particles, 0 on the rest.
+//
+//   LatticeOperator op(particles, grid, dynamic, threads);
 //   Eigen::VectorXd x = Eigen::VectorXd::Zero(op.sites()), y = x;
 //   op.apply(x, y, 0.0, 1.0, 0.0, 1.0);   // y = K x
 #include <array>
@@ -19,38 +21,52 @@
 
 #include <Eigen/Core>
 
-#include "lattice_detect.hpp"
+#include "discretisation/lattice_detect.hpp"
+#include "discretisation/operator.hpp"
+#include "poresph/particle_set.hpp"
 
 namespace poresph::detail {
 
-class LatticeOperator {
+class LatticeOperator final : public Operator {
  public:
-  /// dynamic / held: per particle (held[i] is C of particle i when it is not dynamic).
-  LatticeOperator(const LatticeGrid& grid, const std::vector<bool>& dynamic, const std::vector<double>& held,
+  /// dynamic: per particle, the unknowns. particles, grid and dynamic must outlive the operator.
+  LatticeOperator(const ParticleSet& particles, const LatticeGrid& grid, const std::vector<bool>& dynamic,
                   int threads);
 
   /// y = gamma base + delta (a I + s K) x on dynamic sites, base = y when null (y must not alias
   /// x); gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
   void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta,
-             const Eigen::VectorXd* base = nullptr) const;
+             const Eigen::VectorXd* base = nullptr) const override;
+  void massTimes(Eigen::VectorXd& x) const override;
+  const Eigen::VectorXd& inletSource() const override { return b_; }
+  Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
+  double outletFlow(const Eigen::VectorXd& x) const override;
+  Eigen::VectorXd scatter(const std::vector<double>& c) const override;
+  void gather(const Eigen::VectorXd& x, std::vector<double>& c) const override;
+  std::unique_ptr<Preconditioner> preconditioner() const override;
+  int defaultMaxIterations() const override { return 1000; }
+  std::size_t size() const override { return sites(); }
 
   std::size_t sites() const { return std::size_t(dims_[0] * dims_[1] * dims_[2]); }
   const std::array<long, 3>& dims() const { return dims_; }
   /// diag_i on dynamic sites, -1 elsewhere (the mask).
   const Eigen::VectorXd& diag() const { return diag_; }
-  /// Held-neighbour source b (0 off dynamic sites): the steady right-hand side, the implicit f.
+  /// Held-neighbour source b (0 off dynamic sites): the steady right-hand side.
   const Eigen::VectorXd& source() const { return b_; }
   std::size_t dynamicCount() const { return dynamic_count_; }
   /// Ordered interacting pairs (i dynamic, j any particle), as the general operator counts them.
-  std::size_t interactions() const { return interactions_; }
-  int threads() const { return threads_; }
+  std::size_t interactions() const override { return interactions_; }
+  int threads() const override { return threads_; }
   /// Dense-index offsets of the interacting neighbours and their weights w (nonzero classes only).
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
   /// Dense index range [begin, end) holding every dynamic site.
-  std::size_t begin() const { return begin_; }
-  std::size_t end() const { return end_; }
+  std::size_t begin() const override { return begin_; }
+  std::size_t end() const override { return end_; }
 
  private:
+  const ParticleSet* particles_;
+  const LatticeGrid* grid_;
+  const std::vector<bool>* dynamic_;
   std::array<long, 3> dims_;
   std::array<double, 3> w_;
   std::vector<std::pair<long, double>> nbr_;
@@ -59,9 +75,5 @@ class LatticeOperator {
   std::size_t dynamic_count_ = 0, interactions_ = 0, begin_ = 0, end_ = 0;
   int threads_ = 1;
 };
-
-/// Fixed-chunk dot product over [begin, end): chunk sums in any thread, added in chunk order,
-/// so the result does not depend on the thread count.
-double chunkedDot(const double* a, const double* b, std::size_t begin, std::size_t end, int threads);
 
 }  // namespace poresph::detail

@@ -1,6 +1,6 @@
 // LatticeMultigrid: aggregation (block pieces connected by the level's couplings), Galerkin
 // coarse operators from the fine couplings, Chebyshev smoothing, the W-cycle.
-#include "multigrid.hpp"
+#include "linear/multigrid.hpp"
 
 #include <algorithm>
 #include <array>
@@ -15,26 +15,12 @@
 #include <gsl/gsl_rng.h>
 #include <omp.h>
 
-#include "sph_operator.hpp"
+#include "common/parallel.hpp"
+#include "discretisation/general_operator.hpp"  // RowMatrix
 
 namespace poresph::detail {
 
 namespace {
-
-int threadsForSize(std::size_t n, int threads) { return n < 20000 ? 1 : threads; }
-
-/// fn(i0, i1) on one contiguous piece of [begin, end) per thread.
-template <class Fn>
-void parallelRange(std::size_t begin, std::size_t end, int threads, Fn&& fn) {
-  if (end <= begin) return;
-  const int nt = threadsForSize(end - begin, threads);
-  const std::size_t len = end - begin;
-#pragma omp parallel num_threads(nt)
-  {
-    const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
-    fn(begin + len * id / n, begin + len * (id + 1) / n);
-  }
-}
 
 struct Aggregation {
   std::vector<int> agg;             // fine unknown -> coarse unknown
@@ -58,7 +44,7 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
     for (std::size_t u = 0; u < nf; ++u) ag.members[std::size_t(fill[std::size_t(fkey[u])]++)] = int(u);
   }
   std::vector<int> label(nf), ncomp(nblocks, 0);
-#pragma omp parallel num_threads(threadsForSize(nf, threads))
+#pragma omp parallel num_threads(threadsFor(nf, threads))
   {
     std::vector<int> parent, first;
 #pragma omp for schedule(dynamic, 4096)
@@ -98,7 +84,7 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
   ag.start.resize(nc + 1);
   ag.start[nc] = std::int64_t(nf);
   // A block's coarse unknowns own exactly its fine unknowns: sort each block's members by piece.
-#pragma omp parallel num_threads(threadsForSize(nf, threads))
+#pragma omp parallel num_threads(threadsFor(nf, threads))
   {
     std::vector<int> sorted;
     std::vector<std::int64_t> at;
@@ -130,7 +116,7 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
 template <class Couple>
 RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
   const std::size_t nc = ag.key.size();
-  const int nt = threadsForSize(ag.members.size(), threads);
+  const int nt = threadsFor(ag.members.size(), threads);
   std::vector<std::vector<int>> cols(static_cast<std::size_t>(nt));
   std::vector<std::vector<double>> vals(static_cast<std::size_t>(nt));
   std::vector<int> count(nc, 0);
@@ -201,7 +187,7 @@ struct LatticeMultigrid::Level {
     const double* x = xv.data();
     double* y = yv.data();
     const double* base = basev ? basev->data() : y;
-    parallelRange(0, size(), threads, [&](std::size_t i0, std::size_t i1) {
+    forRange(0, size(), threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         double sum = 0.0;
         for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
@@ -227,7 +213,7 @@ void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd
   // From x = 0 the first residual is b itself: no sweep, no copy.
   if (!zero_start) A(x, r, 1.0, -1.0, &b);
   const Eigen::VectorXd& r0 = zero_start ? b : r;
-  parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+  forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t i = i0; i < i1; ++i) {
       d[long(i)] = invd(i) * r0[long(i)] / theta;
       x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
@@ -236,7 +222,7 @@ void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd
   for (int k = 1; k < ms.degree; ++k) {
     A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
     const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
-    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) {
         d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
         x[long(i)] += d[long(i)];
@@ -253,7 +239,7 @@ double chunkedSum(std::size_t lo, std::size_t hi, int threads, Fn&& f) {
   if (hi <= lo) return 0.0;
   const std::size_t chunks = (hi - lo + kChunk - 1) / kChunk;
   std::vector<double> part(chunks, 0.0);
-  parallelRange(0, chunks, chunks < 4 ? 1 : threads, [&](std::size_t c0, std::size_t c1) {
+  forRange(0, chunks, chunks < 4 ? 1 : threads, [&](std::size_t c0, std::size_t c1) {
     for (std::size_t c = c0; c < c1; ++c) {
       double sum = 0.0;
       for (std::size_t i = lo + c * kChunk; i < std::min(hi, lo + (c + 1) * kChunk); ++i) sum += f(i);
@@ -282,14 +268,14 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x,
     const double xKx = chunkedDot(x.data(), y.data(), lo, hi, threads);
     const double xDx = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
     lambda = xKx / xDx;
-    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i)
         if (active(i)) y[long(i)] /= diag(i);
     });
     const double yDy = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
     if (!(yDy > 0.0)) break;
     const double scale = 1.0 / std::sqrt(yDy);
-    parallelRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
       for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
     });
   }
@@ -314,7 +300,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
   std::vector<int> unknown(op.sites(), -1);
   const std::array<long, 3> grid1{(nx - 1) / 2, (ny - 1) / 2, nz > 1 ? (nz - 1) / 2 : 1};
   std::vector<std::int64_t> fkey(sites.size());
-  parallelRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
+  forRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
     for (std::size_t u = u0; u < u1; ++u) {
       const long s = long(sites[u]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
       unknown[std::size_t(s)] = int(u);
@@ -338,7 +324,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
     L->child.resize(ag.members.size());
-    parallelRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
+    forRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
       for (std::size_t q = q0; q < q1; ++q) L->child[q] = sites[std::size_t(ag.members[q])];
     });
     L->mass.resize(long(L->key.size()));
@@ -474,7 +460,7 @@ void LatticeMultigrid::cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::Vec
     op_.apply(x, res, a_, s_, 1.0, -1.0, &b);
   else
     L->apply(x, res, a_, s_, 1.0, -1.0, threads_, &b);
-  parallelRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+  forRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t I = i0; I < i1; ++I) {
       double sum = 0.0;
       for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
@@ -489,7 +475,7 @@ void LatticeMultigrid::cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::Vec
     cycle(l + 1, C.b, C.x);
     C.x += C.e;
   }
-  parallelRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+  forRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
     for (std::size_t I = i0; I < i1; ++I)
       for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += settings_.overcorrect * C.x[long(I)];
   });

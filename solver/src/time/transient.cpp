@@ -10,10 +10,8 @@
 #include <string>
 #include <stdexcept>
 
-#include "poresph/connectivity.hpp"
-#include "sph_operator.hpp"
-#include "stepper.hpp"
-#include "validate.hpp"
+#include "common/validate.hpp"
+#include "time/stepper.hpp"
 
 namespace poresph {
 
@@ -21,13 +19,14 @@ double defaultBeta(int dim) { return dim == 2 ? 0.1 : 0.125; }
 
 namespace {
 
-void validateSettings(const ParticleSet& p, const TransientSettings& s, double beta) {
-  detail::requireMatchingConnectivity(p, s.connectivity);
+/// validateTransientSettings without the particle checks (a Discretisation has made them).
+void validateSettings(const ParticleSet& p, const TransientSettings& s) {
+  const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
   detail::requirePositive(s.D_e, "D_e");
   detail::requirePositive(s.h_factor, "h_factor");
   if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !s.force_beta)) {
     std::ostringstream m;
-    m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force_beta allows >= 0.15)";
+    m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force it to run >= 0.15)";
     throw std::invalid_argument(m.str());
   }
   if (s.integrator == Integrator::Heun && (s.dt != 0.0 || s.dt_factor != 0.0))
@@ -99,24 +98,29 @@ Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& av
 
 }  // namespace
 
-TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
-  const auto start = std::chrono::steady_clock::now();
+void validateTransientSettings(const ParticleSet& p, const TransientSettings& s) {
   detail::validateParticles(p);
+  validateSettings(p, s);
+}
+
+TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
+  validateTransientSettings(p, s);  // before the discretisation's work
+  return runTransient(Discretisation(p, s), s);
+}
+
+TransientResult runTransient(const Discretisation& d, const TransientSettings& s) {
+  const auto start = std::chrono::steady_clock::now();
+  const ParticleSet& p = d.particles();
+  validateSettings(p, s);
+  detail::requireSameDiscretisation(d.settings(), s);
   const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
-  validateSettings(p, s, beta);
 
   TransientResult r;
   r.beta = beta;
-  r.h = s.h_factor * p.dx;
-  const int threads = detail::resolveThreads(s.threads);
+  r.h = d.h();
 
-  // Dynamic particles: fluid connected to a boundary (or every fluid particle when asked).
-  std::vector<bool> dynamic(p.size(), false);
-  if (s.exclude_closed) {
-    dynamic = s.connectivity ? s.connectivity->open : findConnectivity(p, r.h).open;
-  } else {
-    for (std::size_t i = 0; i < p.size(); ++i) dynamic[i] = p.kind[i] == Kind::Fluid;
-  }
+  // Dynamic particles: the discretisation's unknowns (open fluid, or every fluid particle).
+  const std::vector<bool>& dynamic = d.unknowns();
   double d_max = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.kind[i] != Kind::Fluid) ++r.n_boundary;
@@ -145,13 +149,9 @@ TransientResult runTransient(const ParticleSet& p, const TransientSettings& s) {
 
   std::unique_ptr<detail::Stepper> stepper;
   if (r.n_fluid_open > 0) {
-    const detail::StepperInput in{&p, &dynamic, &c, s.D_e, r.h, threads, s.single_precision};
-    if (implicit)
-      stepper = detail::makeImplicitStepper(in, s.integrator, s.cg_tolerance, !s.general_path);
-    else if (!s.general_path)
-      stepper = detail::makeLatticeStepper(in);
-    if (!stepper) stepper = detail::makeSparseStepper(in);
-    r.lattice_path = stepper->onLattice();
+    stepper = implicit ? detail::makeImplicitStepper(d, c, s.integrator, s.cg_tolerance)
+                       : detail::makeHeunStepper(d, c, s.single_precision);
+    r.lattice_path = d.onLattice();
     r.n_interactions = stepper->interactions();
   }
 

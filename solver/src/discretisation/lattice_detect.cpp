@@ -1,6 +1,6 @@
 // detectLattice: two passes over the positions (bounds, then site indices) so that no per-axis
 // index array is kept: at 8 x 10^6 particles that saves 200 MB.
-#include "lattice_detect.hpp"
+#include "discretisation/lattice_detect.hpp"
 
 #include <cmath>
 

@@ -27,10 +27,11 @@
 
 #include <omp.h>
 
-#include "lattice_detect.hpp"
-#include "sph_operator.hpp"
-#include "stepper.hpp"
-#include "team_barrier.hpp"
+#include "common/parallel.hpp"
+#include "common/team_barrier.hpp"
+#include "discretisation/lattice_detect.hpp"
+#include "poresph/stencil.hpp"
+#include "time/stepper.hpp"
 
 namespace poresph::detail {
 
@@ -255,10 +256,12 @@ class LatticeStepper final : public Stepper {
   static constexpr long kLanes = long(kVectorBytes / sizeof(T));
 
  public:
-  /// grid: the set's dense box (lattice_detect.hpp), whose site numbering is rebased onto this
-  /// stepper's padded rows.
-  LatticeStepper(const StepperInput& in, LatticeGrid grid, int threads) : w_(grid.w), threads_(threads) {
-    const ParticleSet& p = *in.particles;
+  /// Starts from c on the unknowns and holds every other particle at its c. The discretisation's
+  /// dense box (lattice_detect.hpp) is rebased onto this stepper's padded rows.
+  LatticeStepper(const Discretisation& d, const std::vector<double>& c, int threads)
+      : w_(d.lattice()->w), threads_(threads) {
+    const ParticleSet& p = d.particles();
+    const LatticeGrid& grid = *d.lattice();
     const long gx = grid.dims[0], gy = grid.dims[1];
     const bool planar = grid.dims[2] == 1;
     stride_ = (gx - 1 + kLanes - 1) / kLanes * kLanes;  // at least one padding site per row
@@ -267,32 +270,29 @@ class LatticeStepper final : public Stepper {
     plane_ = stride_ * ny_;
     const std::size_t cells = std::size_t(plane_ * nz_);
     // The box pads x on both sides; here x = 0 is the first real site and the row's tail pads it.
-    site_ = std::move(grid.site);
+    site_ = grid.site;
     for (std::int64_t& s : site_) s = s % gx - 1 + stride_ * (s / gx);
     c_ = AlignedArray<T>(cells);
     code_ = AlignedArray<Code>(cells);
     std::fill_n(code_.data(), cells, kHeld);
     std::vector<std::uint8_t> present(cells, 0);
     for (std::size_t i = 0; i < p.size(); ++i) {
-      c_[std::size_t(site_[i])] = T((*in.c)[i]);
+      c_[std::size_t(site_[i])] = T(c[i]);
       present[std::size_t(site_[i])] = 1;
-      if ((*in.dynamic)[i]) dynamic_.push_back(i);
+      if (d.unknowns()[i]) dynamic_.push_back(i);
     }
-    const int zr = planar ? 0 : 1;
+    const std::vector<StencilOffset> stencil = interactionStencil(planar ? 2 : 3, 1.0);  // h <= dx: the 3^d cube
     for (std::size_t i : dynamic_) {
       const long s = site_[i];
       std::array<int, 3> count{0, 0, 0};
-      for (int dz = -zr; dz <= zr; ++dz)
-        for (int dy = -1; dy <= 1; ++dy)
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int cls = std::abs(dx) + std::abs(dy) + std::abs(dz);
-            if (cls == 0 || w_[cls - 1] == 0.0) continue;
-            const long j = s + dx + stride_ * (dy + ny_ * dz);  // a 2-D corner may fall off the array
-            if (j >= 0 && j < long(cells) && present[std::size_t(j)]) {
-              ++count[std::size_t(cls - 1)];
-              ++interactions_;
-            }
-          }
+      for (const StencilOffset& o : stencil) {
+        if (w_[std::size_t(o.r2 - 1)] == 0.0) continue;
+        const long j = s + o.d[0] + stride_ * (o.d[1] + ny_ * o.d[2]);  // a 2-D corner may fall off the array
+        if (j >= 0 && j < long(cells) && present[std::size_t(j)]) {
+          ++count[std::size_t(o.r2 - 1)];
+          ++interactions_;
+        }
+      }
       code_[std::size_t(s)] = Code(count[0] | count[1] << 3 | count[2] << 7);
     }
     if (!planar) {
@@ -356,7 +356,6 @@ class LatticeStepper final : public Stepper {
   }
 
   std::size_t interactions() const override { return interactions_; }
-  bool onLattice() const override { return true; }
 
  private:
   Weights<T> weights(long k, long steps, double dt, double dt_last) const {
@@ -473,12 +472,10 @@ class LatticeStepper final : public Stepper {
 
 }  // namespace
 
-std::unique_ptr<Stepper> makeLatticeStepper(const StepperInput& in) {
-  std::optional<LatticeGrid> grid = detectLattice(*in.particles, in.h, in.D_e);
-  if (!grid) return nullptr;
-  const int threads = threadsFor(in.particles->size(), in.threads);
-  if (in.single_precision) return std::make_unique<LatticeStepper<float>>(in, std::move(*grid), threads);
-  return std::make_unique<LatticeStepper<double>>(in, std::move(*grid), threads);
+std::unique_ptr<Stepper> makeLatticeStepper(const Discretisation& d, const std::vector<double>& c,
+                                           bool single_precision) {
+  if (single_precision) return std::make_unique<LatticeStepper<float>>(d, c, d.threads());
+  return std::make_unique<LatticeStepper<double>>(d, c, d.threads());
 }
 
 }  // namespace poresph::detail

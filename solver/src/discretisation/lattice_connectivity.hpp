@@ -8,7 +8,7 @@
 // union-find, in a fraction of its time and memory (one byte per site).
 //
 //   const Connectivity c = latticeConnectivity(particles, *detectLattice(particles, h, D_e));
-#include "lattice_detect.hpp"
+#include "discretisation/lattice_detect.hpp"
 #include "poresph/connectivity.hpp"
 
 namespace poresph::detail {

@@ -1,8 +1,10 @@
-#include "lattice_connectivity.hpp"
+#include "discretisation/lattice_connectivity.hpp"
 
 #include <cstdint>
 #include <cstdlib>
 #include <vector>
+
+#include "poresph/stencil.hpp"
 
 namespace poresph::detail {
 
@@ -13,13 +15,8 @@ enum : std::uint8_t { kPresent = 1, kInlet = 2, kOutlet = 4, kFromInlet = 8, kFr
 Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
   const long nx = g.dims[0], ny = g.dims[1], nz = g.dims[2];
   std::vector<long> offsets;
-  const int zr = nz > 1 ? 1 : 0;
-  for (int dz = -zr; dz <= zr; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int cls = std::abs(dx) + std::abs(dy) + std::abs(dz);
-        if (cls > 0 && g.w[std::size_t(cls - 1)] != 0.0) offsets.push_back(dx + nx * (dy + ny * dz));
-      }
+  for (const StencilOffset& o : interactionStencil(nz > 1 ? 3 : 2, 1.0))  // h <= dx: the 3^d cube at most
+    if (g.w[std::size_t(o.r2 - 1)] != 0.0) offsets.push_back(o.d[0] + nx * (o.d[1] + ny * o.d[2]));
   std::vector<std::uint8_t> state(g.sites(), 0);
   for (std::size_t i = 0; i < p.size(); ++i)
     state[std::size_t(g.site[i])] = std::uint8_t(kPresent | (p.kind[i] == Kind::Inlet    ? kInlet

@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "validate.hpp"
+#include "common/validate.hpp"
 
 namespace poresph {
 using detail::num;

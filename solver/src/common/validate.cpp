@@ -1,4 +1,4 @@
-#include "validate.hpp"
+#include "common/validate.hpp"
 
 #include <cmath>
 #include <sstream>
@@ -17,10 +17,17 @@ std::string num(double v) {
   return s.str();
 }
 
-void requireMatchingConnectivity(const ParticleSet& p, const std::optional<Connectivity>& c) {
-  if (c && c->open.size() != p.size())
-    throw std::invalid_argument("connectivity: given for " + std::to_string(c->open.size()) +
-                                " particles, the set has " + std::to_string(p.size()));
+void requireSameDiscretisation(const DiscretisationSettings& built, const DiscretisationSettings& asked) {
+  auto differ = [](const char* what, const std::string& b, const std::string& a) {
+    fail(std::string("settings ask for ") + what + " = " + a + " but the discretisation was built with " + b);
+  };
+  if (built.D_e != asked.D_e) differ("D_e", num(built.D_e), num(asked.D_e));
+  if (built.h_factor != asked.h_factor) differ("h_factor", num(built.h_factor), num(asked.h_factor));
+  if (built.threads != asked.threads) differ("threads", std::to_string(built.threads), std::to_string(asked.threads));
+  if (built.general_path != asked.general_path)
+    differ("general_path", built.general_path ? "true" : "false", asked.general_path ? "true" : "false");
+  if (built.exclude_closed != asked.exclude_closed)
+    differ("exclude_closed", built.exclude_closed ? "true" : "false", asked.exclude_closed ? "true" : "false");
 }
 
 void requirePositive(double value, const char* what) {

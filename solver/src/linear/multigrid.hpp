@@ -30,7 +30,7 @@
 
 #include <Eigen/Core>
 
-#include "lattice_operator.hpp"
+#include "discretisation/lattice_operator.hpp"
 
 namespace poresph::detail {
 

@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "poresph/connectivity.hpp"
+#include "common/validate.hpp"
+#include "poresph/discretisation.hpp"
 #include "poresph/kernel.hpp"
-#include "validate.hpp"
 
 namespace poresph {
 namespace {
@@ -58,28 +58,14 @@ SlabFrame slabFrame(const ParticleSet& p, SlabFaces faces, FreeDiffusivity free,
 }
 
 void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
-  detail::validateParticles(p);
+  validateTransientSettings(p, s.transient);  // the particles, then the transient's settings
   bool inlet = false, outlet = false;
   for (Kind k : p.kind) inlet = inlet || k == Kind::Inlet, outlet = outlet || k == Kind::Outlet;
   if (!inlet || !outlet) fail(std::string("particle set has no ") + (inlet ? "outlet" : "inlet") + " boundary particle");
 
-  // The transient's own checks, repeated here so that they come before the connectivity search
-  // (a bad beta must not be hidden behind a "not connected" result).
+  // Every setting is checked before the connectivity search (a bad beta must not be hidden
+  // behind a "not connected" result).
   const TransientSettings& t = s.transient;
-  detail::requirePositive(t.D_e, "D_e");
-  detail::requirePositive(t.h_factor, "h_factor");
-  const double beta = t.beta == 0.0 ? defaultBeta(p.dim) : t.beta;
-  if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !t.force_beta))
-    fail("beta = " + num(beta) + " must be in (0, 0.15) for a stable explicit step (force it to run >= 0.15)");
-  if (t.output_tv.empty()) fail("no output times: give at least one T_v");
-  for (std::size_t k = 0; k < t.output_tv.size(); ++k)
-    if (!std::isfinite(t.output_tv[k]) || t.output_tv[k] <= 0.0 || (k > 0 && t.output_tv[k] <= t.output_tv[k - 1]))
-      fail("output T_v " + num(t.output_tv[k]) + " must be finite, > 0 and above the previous one");
-  for (double st : t.snapshot_tv) {
-    bool found = false;
-    for (double o : t.output_tv) found = found || std::abs(o - st) <= 1e-12 * o;
-    if (!found) fail("snapshot T_v " + num(st) + " is not one of the output times");
-  }
   if (s.tau_at != 0.0) {
     bool found = false;
     for (double o : t.output_tv) found = found || std::abs(o - s.tau_at) <= 1e-12 * o;
@@ -95,10 +81,10 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   validateAnalysis(p, s);
   const double inf = std::numeric_limits<double>::infinity();
-  const double h = s.transient.h_factor * p.dx;
 
   AnalysisResult r;
-  const Connectivity conn = findConnectivity(p, h);
+  const Discretisation disc(p, s.transient);
+  const Connectivity& conn = disc.connectivity();
   r.n_particles = p.size();
   double v_fluid = 0.0, v_open = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -127,9 +113,7 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   }
 
   r.slab = slabFrame(p, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
-  TransientSettings ts = s.transient;
-  ts.connectivity = conn;
-  r.transient = runTransient(p, ts);
+  r.transient = runTransient(disc, s.transient);
   std::vector<TauSample> samples;
   for (const Profile& prof : r.transient.profiles) {
     TimePoint tp;
@@ -157,12 +141,11 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
 
   if (s.steady) {
     SteadySettings ss;
-    ss.D_e = s.transient.D_e;
-    ss.h_factor = s.transient.h_factor;
+    static_cast<DiscretisationSettings&>(ss) = s.transient;
     ss.tolerance = s.steady_tolerance;
-    ss.threads = s.transient.threads;
-    ss.connectivity = conn;
-    r.steady = solveSteady(p, ss);
+    // The steady problem always leaves closed pores out; share the transient's operator when it does too.
+    ss.exclude_closed = true;
+    r.steady = ss.exclude_closed == s.transient.exclude_closed ? solveSteady(disc, ss) : solveSteady(p, ss);
     if (r.steady->connected && std::isfinite(r.steady->tau) && r.steady->tau > 0.0)
       r.steady_relative_difference = (r.tau - r.steady->tau) / r.steady->tau;
   }

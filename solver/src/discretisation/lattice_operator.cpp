@@ -1,19 +1,25 @@
 // The matrix-free lattice operator: set-up (diagonal, held source, row ranges) and the sweep.
-#include "lattice_operator.hpp"
+#include "discretisation/lattice_operator.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <vector>
 
 #include <omp.h>
+
+#include "common/parallel.hpp"
+
+#include "linear/multigrid.hpp"
+#include "poresph/stencil.hpp"
 
 namespace poresph::detail {
 
 namespace {
 
 // Row kernels compiled for AVX-512, AVX2 and the baseline and chosen at load time (as in
-// lattice_stencil.cpp); ISO C++ mode does not contract into FMAs, so every clone gives the same bits.
+// time/heun_lattice.cpp); ISO C++ mode does not contract into FMAs, so every clone gives the same bits.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
 #define PORESPH_OP_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
 #else
@@ -59,32 +65,23 @@ void row2(const double* __restrict c, const double* __restrict n, const double* 
 
 }  // namespace
 
-LatticeOperator::LatticeOperator(const LatticeGrid& g, const std::vector<bool>& dynamic,
-                                 const std::vector<double>& held, int threads)
-    : dims_(g.dims), w_(g.w), threads_(threads) {
+LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, const std::vector<bool>& dynamic,
+                                 int threads)
+    : particles_(&p), grid_(&g), dynamic_(&dynamic), dims_(g.dims), w_(g.w), threads_(threads) {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  const int zr = nz > 1 ? 1 : 0;
-  for (int dz = -zr; dz <= zr; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) {
-        const int cls = std::abs(dx) + std::abs(dy) + std::abs(dz);
-        if (cls > 0 && w_[std::size_t(cls - 1)] != 0.0) nbr_.emplace_back(dx + nx * (dy + ny * dz), w_[std::size_t(cls - 1)]);
-      }
+  for (const StencilOffset& o : interactionStencil(nz > 1 ? 3 : 2, 1.0))  // h <= dx: the 3^d cube at most
+    if (const double w = w_[std::size_t(o.r2 - 1)]; w != 0.0) nbr_.emplace_back(o.d[0] + nx * (o.d[1] + ny * o.d[2]), w);
   // The 2-D sweep has no corner class.
   if (nz == 1) w_[2] = 0.0;
   const std::size_t n = sites();
-  // diag_ = 0 marks dynamic sites, -1 the rest; b_ holds the held values meanwhile (NaN on empty
-  // sites), read only on held sites while the row pass writes only dynamic ones.
+  // diag_ = 0 marks dynamic sites, -1 the rest.
   diag_ = Eigen::VectorXd::Constant(long(n), -1.0);
-  b_ = Eigen::VectorXd::Constant(long(n), std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::uint8_t> present(n, 0);
   for (std::size_t i = 0; i < g.site.size(); ++i) {
-    const auto s = g.site[i];
+    present[std::size_t(g.site[i])] = 1;
     if (dynamic[i]) {
-      diag_[s] = 0.0;
-      b_[s] = 0.0;
+      diag_[g.site[i]] = 0.0;
       ++dynamic_count_;
-    } else {
-      b_[s] = held[i];
     }
   }
   const long rows = ny * nz;
@@ -96,30 +93,49 @@ LatticeOperator::LatticeOperator(const LatticeGrid& g, const std::vector<bool>& 
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
       if (diag_[s] < 0.0) continue;
-      double d = 0.0, src = 0.0;
+      double d = 0.0;
       for (const auto& [off, w] : nbr_) {
-        const long j = s + off;
-        if (std::isnan(b_[j])) continue;
+        if (!present[std::size_t(s + off)]) continue;
         d += w;
         ++pairs;
-        if (diag_[j] < 0.0) src += w * b_[j];
       }
       diag_[s] = d;
-      b_[s] = src;
       if (xe_[std::size_t(r)] == 0) xb_[std::size_t(r)] = std::int32_t(x);
       xe_[std::size_t(r)] = std::int32_t(x + 1);
     }
   }
   interactions_ = pairs;
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (long s = 0; s < long(n); ++s)
-    if (diag_[s] < 0.0) b_[s] = 0.0;
+  std::vector<double> inlet(p.size(), 0.0);  // the steady problem's held values
+  for (std::size_t i = 0; i < p.size(); ++i) inlet[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
   begin_ = end_ = 0;
   for (long r = 0; r < rows; ++r)
     if (xe_[std::size_t(r)] > 0) {
       if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
       end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
     }
+  b_ = heldSource(inlet);
+}
+
+Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) const {
+  // The held values on their sites (NaN on empty ones, never read: only present sites are summed).
+  Eigen::VectorXd value = Eigen::VectorXd::Constant(long(sites()), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t i = 0; i < grid_->site.size(); ++i)
+    if (!(*dynamic_)[i]) value[grid_->site[i]] = held[i];
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(long(sites()));
+  const long nx = dims_[0], rows = dims_[1] * dims_[2];
+#pragma omp parallel for num_threads(threads_) schedule(static)
+  for (long r = 0; r < rows; ++r)
+    for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
+      const long s = r * nx + x;
+      if (diag_[s] < 0.0) continue;
+      double src = 0.0;
+      for (const auto& [off, w] : nbr_) {
+        const long j = s + off;
+        if (diag_[j] < 0.0 && !std::isnan(value[j])) src += w * value[j];
+      }
+      b[s] = src;
+    }
+  return b;
 }
 
 void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
@@ -131,7 +147,7 @@ void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, doub
   const double* base = basev ? basev->data() : y;
   const Coef k{a, s, gamma, delta, w_[0], w_[1], w_[2]};
   const long rows = ny * nz;
-  const int nt = rows * nx < 40000 ? 1 : threads_;
+  const int nt = threadsFor(std::size_t(rows * nx), threads_);
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (long r = 0; r < rows; ++r) {
     if (xe_[std::size_t(r)] == 0) continue;
@@ -145,23 +161,51 @@ void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, doub
   }
 }
 
-double chunkedDot(const double* a, const double* b, std::size_t begin, std::size_t end, int threads) {
-  constexpr std::size_t kChunk = 8192;
-  if (end <= begin) return 0.0;
-  const long chunks = long((end - begin + kChunk - 1) / kChunk);
-  std::vector<double> part(static_cast<std::size_t>(chunks));
-  const int nt = chunks < 4 ? 1 : threads;
-#pragma omp parallel for num_threads(nt) schedule(static)
-  for (long c = 0; c < chunks; ++c) {
-    const std::size_t i0 = begin + std::size_t(c) * kChunk, i1 = std::min(end, i0 + kChunk);
-    double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
-    for (std::size_t i = i0; i < i1; ++i) sum += a[i] * b[i];
-    part[std::size_t(c)] = sum;
+void LatticeOperator::massTimes(Eigen::VectorXd&) const {}  // M = I: the system is divided by V
+
+double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
+  // An outlet site's neighbours are unknowns, held at 0, or inlet sites held at 1.
+  const ParticleSet& p = *particles_;
+  std::vector<std::uint8_t> inlet(sites(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Inlet) inlet[std::size_t(grid_->site[i])] = 1;
+  double flow = 0.0;
+  for (std::size_t o = 0; o < p.size(); ++o) {
+    if (p.kind[o] != Kind::Outlet) continue;
+    for (const auto& [off, w] : nbr_) {
+      const long j = long(grid_->site[o]) + off;
+      flow += w * (diag_[j] >= 0.0 ? x[j] : inlet[std::size_t(j)] ? 1.0 : 0.0);
+    }
   }
-  double sum = 0.0;
-  for (double p : part) sum += p;
-  return sum;
+  return grid_->volume * flow;
+}
+
+Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(sites()));
+  for (std::size_t i = 0; i < grid_->site.size(); ++i)
+    if ((*dynamic_)[i]) x[grid_->site[i]] = c[i];
+  return x;
+}
+
+void LatticeOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) const {
+  for (std::size_t i = 0; i < grid_->site.size(); ++i)
+    if ((*dynamic_)[i]) c[i] = x[grid_->site[i]];
+}
+
+namespace {
+class MultigridPreconditioner final : public Preconditioner {
+ public:
+  explicit MultigridPreconditioner(const LatticeOperator& op) : mg_(op) {}
+  void setShift(double a, double s) override { mg_.setShift(a, s); }
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(r, z); }
+
+ private:
+  LatticeMultigrid mg_;
+};
+}  // namespace
+
+std::unique_ptr<Preconditioner> LatticeOperator::preconditioner() const {
+  return std::make_unique<MultigridPreconditioner>(*this);
 }
 
 }  // namespace poresph::detail

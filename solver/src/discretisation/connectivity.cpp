@@ -1,14 +1,15 @@
-// Closed-pore detection. Uniform lattice sets (what mkmedium writes): a flood fill on the dense
-// box (lattice_connectivity.cpp), 7 times faster than the general method at 256^3 and one byte per
-// site. Any other set: union-find over the interaction graph (pairs with 0 < r < 2h) from a cell
-// list; a fluid particle is open when its component holds a boundary particle.
+// Closed-pore detection for any particle set: union-find over the interaction graph (pairs with
+// 0 < r < 2h) from a cell list; a fluid particle is open when its component holds a boundary
+// particle. (Lattice sets get the dense-box flood fill of lattice_connectivity.cpp, 7 times
+// faster at 256^3 and one byte per site; the Discretisation chooses.)
 #include "poresph/connectivity.hpp"
 
 #include <numeric>
 
-#include "lattice_connectivity.hpp"
-#include "neighbours.hpp"
-#include "validate.hpp"
+#include "common/validate.hpp"
+#include "discretisation/lattice_connectivity.hpp"
+#include "discretisation/neighbours.hpp"
+#include "poresph/discretisation.hpp"
 
 namespace poresph {
 
@@ -64,8 +65,10 @@ Connectivity findConnectivity(const ParticleSet& particles, double h) {
   detail::validateParticles(particles);
   detail::requirePositive(h, "smoothing length h");
   // Only which weight classes interact matters here, not the weights: any positive D_e will do.
-  if (const auto grid = detail::detectLattice(particles, h, 1.0)) return detail::latticeConnectivity(particles, *grid);
-  return detail::unionFindConnectivity(particles, h);
+  DiscretisationSettings s;
+  s.D_e = 1.0;
+  s.h_factor = h / particles.dx;
+  return Discretisation(particles, s).connectivity();
 }
 
 }  // namespace poresph

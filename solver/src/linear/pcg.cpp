@@ -1,35 +1,22 @@
-#include "lattice_pcg.hpp"
+#include "linear/pcg.hpp"
 
 #include <cmath>
 
-#include <omp.h>
+#include "common/parallel.hpp"
 
 namespace poresph::detail {
 
-namespace {
-/// fn(i0, i1) on one contiguous piece of [begin, end) per thread.
-template <class Fn>
-void forRange(std::size_t begin, std::size_t end, int threads, Fn&& fn) {
-  const std::size_t len = end > begin ? end - begin : 0;
-  const int nt = len < 40000 ? 1 : threads;
-#pragma omp parallel num_threads(nt)
-  {
-    const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
-    fn(begin + len * id / n, begin + len * (id + 1) / n);
-  }
-}
-}  // namespace
-
-LatticePcg::LatticePcg(const LatticeOperator& op, MultigridSettings settings) : op_(op), mg_(op, settings) {
-  const long n = long(op.sites());
+Pcg::Pcg(const Operator& op) : op_(op), pre_(op.preconditioner()) {
+  const long n = long(op.size());
   r_.setZero(n);
   z_.setZero(n);
   p_.setZero(n);
   q_.setZero(n);
 }
 
-LatticePcg::Result LatticePcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-                                     double tolerance, int max_iterations) {
+Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+                       int max_iterations) {
+  if (max_iterations <= 0) max_iterations = op_.defaultMaxIterations();
   const std::size_t lo = op_.begin(), hi = op_.end();
   const int nt = op_.threads();
   double* xp = x.data();
@@ -44,7 +31,7 @@ LatticePcg::Result LatticePcg::solve(double a, double s, const Eigen::VectorXd& 
     out.converged = true;
     return out;
   }
-  mg_.setShift(a, s);
+  pre_->setShift(a, s);
   op_.apply(x, r_, a, s, 1.0, -1.0, &b);
   double rnorm = std::sqrt(chunkedDot(r, r, lo, hi, nt));
   const double threshold = tolerance * bnorm;
@@ -53,7 +40,7 @@ LatticePcg::Result LatticePcg::solve(double a, double s, const Eigen::VectorXd& 
     out.converged = true;
     return out;
   }
-  mg_.apply(r_, z_);
+  pre_->apply(r_, z_);
   p_ = z_;
   double rz = chunkedDot(r, z, lo, hi, nt);
   for (int it = 1; it <= max_iterations; ++it) {
@@ -68,7 +55,7 @@ LatticePcg::Result LatticePcg::solve(double a, double s, const Eigen::VectorXd& 
     rnorm = std::sqrt(chunkedDot(r, r, lo, hi, nt));
     out.iterations = it;
     if (rnorm <= threshold) break;
-    mg_.apply(r_, z_);
+    pre_->apply(r_, z_);
     const double rz_new = chunkedDot(r, z, lo, hi, nt), beta = rz_new / rz;
     rz = rz_new;
     forRange(lo, hi, nt, [&](std::size_t i0, std::size_t i1) {

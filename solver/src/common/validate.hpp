@@ -1,0 +1,20 @@
+#pragma once
+// Checks shared by the Discretisation and the solvers: a particle set the solver can use, or
+// std::invalid_argument with one line naming the field.
+#include <string>
+
+#include "poresph/discretisation.hpp"
+#include "poresph/particle_set.hpp"
+
+namespace poresph::detail {
+
+void validateParticles(const ParticleSet& particles);
+/// Throws when `value` is not finite and > 0, naming it `what`.
+void requirePositive(double value, const char* what);
+/// Throws unless a solver's settings ask for the discretisation it is given (naming the first
+/// field that differs), so that a typed value is never silently replaced by the discretisation's.
+void requireSameDiscretisation(const DiscretisationSettings& built, const DiscretisationSettings& asked);
+/// A number as error messages show it (shortest stream form).
+std::string num(double v);
+
+}  // namespace poresph::detail

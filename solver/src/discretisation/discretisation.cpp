@@ -1,0 +1,44 @@
+// Discretisation: validation, lattice detection and connectivity once; the operator on first use.
+#include "poresph/discretisation.hpp"
+
+#include <chrono>
+
+#include "common/parallel.hpp"
+#include "common/validate.hpp"
+#include "discretisation/general_operator.hpp"
+#include "discretisation/lattice_connectivity.hpp"
+#include "discretisation/lattice_detect.hpp"
+#include "discretisation/lattice_operator.hpp"
+
+namespace poresph {
+
+Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSettings& s) : particles_(&p), settings_(s) {
+  const auto start = std::chrono::steady_clock::now();
+  detail::validateParticles(p);
+  detail::requirePositive(s.D_e, "D_e");
+  detail::requirePositive(s.h_factor, "h_factor");
+  threads_ = detail::threadsFor(p.size(), detail::resolveThreads(s.threads));
+  if (!s.general_path)
+    if (auto grid = detail::detectLattice(p, h(), s.D_e)) lattice_ = std::make_unique<detail::LatticeGrid>(std::move(*grid));
+  connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_) : detail::unionFindConnectivity(p, h());
+  unknowns_.assign(p.size(), false);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    unknowns_[i] = s.exclude_closed ? bool(connectivity_.open[i]) : p.kind[i] == Kind::Fluid;
+    unknown_count_ += unknowns_[i] ? 1 : 0;
+  }
+  build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+Discretisation::~Discretisation() = default;
+
+const detail::Operator& Discretisation::op() const {
+  if (!op_) {
+    if (lattice_)
+      op_ = std::make_unique<detail::LatticeOperator>(*particles_, *lattice_, unknowns_, threads_);
+    else
+      op_ = std::make_unique<detail::GeneralOperator>(*particles_, unknowns_, settings_.D_e, h(), threads_);
+  }
+  return *op_;
+}
+
+}  // namespace poresph

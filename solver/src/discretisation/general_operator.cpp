@@ -1,0 +1,203 @@
+#include "discretisation/general_operator.hpp"
+
+#include <algorithm>
+#include <utility>
+
+#include <omp.h>
+
+#include "common/parallel.hpp"
+#include "discretisation/neighbours.hpp"
+#include "poresph/kernel.hpp"
+
+namespace poresph::detail {
+
+namespace {
+/// V_j K_ij F(r_ij): the weight of neighbour j in particle i's row of A.
+inline double pairWeight(const ParticleSet& p, const CubicSpline& kernel, double Di, double D_e, std::size_t j,
+                         double dist) {
+  return p.volume[j] * pairDiffusivity(Di, D_e * p.diffusivity[j]) * kernel.F(dist);
+}
+}  // namespace
+
+SphSystem buildSphSystem(const ParticleSet& p, const std::vector<bool>& dynamic, const std::vector<double>& held,
+                         double D_e, double h, int threads) {
+  const int nt = resolveThreads(threads);
+  const CubicSpline kernel(p.dim, h);
+  const CellList cells(p.position, p.dim, kernel.support());
+  SphSystem s;
+  s.unknown.assign(p.size(), -1);
+  for (std::size_t i : cells.order())
+    if (dynamic[i]) {
+      s.unknown[i] = long(s.particle.size());
+      s.particle.push_back(i);
+    }
+  const long n = long(s.particle.size());
+
+  // Pass 1: entries per row (diagonal + dynamic neighbours); pass 2 fills the rows in place.
+  std::vector<int> outer(std::size_t(n) + 1, 0);
+  std::vector<std::size_t> pairs(std::size_t(n), 0);
+#pragma omp parallel for num_threads(nt) schedule(dynamic, 256)
+  for (long r = 0; r < n; ++r) {
+    int count = 1;
+    std::size_t all = 0;
+    cells.forEachNeighbour(s.particle[std::size_t(r)], [&](std::size_t j, const Vec3&, double) {
+      ++all;
+      if (dynamic[j]) ++count;
+    });
+    outer[std::size_t(r) + 1] = count;
+    pairs[std::size_t(r)] = all;
+  }
+  for (long r = 0; r < n; ++r) outer[std::size_t(r) + 1] += outer[std::size_t(r)];
+  for (std::size_t c : pairs) s.interactions += c;
+
+  s.A.resize(n, n);
+  s.A.resizeNonZeros(outer.back());
+  std::copy(outer.begin(), outer.end(), s.A.outerIndexPtr());
+  int* inner = s.A.innerIndexPtr();
+  double* value = s.A.valuePtr();
+  s.b.setZero(n);
+#pragma omp parallel num_threads(nt)
+  {
+    std::vector<std::pair<int, double>> row;
+#pragma omp for schedule(dynamic, 256)
+    for (long r = 0; r < n; ++r) {
+      const std::size_t i = s.particle[std::size_t(r)];
+      const double Di = D_e * p.diffusivity[i];
+      double diag = 0.0, rhs = 0.0;
+      row.clear();
+      cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double dist) {
+        const double w = pairWeight(p, kernel, Di, D_e, j, dist);
+        diag -= w;
+        if (dynamic[j])
+          row.emplace_back(int(s.unknown[j]), w);
+        else
+          rhs += w * held[j];
+      });
+      row.emplace_back(int(r), diag);
+      std::sort(row.begin(), row.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      int k = outer[std::size_t(r)];
+      for (const auto& [col, w] : row) {
+        inner[k] = col;
+        value[k++] = w;
+      }
+      s.b[r] = rhs;
+    }
+  }
+  return s;
+}
+
+GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& dynamic, double D_e, double h,
+                                 int threads)
+    : particles_(&p),
+      dynamic_(&dynamic),
+      D_e_(D_e),
+      h_(h),
+      threads_(threadsFor(p.size(), threads)),
+      cells_(p.position, p.dim, 2.0 * h) {
+  std::vector<double> held(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) held[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
+  sys_ = buildSphSystem(p, dynamic, held, D_e, h, threads);
+  const long n = sys_.A.rows();
+  v_.resize(n);
+  for (long r = 0; r < n; ++r) v_[r] = p.volume[sys_.particle[std::size_t(r)]];
+  K_ = sys_.A;
+  for (long r = 0; r < n; ++r)
+    for (RowMatrix::InnerIterator it(K_, r); it; ++it) it.valueRef() *= -v_[r];
+  f_ = v_.cwiseProduct(sys_.b);
+}
+
+void GeneralOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
+                            double delta, const Eigen::VectorXd* basev) const {
+  const int* outer = K_.outerIndexPtr();
+  const int* inner = K_.innerIndexPtr();
+  const double* value = K_.valuePtr();
+  const double* x = xv.data();
+  const double* v = v_.data();
+  double* y = yv.data();
+  const double* base = basev ? basev->data() : y;
+  const bool keep = gamma != 0.0;
+  forRange(0, size(), threads_, [&](std::size_t i0, std::size_t i1) {
+    for (std::size_t i = i0; i < i1; ++i) {
+      double kx = 0.0;
+      for (int j = outer[i]; j < outer[i + 1]; ++j) kx += value[j] * x[inner[j]];
+      const double ax = delta * (a * v[i] * x[i] + s * kx);
+      y[i] = keep ? gamma * base[i] + ax : ax;
+    }
+  });
+}
+
+Eigen::VectorXd GeneralOperator::heldSource(const std::vector<double>& held) const {
+  const ParticleSet& p = *particles_;
+  const CubicSpline kernel(p.dim, h_);
+  Eigen::VectorXd b(static_cast<long>(size()));
+  forRange(0, size(), threads_, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      const std::size_t i = sys_.particle[r];
+      const double Di = D_e_ * p.diffusivity[i];
+      double rhs = 0.0;
+      cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double dist) {
+        if (!(*dynamic_)[j]) rhs += pairWeight(p, kernel, Di, D_e_, j, dist) * held[j];
+      });
+      b[long(r)] = rhs;
+    }
+  });
+  return b;
+}
+
+double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
+  // sum_o V_o sum_j V_j K_oj F(r_oj) (C_j - C_o), C_o = 0, inlet particles at 1.
+  const ParticleSet& p = *particles_;
+  std::vector<double> c(p.size(), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) c[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
+  gather(x, c);
+  const CubicSpline kernel(p.dim, h_);
+  double flow = 0.0;
+  for (std::size_t o = 0; o < p.size(); ++o) {
+    if (p.kind[o] != Kind::Outlet) continue;
+    const double Do = D_e_ * p.diffusivity[o];
+    cells_.forEachNeighbour(o, [&](std::size_t j, const Vec3&, double dist) {
+      flow += p.volume[o] * pairWeight(p, kernel, Do, D_e_, j, dist) * (c[j] - c[o]);
+    });
+  }
+  return flow;
+}
+
+Eigen::VectorXd GeneralOperator::scatter(const std::vector<double>& c) const {
+  Eigen::VectorXd x(static_cast<long>(size()));
+  for (std::size_t r = 0; r < sys_.particle.size(); ++r) x[long(r)] = c[sys_.particle[r]];
+  return x;
+}
+
+void GeneralOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) const {
+  for (std::size_t r = 0; r < sys_.particle.size(); ++r) c[sys_.particle[r]] = x[long(r)];
+}
+
+namespace {
+/// z = r / diag(a M + s K).
+class JacobiPreconditioner final : public Preconditioner {
+ public:
+  JacobiPreconditioner(Eigen::VectorXd mass, Eigen::VectorXd stiffness, int threads)
+      : m_(std::move(mass)), k_(std::move(stiffness)), inv_(m_.size()), threads_(threads) {}
+  void setShift(double a, double s) override {
+    for (long i = 0; i < m_.size(); ++i) {
+      const double d = a * m_[i] + s * k_[i];
+      inv_[i] = d != 0.0 ? 1.0 / d : 1.0;
+    }
+  }
+  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) override {
+    forRange(0, std::size_t(r.size()), threads_, [&](std::size_t i0, std::size_t i1) {
+      for (std::size_t i = i0; i < i1; ++i) z[long(i)] = inv_[long(i)] * r[long(i)];
+    });
+  }
+
+ private:
+  Eigen::VectorXd m_, k_, inv_;
+  int threads_;
+};
+}  // namespace
+
+std::unique_ptr<Preconditioner> GeneralOperator::preconditioner() const {
+  return std::make_unique<JacobiPreconditioner>(v_, K_.diagonal(), threads_);
+}
+
+}  // namespace poresph::detail

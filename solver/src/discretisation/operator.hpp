@@ -1,0 +1,65 @@
+#pragma once
+// The discretised SPH diffusion operator of METHOD.md section 3 in its symmetric form, the one
+// interface every solver works through (the implicit integrators, the steady solve, CG):
+//   M dC/dt = -K C + f,
+// M = diag(V) the mass, K = -M A symmetric positive semi-definite, f the held neighbours' source.
+// Two implementations: the lattice one (lattice_operator.hpp: dense vectors over the padded box of
+// sites, matrix-free, M = I after dividing by the common V) and the general one
+// (general_operator.hpp: any particle set, K assembled). State vectors are the implementation's
+// own (see size()); scatter and gather translate to and from per-particle values.
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace poresph::detail {
+
+/// z = B r for the systems (a M + s K) x = r; setShift before apply when (a, s) changes.
+class Preconditioner {
+ public:
+  virtual ~Preconditioner() = default;
+  virtual void setShift(double a, double s) = 0;
+  virtual void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) = 0;
+};
+
+class Operator {
+ public:
+  virtual ~Operator() = default;
+
+  /// Length of the state vectors; every unknown lies in [begin(), end()), and entries that are
+  /// not unknowns are 0 and stay 0 under every operation here.
+  virtual std::size_t size() const = 0;
+  virtual std::size_t begin() const = 0;
+  virtual std::size_t end() const = 0;
+  /// Threads the products and reductions over these vectors use.
+  virtual int threads() const = 0;
+
+  /// y = gamma base + delta (a M + s K) x on the unknowns, base = y when null (y must not alias x);
+  /// gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
+  virtual void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
+                     double delta, const Eigen::VectorXd* base = nullptr) const = 0;
+  /// x = M x.
+  virtual void massTimes(Eigen::VectorXd& x) const = 0;
+  /// f when the inlet particles are held at C = 1 and every other held particle at 0: the steady
+  /// problem's right-hand side.
+  virtual const Eigen::VectorXd& inletSource() const = 0;
+  /// b of dC/dt = A C + b (so f = M b) when the particles that are not unknowns are held at
+  /// `held` (per particle); the transient holds its boundaries at 0.
+  virtual Eigen::VectorXd heldSource(const std::vector<double>& held) const = 0;
+  /// Mass per time into the outlet particles from the state x, inlet held at 1 [V C / s].
+  virtual double outletFlow(const Eigen::VectorXd& x) const = 0;
+
+  /// The state of per-particle values c (read on the unknowns' particles only), and back: gather
+  /// writes the unknowns' entries of c and leaves the others alone.
+  virtual Eigen::VectorXd scatter(const std::vector<double>& c) const = 0;
+  virtual void gather(const Eigen::VectorXd& x, std::vector<double>& c) const = 0;
+
+  /// Ordered interacting pairs (i an unknown, j any particle).
+  virtual std::size_t interactions() const = 0;
+  /// The preconditioner CG uses on this operator, and CG's iteration cap when the caller gives none.
+  virtual std::unique_ptr<Preconditioner> preconditioner() const = 0;
+  virtual int defaultMaxIterations() const = 0;
+};
+
+}  // namespace poresph::detail

@@ -1,0 +1,39 @@
+#pragma once
+// Preconditioned conjugate gradients on the systems (a M + s K) x = b of an Operator
+// (discretisation/operator.hpp), with the operator's own preconditioner (the lattice one: one
+// multigrid cycle per iteration, multigrid.hpp; the general one: Jacobi). The stopping rule is
+// Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The four work vectors are kept between solves, so
+// time steps allocate nothing. Dot products are summed in fixed chunks and every vector update is
+// split statically: the thread count cannot change a result.
+//
+//   Pcg cg(op);
+//   Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, 1e-10);   // K x = f, the steady problem
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "discretisation/operator.hpp"
+
+namespace poresph::detail {
+
+class Pcg {
+ public:
+  explicit Pcg(const Operator& op);
+
+  struct Result {
+    int iterations = 0;
+    double residual = 0.0;  ///< final ||r|| / ||b||
+    bool converged = false;
+  };
+  /// Solves from the guess in x (which must vanish off the unknowns); max_iterations 0 = the
+  /// operator's default.
+  Result solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+               int max_iterations = 0);
+
+ private:
+  const Operator& op_;
+  std::unique_ptr<Preconditioner> pre_;
+  Eigen::VectorXd r_, z_, p_, q_;
+};
+
+}  // namespace poresph::detail
