@@ -1,5 +1,7 @@
 #include "common/parallel.hpp"
 
+#include "common/team.hpp"
+
 #include <algorithm>
 #include <vector>
 
@@ -11,8 +13,19 @@ int threadsFor(std::size_t n, int threads) {
   return std::max(1, std::min(resolveThreads(threads), int(1 + n / 20000)));
 }
 
+namespace {
+constexpr std::size_t kChunk = Member::kChunk;
+
+/// One chunk's sum; every dot product of the solver adds these in chunk order.
+__attribute__((noinline)) double chunkDot(const double* a, const double* b, std::size_t i0, std::size_t i1) {
+  double sum = 0.0;
+#pragma omp simd reduction(+ : sum)
+  for (std::size_t i = i0; i < i1; ++i) sum += a[i] * b[i];
+  return sum;
+}
+}  // namespace
+
 double chunkedDot(const double* a, const double* b, std::size_t begin, std::size_t end, int threads) {
-  constexpr std::size_t kChunk = 8192;
   if (end <= begin) return 0.0;
   const long chunks = long((end - begin + kChunk - 1) / kChunk);
   std::vector<double> part(static_cast<std::size_t>(chunks));
@@ -20,14 +33,49 @@ double chunkedDot(const double* a, const double* b, std::size_t begin, std::size
 #pragma omp parallel for num_threads(nt) schedule(static)
   for (long c = 0; c < chunks; ++c) {
     const std::size_t i0 = begin + std::size_t(c) * kChunk, i1 = std::min(end, i0 + kChunk);
-    double sum = 0.0;
-#pragma omp simd reduction(+ : sum)
-    for (std::size_t i = i0; i < i1; ++i) sum += a[i] * b[i];
-    part[std::size_t(c)] = sum;
+    part[std::size_t(c)] = chunkDot(a, b, i0, i1);
   }
   double sum = 0.0;
   for (double p : part) sum += p;
   return sum;
+}
+
+std::pair<std::size_t, std::size_t> Member::range(std::size_t begin, std::size_t end, std::size_t grain) const {
+  if (end <= begin) return {begin, begin};
+  const std::size_t len = end - begin;
+  const std::size_t n = std::size_t(std::min(size_, threadsFor(len * grain, size_)));
+  const std::size_t id = std::size_t(id_);
+  if (id >= n) return {end, end};
+  return {begin + len * id / n, begin + len * (id + 1) / n};
+}
+
+std::vector<double>& Member::parts(std::size_t chunks) const {
+  std::vector<double>& part = shared_->part[std::size_t(dots_++ & 1)];
+  if (leader() && part.size() < chunks) part.resize(chunks);
+  sync();  // part is sized, and every thread has finished reading the sum before last
+  return part;
+}
+
+double Member::dot(const double* a, const double* b, std::size_t begin, std::size_t end) const {
+  if (end <= begin) return 0.0;
+  const std::size_t chunks = (end - begin + kChunk - 1) / kChunk;
+  std::vector<double>& part = parts(chunks);
+  const std::size_t n = chunks < 4 ? 1 : std::size_t(size_), id = std::size_t(id_);
+  if (id < n)
+    for (std::size_t c = chunks * id / n; c < chunks * (id + 1) / n; ++c) {
+      const std::size_t i0 = begin + c * kChunk;
+      part[c] = chunkDot(a, b, i0, std::min(end, i0 + kChunk));
+    }
+  sync();
+  double sum = 0.0;
+  for (std::size_t c = 0; c < chunks; ++c) sum += part[c];
+  return sum;
+}
+
+const Member& Member::solo() {
+  static thread_local Shared shared;  // a default barrier is one thread's: wait() returns at once
+  static thread_local const Member m(0, 1, &shared);
+  return m;
 }
 
 }  // namespace poresph::detail

@@ -106,8 +106,8 @@ GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& 
   f_ = v_.cwiseProduct(sys_.b);
 }
 
-void GeneralOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
-                            double delta, const Eigen::VectorXd* basev) const {
+void GeneralOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s,
+                            double gamma, double delta, const Eigen::VectorXd* basev) const {
   const int* outer = K_.outerIndexPtr();
   const int* inner = K_.innerIndexPtr();
   const double* value = K_.valuePtr();
@@ -116,14 +116,14 @@ void GeneralOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, doub
   double* y = yv.data();
   const double* base = basev ? basev->data() : y;
   const bool keep = gamma != 0.0;
-  forRange(0, size(), threads_, [&](std::size_t i0, std::size_t i1) {
-    for (std::size_t i = i0; i < i1; ++i) {
-      double kx = 0.0;
-      for (int j = outer[i]; j < outer[i + 1]; ++j) kx += value[j] * x[inner[j]];
-      const double ax = delta * (a * v[i] * x[i] + s * kx);
-      y[i] = keep ? gamma * base[i] + ax : ax;
-    }
-  });
+  const auto [i0, i1] = m.range(0, size(), 16);  // a row costs about 16 products
+  for (std::size_t i = i0; i < i1; ++i) {
+    double kx = 0.0;
+    for (int j = outer[i]; j < outer[i + 1]; ++j) kx += value[j] * x[inner[j]];
+    const double ax = delta * (a * v[i] * x[i] + s * kx);
+    y[i] = keep ? gamma * base[i] + ax : ax;
+  }
+  m.sync();
 }
 
 Eigen::VectorXd GeneralOperator::heldSource(const std::vector<double>& held) const {
@@ -176,28 +176,27 @@ namespace {
 /// z = r / diag(a M + s K).
 class JacobiPreconditioner final : public Preconditioner {
  public:
-  JacobiPreconditioner(Eigen::VectorXd mass, Eigen::VectorXd stiffness, int threads)
-      : m_(std::move(mass)), k_(std::move(stiffness)), inv_(m_.size()), threads_(threads) {}
+  JacobiPreconditioner(Eigen::VectorXd mass, Eigen::VectorXd stiffness)
+      : m_(std::move(mass)), k_(std::move(stiffness)), inv_(m_.size()) {}
   void setShift(double a, double s) override {
     for (long i = 0; i < m_.size(); ++i) {
       const double d = a * m_[i] + s * k_[i];
       inv_[i] = d != 0.0 ? 1.0 / d : 1.0;
     }
   }
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) override {
-    forRange(0, std::size_t(r.size()), threads_, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) z[long(i)] = inv_[long(i)] * r[long(i)];
-    });
+  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override {
+    const auto [i0, i1] = m.range(0, std::size_t(r.size()));
+    for (std::size_t i = i0; i < i1; ++i) z[long(i)] = inv_[long(i)] * r[long(i)];
+    m.sync();
   }
 
  private:
   Eigen::VectorXd m_, k_, inv_;
-  int threads_;
 };
 }  // namespace
 
 std::unique_ptr<Preconditioner> GeneralOperator::preconditioner() const {
-  return std::make_unique<JacobiPreconditioner>(v_, K_.diagonal(), threads_);
+  return std::make_unique<JacobiPreconditioner>(v_, K_.diagonal());
 }
 
 }  // namespace poresph::detail

@@ -46,9 +46,11 @@ class GeneralOperator final : public Operator {
   std::size_t begin() const override { return 0; }
   std::size_t end() const override { return size(); }
   int threads() const override { return threads_; }
-  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta,
-             const Eigen::VectorXd* base = nullptr) const override;
+  void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
+             double delta, const Eigen::VectorXd* base = nullptr) const override;
+  using Operator::apply;
   void massTimes(Eigen::VectorXd& x) const override { x.array() *= v_.array(); }
+  const Eigen::VectorXd* mass() const override { return &v_; }
   const Eigen::VectorXd& inletSource() const override { return f_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;

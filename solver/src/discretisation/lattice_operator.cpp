@@ -138,18 +138,16 @@ Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) con
   return b;
 }
 
-void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
-                            double delta, const Eigen::VectorXd* basev) const {
+void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s,
+                            double gamma, double delta, const Eigen::VectorXd* basev) const {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
   const double* x = xv.data();
   const double* dg = diag_.data();
   double* y = yv.data();
   const double* base = basev ? basev->data() : y;
   const Coef k{a, s, gamma, delta, w_[0], w_[1], w_[2]};
-  const long rows = ny * nz;
-  const int nt = threadsFor(std::size_t(rows * nx), threads_);
-#pragma omp parallel for num_threads(nt) schedule(static)
-  for (long r = 0; r < rows; ++r) {
+  const auto [r0, r1] = m.range(0, std::size_t(ny * nz), std::size_t(nx));
+  for (long r = long(r0); r < long(r1); ++r) {
     if (xe_[std::size_t(r)] == 0) continue;
     const long o = nx * r;
     const long x0 = xb_[std::size_t(r)], x1 = xe_[std::size_t(r)];
@@ -159,6 +157,7 @@ void LatticeOperator::apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, doub
     else
       row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
   }
+  m.sync();
 }
 
 void LatticeOperator::massTimes(Eigen::VectorXd&) const {}  // M = I: the system is divided by V
@@ -197,7 +196,7 @@ class MultigridPreconditioner final : public Preconditioner {
  public:
   explicit MultigridPreconditioner(const LatticeOperator& op) : mg_(op) {}
   void setShift(double a, double s) override { mg_.setShift(a, s); }
-  void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(r, z); }
+  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(m, r, z); }
 
  private:
   LatticeMultigrid mg_;

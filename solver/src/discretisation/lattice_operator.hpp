@@ -35,9 +35,11 @@ class LatticeOperator final : public Operator {
 
   /// y = gamma base + delta (a I + s K) x on dynamic sites, base = y when null (y must not alias
   /// x); gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
-  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta,
-             const Eigen::VectorXd* base = nullptr) const override;
+  void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
+             double delta, const Eigen::VectorXd* base = nullptr) const override;
+  using Operator::apply;
   void massTimes(Eigen::VectorXd& x) const override;
+  const Eigen::VectorXd* mass() const override { return nullptr; }
   const Eigen::VectorXd& inletSource() const override { return b_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;

@@ -13,14 +13,17 @@
 
 #include <Eigen/Core>
 
+#include "common/team.hpp"
+
 namespace poresph::detail {
 
-/// z = B r for the systems (a M + s K) x = r; setShift before apply when (a, s) changes.
+/// z = B r for the systems (a M + s K) x = r; setShift (outside a team) before apply when (a, s)
+/// changes. apply is called by every member of a team (team.hpp) and returns after a sync.
 class Preconditioner {
  public:
   virtual ~Preconditioner() = default;
   virtual void setShift(double a, double s) = 0;
-  virtual void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) = 0;
+  virtual void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) = 0;
 };
 
 class Operator {
@@ -37,10 +40,18 @@ class Operator {
 
   /// y = gamma base + delta (a M + s K) x on the unknowns, base = y when null (y must not alias x);
   /// gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
-  virtual void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
-                     double delta, const Eigen::VectorXd* base = nullptr) const = 0;
+  /// Called by every member of a team, each computing its piece; returns after a sync.
+  virtual void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s,
+                     double gamma, double delta, const Eigen::VectorXd* base = nullptr) const = 0;
+  /// The same in a team of its own.
+  void apply(const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma, double delta,
+             const Eigen::VectorXd* base = nullptr) const {
+    Team(threads()).run([&](const Member& m) { apply(m, x, y, a, s, gamma, delta, base); });
+  }
   /// x = M x.
   virtual void massTimes(Eigen::VectorXd& x) const = 0;
+  /// M's diagonal, or nullptr where M = I.
+  virtual const Eigen::VectorXd* mass() const = 0;
   /// f when the inlet particles are held at C = 1 and every other held particle at 0: the steady
   /// problem's right-hand side.
   virtual const Eigen::VectorXd& inletSource() const = 0;

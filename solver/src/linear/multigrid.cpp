@@ -16,6 +16,7 @@
 #include <omp.h>
 
 #include "common/parallel.hpp"
+#include "common/team.hpp"
 #include "discretisation/general_operator.hpp"  // RowMatrix
 
 namespace poresph::detail {
@@ -178,23 +179,23 @@ struct LatticeMultigrid::Level {
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
 
-  /// y = gamma base + delta (a mass + s K) x, base = y when null.
-  void apply(const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma, double delta,
-             int threads, const Eigen::VectorXd* basev = nullptr) const {
+  /// y = gamma base + delta (a mass + s K) x, base = y when null; every team member its piece, then a sync.
+  void apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
+             double delta, const Eigen::VectorXd* basev = nullptr) const {
     const int* outer = K.outerIndexPtr();
     const int* inner = K.innerIndexPtr();
     const double* val = K.valuePtr();
     const double* x = xv.data();
     double* y = yv.data();
     const double* base = basev ? basev->data() : y;
-    forRange(0, size(), threads, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        double sum = 0.0;
-        for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
-        const double v = delta * (a * mass[long(i)] * x[i] + s * sum);
-        y[i] = gamma != 0.0 ? gamma * base[i] + v : v;
-      }
-    });
+    const auto [i0, i1] = m.range(0, size());
+    for (std::size_t i = i0; i < i1; ++i) {
+      double sum = 0.0;
+      for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
+      const double v = delta * (a * mass[long(i)] * x[i] + s * sum);
+      y[i] = gamma != 0.0 ? gamma * base[i] + v : v;
+    }
+    m.sync();
   }
 };
 
@@ -203,52 +204,36 @@ namespace {
 /// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
 /// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch.
 /// A(in, out, gamma, delta, base) computes out = gamma base + delta A in (base = out when null).
+/// Every team member runs it on its pieces (A syncs; so does each update).
 template <class Apply, class InvD>
-void chebyshev(Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x, Eigen::VectorXd& r,
-               Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms, std::size_t lo,
-               std::size_t hi, int threads) {
+void chebyshev(const Member& m, Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+               Eigen::VectorXd& r, Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms,
+               std::size_t lo, std::size_t hi) {
   const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
   // From x = 0 the first residual is b itself: no sweep, no copy.
   if (!zero_start) A(x, r, 1.0, -1.0, &b);
   const Eigen::VectorXd& r0 = zero_start ? b : r;
-  forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+  {
+    const auto [i0, i1] = m.range(lo, hi);
     for (std::size_t i = i0; i < i1; ++i) {
       d[long(i)] = invd(i) * r0[long(i)] / theta;
       x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
     }
-  });
+    m.sync();
+  }
   for (int k = 1; k < ms.degree; ++k) {
     A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
     const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
-    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
-        x[long(i)] += d[long(i)];
-      }
-    });
+    const auto [i0, i1] = m.range(lo, hi);
+    for (std::size_t i = i0; i < i1; ++i) {
+      d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
+      x[long(i)] += d[long(i)];
+    }
+    m.sync();
     rho = rho_new;
   }
-}
-
-/// sum_i f(i) over [lo, hi) in fixed chunks added in order: independent of the thread count.
-template <class Fn>
-double chunkedSum(std::size_t lo, std::size_t hi, int threads, Fn&& f) {
-  constexpr std::size_t kChunk = 8192;
-  if (hi <= lo) return 0.0;
-  const std::size_t chunks = (hi - lo + kChunk - 1) / kChunk;
-  std::vector<double> part(chunks, 0.0);
-  forRange(0, chunks, chunks < 4 ? 1 : threads, [&](std::size_t c0, std::size_t c1) {
-    for (std::size_t c = c0; c < c1; ++c) {
-      double sum = 0.0;
-      for (std::size_t i = lo + c * kChunk; i < std::min(hi, lo + (c + 1) * kChunk); ++i) sum += f(i);
-      part[c] = sum;
-    }
-  });
-  double sum = 0.0;
-  for (double p : part) sum += p;
-  return sum;
 }
 
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
@@ -263,22 +248,23 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x,
     if (active(i)) x[long(i)] = gsl_rng_uniform(rng) - 0.5;
   gsl_rng_free(rng);
   double lambda = 0.0;
-  for (int it = 0; it < 12; ++it) {
-    A(x, y);  // y = K x (0 off the active entries)
-    const double xKx = chunkedDot(x.data(), y.data(), lo, hi, threads);
-    const double xDx = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
-    lambda = xKx / xDx;
-    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+  Team(threads).run([&](const Member& m) {
+    const auto [i0, i1] = m.range(lo, hi);
+    for (int it = 0; it < 12; ++it) {
+      A(m, x, y);  // y = K x (0 off the active entries)
+      const double xKx = m.dot(x.data(), y.data(), lo, hi);
+      const double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
+      if (m.leader()) lambda = xKx / xDx;
       for (std::size_t i = i0; i < i1; ++i)
         if (active(i)) y[long(i)] /= diag(i);
-    });
-    const double yDy = chunkedSum(lo, hi, threads, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
-    if (!(yDy > 0.0)) break;
-    const double scale = 1.0 / std::sqrt(yDy);
-    forRange(lo, hi, threads, [&](std::size_t i0, std::size_t i1) {
+      m.sync();
+      const double yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
+      if (!(yDy > 0.0)) break;
+      const double scale = 1.0 / std::sqrt(yDy);
       for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
-    });
-  }
+      m.sync();
+    }
+  });
   return std::min(2.0, 1.1 * lambda);
 }
 
@@ -361,7 +347,9 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     coarse_.push_back(std::move(L));
   }
   // Spectral bound of D^{-1} K on the fine level (on its dense vectors).
-  lmax_fine_ = estimateLmax([&](const Eigen::VectorXd& x, Eigen::VectorXd& y) { op_.apply(x, y, 0.0, 1.0, 0.0, 1.0); },
+  lmax_fine_ = estimateLmax([&](const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+                              op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0);
+                            },
                             [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
                             r0_, d0_, op.begin(), op.end(), threads_);
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
@@ -374,6 +362,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->b.setZero(n);
     L->r.setZero(n);
     L->d.setZero(n);
+    L->e.setZero(n);
     L->invD.setZero(n);
   }
   r0_.setZero();
@@ -407,82 +396,104 @@ void LatticeMultigrid::setShift(double a, double s) {
     throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
 }
 
-void LatticeMultigrid::smoothFine(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
+void LatticeMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
   const double* dg = op_.diag().data();
   const double a = a_, s = s_;
   const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
-  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
-              op_.apply(in, out, a, s, g, d, base);
+  chebyshev(m,
+            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              op_.apply(m, in, out, a, s, g, d, base);
             },
             [&](std::size_t i) {
               const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
               return D > 0.0 ? 1.0 / D : 0.0;
             },
-            b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end(), threads_);
+            b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end());
 }
 
-void LatticeMultigrid::smoothCoarse(Level& L, bool zero_start) {
-  chebyshev([&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
-              L.apply(in, out, a_, s_, g, d, threads_, base);
+void LatticeMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) {
+  chebyshev(m,
+            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              L.apply(m, in, out, a_, s_, g, d, base);
             },
-            [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0, L.size(),
-            threads_);
+            [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0,
+            L.size());
 }
 
 void LatticeMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
-  if (z.size() != r.size() || coarse_.empty()) {
-    z.setZero(r.size());
-    if (coarse_.empty()) return;
-  }
-  // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
-  z.head(long(op_.begin())).setZero();
-  z.tail(z.size() - long(op_.end())).setZero();
-  cycle(0, r, z);
+  Team(threads_).run([&](const Member& m) { apply(m, r, z); });
 }
 
-void LatticeMultigrid::cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  // l = 0: the fine level (b, x dense); else coarse level l (its own b and x).
+void LatticeMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
+  if (m.leader()) {
+    if (z.size() != r.size() || coarse_.empty()) z.setZero(r.size());
+    // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
+    z.head(long(op_.begin())).setZero();
+    z.tail(z.size() - long(op_.end())).setZero();
+  }
+  m.sync();
+  if (coarse_.empty()) return;
+  cycle(m, 0, r, z);
+}
+
+void LatticeMultigrid::cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  // l = 0: the fine level (b, x dense); else coarse level l (its own b and x). Every team member
+  // runs the same cycle on its pieces; each phase ends with a sync.
   const bool fine = l == 0;
   Level* L = fine ? nullptr : coarse_[l - 1].get();
+  if (!fine && m.size() > 1 && threadsFor(L->size(), m.size()) == 1) {
+    // Too small to split: the leader runs this level and those below it alone, and the others
+    // wait once instead of at every phase.
+    if (m.leader()) cycle(Member::solo(), l, b, x);
+    m.sync();
+    return;
+  }
   if (!fine && l == coarse_.size()) {
-    L->x = L->direct->solve(L->b);
+    if (m.leader()) L->x = L->direct->solve(L->b);
+    m.sync();
     return;
   }
   Level& C = *coarse_[l];
   Eigen::VectorXd& res = fine ? r0_ : L->r;
   if (fine)
-    smoothFine(b, x, true);
+    smoothFine(m, b, x, true);
   else
-    smoothCoarse(*L, true);
+    smoothCoarse(m, *L, true);
   // Residual, restricted by summing over each coarse unknown's children.
   if (fine)
-    op_.apply(x, res, a_, s_, 1.0, -1.0, &b);
+    op_.apply(m, x, res, a_, s_, 1.0, -1.0, &b);
   else
-    L->apply(x, res, a_, s_, 1.0, -1.0, threads_, &b);
-  forRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+    L->apply(m, x, res, a_, s_, 1.0, -1.0, &b);
+  {
+    const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I) {
       double sum = 0.0;
       for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
       C.b[long(I)] = sum;
     }
-  });
-  cycle(l + 1, C.b, C.x);
+    m.sync();
+  }
+  cycle(m, l + 1, C.b, C.x);
   if (settings_.cycles > 1 && l + 1 < coarse_.size()) {
     // Second coarse cycle on the coarse residual: x_c += B (b_c - A_c x_c), still symmetric.
-    C.e = C.x;
-    C.apply(C.x, C.b, a_, s_, 1.0, -1.0, threads_);
-    cycle(l + 1, C.b, C.x);
-    C.x += C.e;
+    const auto [i0, i1] = m.range(0, C.size());
+    for (std::size_t I = i0; I < i1; ++I) C.e[long(I)] = C.x[long(I)];
+    C.apply(m, C.x, C.b, a_, s_, 1.0, -1.0);  // syncs: C.e is complete too
+    cycle(m, l + 1, C.b, C.x);
+    for (std::size_t I = i0; I < i1; ++I) C.x[long(I)] += C.e[long(I)];
+    m.sync();
   }
-  forRange(0, C.size(), threads_, [&](std::size_t i0, std::size_t i1) {
+  {
+    const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I)
       for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += settings_.overcorrect * C.x[long(I)];
-  });
+    m.sync();
+  }
   if (fine)
-    smoothFine(b, x, false);
+    smoothFine(m, b, x, false);
   else
-    smoothCoarse(*L, false);
+    smoothCoarse(m, *L, false);
 }
 
 }  // namespace poresph::detail

@@ -53,6 +53,8 @@ class LatticeMultigrid {
   void setShift(double a, double s);
   /// z = B r: one cycle (z's old content is ignored). r must vanish off the dynamic sites; so will z.
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
+  /// The same, run by every member of a team (common/team.hpp); returns after a sync.
+  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z);
 
   /// Levels including the fine one, and the unknowns of each.
   std::size_t levels() const;
@@ -60,9 +62,9 @@ class LatticeMultigrid {
 
  private:
   struct Level;
-  void cycle(std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  void smoothFine(const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start);
-  void smoothCoarse(Level& L, bool zero_start);
+  void cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  void smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start);
+  void smoothCoarse(const Member& m, Level& L, bool zero_start);
 
   const LatticeOperator& op_;
   MultigridSettings settings_;

@@ -2,7 +2,10 @@
 
 #include <cmath>
 
+#include <algorithm>
+
 #include "common/parallel.hpp"
+#include "common/team.hpp"
 
 namespace poresph::detail {
 
@@ -16,52 +19,65 @@ Pcg::Pcg(const Operator& op) : op_(op), pre_(op.preconditioner()) {
 
 Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                        int max_iterations) {
+  Result out;
+  Team(op_.threads()).run([&](const Member& m) {
+    const Result r = solve(m, a, s, b, x, tolerance, max_iterations);
+    if (m.leader()) out = r;
+  });
+  return out;
+}
+
+Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+                       double tolerance, int max_iterations) {
+  // Every member runs the same iteration on its pieces, and every dot product gives each member
+  // the same value, so all take the same branches and return the same result.
   if (max_iterations <= 0) max_iterations = op_.defaultMaxIterations();
   const std::size_t lo = op_.begin(), hi = op_.end();
-  const int nt = op_.threads();
+  Result out;
+  const double bnorm = std::sqrt(m.dot(b.data(), b.data(), lo, hi));
+  if (bnorm == 0.0) {
+    if (m.leader()) x.setZero();
+    m.sync();
+    out.converged = true;
+    return out;
+  }
+  if (m.leader()) pre_->setShift(a, s);
+  m.sync();
+  const double threshold = tolerance * bnorm;
   double* xp = x.data();
   double* r = r_.data();
   double* z = z_.data();
   double* p = p_.data();
   double* q = q_.data();
-  Result out;
-  const double bnorm = std::sqrt(chunkedDot(b.data(), b.data(), lo, hi, nt));
-  if (bnorm == 0.0) {
-    x.setZero();
-    out.converged = true;
-    return out;
-  }
-  pre_->setShift(a, s);
-  op_.apply(x, r_, a, s, 1.0, -1.0, &b);
-  double rnorm = std::sqrt(chunkedDot(r, r, lo, hi, nt));
-  const double threshold = tolerance * bnorm;
+  const auto [i0, i1] = m.range(lo, hi);
+  op_.apply(m, x, r_, a, s, 1.0, -1.0, &b);
+  double rnorm = std::sqrt(m.dot(r, r, lo, hi));
   if (rnorm <= threshold) {
     out.residual = rnorm / bnorm;
     out.converged = true;
     return out;
   }
-  pre_->apply(r_, z_);
-  p_ = z_;
-  double rz = chunkedDot(r, z, lo, hi, nt);
-  for (int it = 1; it <= max_iterations; ++it) {
-    op_.apply(p_, q_, a, s, 0.0, 1.0);
-    const double alpha = rz / chunkedDot(p, q, lo, hi, nt);
-    forRange(lo, hi, nt, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        xp[i] += alpha * p[i];
-        r[i] -= alpha * q[i];
-      }
-    });
-    rnorm = std::sqrt(chunkedDot(r, r, lo, hi, nt));
-    out.iterations = it;
+  pre_->apply(m, r_, z_);
+  for (std::size_t i = i0; i < i1; ++i) p[i] = z[i];
+  double rz = m.dot(r, z, lo, hi);  // its first sync publishes p
+  int it = 1;
+  for (; it <= max_iterations; ++it) {
+    op_.apply(m, p_, q_, a, s, 0.0, 1.0);
+    const double alpha = rz / m.dot(p, q, lo, hi);
+    for (std::size_t i = i0; i < i1; ++i) {
+      xp[i] += alpha * p[i];
+      r[i] -= alpha * q[i];
+    }
+    rnorm = std::sqrt(m.dot(r, r, lo, hi));
     if (rnorm <= threshold) break;
-    pre_->apply(r_, z_);
-    const double rz_new = chunkedDot(r, z, lo, hi, nt), beta = rz_new / rz;
+    pre_->apply(m, r_, z_);
+    const double rz_new = m.dot(r, z, lo, hi), beta = rz_new / rz;
     rz = rz_new;
-    forRange(lo, hi, nt, [&](std::size_t i0, std::size_t i1) {
-      for (std::size_t i = i0; i < i1; ++i) p[i] = z[i] + beta * p[i];
-    });
+    for (std::size_t i = i0; i < i1; ++i) p[i] = z[i] + beta * p[i];
+    m.sync();
   }
+  m.sync();  // x complete on every member
+  out.iterations = std::min(it, max_iterations);
   out.residual = rnorm / bnorm;
   out.converged = rnorm <= threshold;
   return out;

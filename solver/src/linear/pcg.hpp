@@ -26,8 +26,11 @@ class Pcg {
     bool converged = false;
   };
   /// Solves from the guess in x (which must vanish off the unknowns); max_iterations 0 = the
-  /// operator's default.
+  /// operator's default. One parallel region for the whole solve.
   Result solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+               int max_iterations = 0);
+  /// The same, run by every member of a team (common/team.hpp): each gets the same result.
+  Result solve(const Member& m, double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                int max_iterations = 0);
 
  private:
