@@ -308,8 +308,8 @@ TEST(SphdiffCli, FloatStateGivesTheSameTauToAboutTenToTheMinusFive) {
 }
 
 TEST(SphdiffCli, RuntimeTuningChangesNoResult) {
-  // With neither variable set, sphdiff re-executes itself with glibc's huge-page tunable (where
-  // THP is "madvise") and the passive OpenMP wait policy; the report says so, and the numbers
+  // With GLIBC_TUNABLES unset, sphdiff re-executes itself with glibc's huge-page tunable (where
+  // THP is "madvise") and leaves OpenMP's wait policy alone; the report says so, and the numbers
   // are the same bits as with both set otherwise by the caller.
   std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
   const std::string modes((std::istreambuf_iterator<char>(thp)), std::istreambuf_iterator<char>());
@@ -326,7 +326,7 @@ TEST(SphdiffCli, RuntimeTuningChangesNoResult) {
   const nlohmann::json b = nlohmann::json::parse(slurp(dir / "given.json"));
   EXPECT_EQ(a["huge_pages"].get<bool>(), always || madvise) << modes;
   EXPECT_EQ(b["huge_pages"].get<bool>(), always) << modes;
-  EXPECT_EQ(a["omp_wait_policy"], "passive");
+  EXPECT_EQ(a["omp_wait_policy"], "");
   EXPECT_EQ(b["omp_wait_policy"], "active");
   EXPECT_EQ(a["tau"].get<double>(), b["tau"].get<double>());
   EXPECT_EQ(a["tau_steady"].get<double>(), b["tau_steady"].get<double>());

@@ -1,7 +1,7 @@
 #pragma once
 /// \file runtime_tuning.hpp
-/// Two settings of the C and OpenMP runtimes that make the tools faster, and that the runtimes
-/// read only when a process starts, so a tool re-executes itself once to get them:
+/// A setting of the C runtime that makes the tools faster, and that glibc reads only when a
+/// process starts, so a tool re-executes itself once to get it:
 ///
 ///   int main(int argc, char** argv) {
 ///     poresph::cli::tuneRuntime(argv);  // first, before any thread starts
@@ -11,13 +11,11 @@
 ///   memory that asks for them (THP mode "madvise", Debian's default): glibc's malloc then asks
 ///   for its large blocks. The 256^3 steady solve takes 16 to 17 s instead of 24 to 25 s, mostly
 ///   because its set-up page-faults 512 times less often.
-/// - OMP_WAIT_POLICY=passive: the multigrid-CG paths open an OpenMP region per vector operation,
-///   and libgomp's default spins at each region's end, which on a machine shared with other jobs
-///   makes two threads far slower than one (BDF2 on the paper's column: 6.3 s instead of 3.1 s).
-///   On a quiet machine the two policies measure the same.
-/// Neither changes a result (docs/PERFORMANCE.md, Memory pages and Threads). A variable already
-/// in the environment, even set to "", is left as it is; under valgrind, which would run the new
-/// image uninstrumented, nothing is done.
+/// It changes no result (docs/PERFORMANCE.md, Memory pages). A variable already in the
+/// environment, even set to "", is left as it is; under valgrind, which would run the new image
+/// uninstrumented, nothing is done. (OpenMP's wait policy needs no such care: the solver runs one
+/// parallel region per solve or batch of steps, and its own barrier sleeps when waiting does not
+/// pay; docs/PERFORMANCE.md, Threads.)
 #include <unistd.h>
 
 #include <cstdlib>
@@ -49,19 +47,15 @@ inline std::string ompWaitPolicy() {
   return p ? p : "";
 }
 
-/// Re-executes the program with the settings above that its environment lacks. Returns,
-/// changing nothing, when it lacks none, under valgrind, or when exec fails.
+/// Re-executes the program with the tunable above when its environment lacks it. Returns,
+/// changing nothing, when it has it, under valgrind, or when exec fails.
 inline void tuneRuntime(char** argv) {
   const char* preload = std::getenv("LD_PRELOAD");
   if (preload && std::strstr(preload, "vgpreload")) return;
-  const bool tunables = !std::getenv("GLIBC_TUNABLES") && transparentHugePageMode() == "madvise";
-  const bool wait = !std::getenv("OMP_WAIT_POLICY");
-  if (!tunables && !wait) return;
-  if (tunables) setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
-  if (wait) setenv("OMP_WAIT_POLICY", "passive", 1);
+  if (std::getenv("GLIBC_TUNABLES") || transparentHugePageMode() != "madvise") return;
+  setenv("GLIBC_TUNABLES", "glibc.malloc.hugetlb=1", 1);
   execv("/proc/self/exe", argv);
-  if (tunables) unsetenv("GLIBC_TUNABLES");
-  if (wait) unsetenv("OMP_WAIT_POLICY");
+  unsetenv("GLIBC_TUNABLES");
 }
 
 }  // namespace poresph::cli
