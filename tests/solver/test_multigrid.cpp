@@ -90,7 +90,7 @@ TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
   for (long r = 0; r < sys.A.rows(); ++r) {
     const std::size_t i = sys.particle[std::size_t(r)];
     EXPECT_NEAR(y[p.grid.site[i]], yc[r], 1e-12 * yc.cwiseAbs().maxCoeff());
-    EXPECT_NEAR(op.source()[p.grid.site[i]], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(op.inletSource()[p.grid.site[i]], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
   }
 }
 
@@ -121,7 +121,7 @@ TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
     const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
     detail::Pcg pcg(op);
     Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
-    const auto r = pcg.solve(0.0, 1.0, op.source(), x, 1e-10, 300);
+    const auto r = pcg.solve(0.0, 1.0, op.inletSource(), x, 1e-10, 300);
     std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2,
                 detail::LatticeMultigrid(op).levels(), r.iterations);
     EXPECT_TRUE(r.converged);

@@ -69,7 +69,6 @@ class Discretisation {
   const Connectivity& connectivity() const { return connectivity_; }
   /// Per particle: an unknown (open fluid, or every fluid particle when exclude_closed is false).
   const std::vector<bool>& unknowns() const { return unknowns_; }
-  std::size_t unknownCount() const { return unknown_count_; }
   /// Wall time the constructor took (validation, lattice detection, connectivity).
   double buildSeconds() const { return build_seconds_; }
   /// The lattice implementation applies (and general_path is not set).
@@ -88,7 +87,6 @@ class Discretisation {
   std::unique_ptr<detail::LatticeGrid> lattice_;
   Connectivity connectivity_;
   std::vector<bool> unknowns_;
-  std::size_t unknown_count_ = 0;
   mutable std::unique_ptr<detail::Operator> op_;
 };
 

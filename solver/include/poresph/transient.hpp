@@ -59,7 +59,7 @@ struct TransientSettings : DiscretisationSettings {
   bool profile_closed = false;      ///< also average closed fluid particles (at their initial C) into the
                                     ///< profiles, as the paper did: shows how closed pores spoil the fit
   bool single_precision = false;    ///< lattice stencil: float state (half the memory traffic, 1.3-1.7x less CPU);
-                                    ///< profiles move by < 2e-5, tau by ~1e-5 (docs/PERFORMANCE.md). Ignored on the
+                                    ///< profiles move by < 2e-5, tau by 1e-5 to 4e-5 (docs/PERFORMANCE.md). Ignored on the
                                     ///< general path.
   Integrator integrator = Integrator::Heun;
   double dt = 0.0;                  ///< implicit step [s]; 0 = from dt_factor or steps_per_tv. Must be 0 for Heun.

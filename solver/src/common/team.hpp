@@ -81,7 +81,8 @@ class Member {
 class Team {
  public:
   explicit Team(int threads) : threads_(threads < 1 ? 1 : threads) {}
-  /// fn(member) on every thread of one parallel region.
+  /// fn(member) on every thread of one parallel region. fn must not throw (an exception cannot
+  /// leave an OpenMP region): keep a failure for after run() returns.
   template <class Fn>
   void run(Fn&& fn) const {
     Member::Shared shared;

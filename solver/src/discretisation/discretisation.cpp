@@ -22,10 +22,8 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
     if (auto grid = detail::detectLattice(p, h(), s.D_e)) lattice_ = std::make_unique<detail::LatticeGrid>(std::move(*grid));
   connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_) : detail::unionFindConnectivity(p, h());
   unknowns_.assign(p.size(), false);
-  for (std::size_t i = 0; i < p.size(); ++i) {
+  for (std::size_t i = 0; i < p.size(); ++i)
     unknowns_[i] = s.exclude_closed ? bool(connectivity_.open[i]) : p.kind[i] == Kind::Fluid;
-    unknown_count_ += unknowns_[i] ? 1 : 0;
-  }
   build_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 

@@ -53,8 +53,6 @@ class LatticeOperator final : public Operator {
   const std::array<long, 3>& dims() const { return dims_; }
   /// diag_i on dynamic sites, -1 elsewhere (the mask).
   const Eigen::VectorXd& diag() const { return diag_; }
-  /// Held-neighbour source b (0 off dynamic sites): the steady right-hand side.
-  const Eigen::VectorXd& source() const { return b_; }
   std::size_t dynamicCount() const { return dynamic_count_; }
   /// Ordered interacting pairs (i dynamic, j any particle), as the general operator counts them.
   std::size_t interactions() const override { return interactions_; }

@@ -421,11 +421,11 @@ void LatticeMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) 
 }
 
 void LatticeMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
   Team(threads_).run([&](const Member& m) { apply(m, r, z); });
 }
 
 void LatticeMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
   if (m.leader()) {
     if (z.size() != r.size() || coarse_.empty()) z.setZero(r.size());
     // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.

@@ -53,7 +53,7 @@ class LatticeMultigrid {
   void setShift(double a, double s);
   /// z = B r: one cycle (z's old content is ignored). r must vanish off the dynamic sites; so will z.
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
-  /// The same, run by every member of a team (common/team.hpp); returns after a sync.
+  /// The same, run by every member of a team (common/team.hpp) after setShift; returns after a sync.
   void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z);
 
   /// Levels including the fine one, and the unknowns of each.

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "common/parallel.hpp"
 #include "common/team.hpp"
@@ -24,6 +25,7 @@ Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::Vect
     const Result r = solve(m, a, s, b, x, tolerance, max_iterations);
     if (m.leader()) out = r;
   });
+  if (!failure_.empty()) throw std::runtime_error(failure_);
   return out;
 }
 
@@ -41,8 +43,17 @@ Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorX
     out.converged = true;
     return out;
   }
-  if (m.leader()) pre_->setShift(a, s);
+  if (m.leader()) {
+    // An exception must not leave the parallel region: the leader keeps it for the caller.
+    failure_.clear();
+    try {
+      pre_->setShift(a, s);
+    } catch (const std::exception& e) {
+      failure_ = e.what();
+    }
+  }
   m.sync();
+  if (!failure_.empty()) return out;  // not converged; failure() says why
   const double threshold = tolerance * bnorm;
   double* xp = x.data();
   double* r = r_.data();

@@ -9,6 +9,7 @@
 //   Pcg cg(op);
 //   Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, 1e-10);   // K x = f, the steady problem
 #include <memory>
+#include <string>
 
 #include <Eigen/Core>
 
@@ -29,13 +30,18 @@ class Pcg {
   /// operator's default. One parallel region for the whole solve.
   Result solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                int max_iterations = 0);
-  /// The same, run by every member of a team (common/team.hpp): each gets the same result.
+  /// The same, run by every member of a team (common/team.hpp): each gets the same result. A
+  /// preconditioner that cannot be set up (the one-member overload throws std::runtime_error)
+  /// gives converged = false and the reason in failure().
   Result solve(const Member& m, double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                int max_iterations = 0);
+  /// Why the last solve could not start, or "".
+  const std::string& failure() const { return failure_; }
 
  private:
   const Operator& op_;
   std::unique_ptr<Preconditioner> pre_;
+  std::string failure_;
   Eigen::VectorXd r_, z_, p_, q_;
 };
 

@@ -59,6 +59,7 @@ class ImplicitStepper final : public Stepper {
         }
       }
     });
+    if (failed && !cg_.failure().empty()) throw std::runtime_error("implicit step: " + cg_.failure());
     if (failed)
       throw std::runtime_error("implicit step: CG did not converge, residual " + std::to_string(failure.residual) +
                                " after " + std::to_string(failure.iterations) + " iterations");
