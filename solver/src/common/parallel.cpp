@@ -57,19 +57,7 @@ std::vector<double>& Member::parts(std::size_t chunks) const {
 }
 
 double Member::dot(const double* a, const double* b, std::size_t begin, std::size_t end) const {
-  if (end <= begin) return 0.0;
-  const std::size_t chunks = (end - begin + kChunk - 1) / kChunk;
-  std::vector<double>& part = parts(chunks);
-  const std::size_t n = chunks < 4 ? 1 : std::size_t(size_), id = std::size_t(id_);
-  if (id < n)
-    for (std::size_t c = chunks * id / n; c < chunks * (id + 1) / n; ++c) {
-      const std::size_t i0 = begin + c * kChunk;
-      part[c] = chunkDot(a, b, i0, std::min(end, i0 + kChunk));
-    }
-  sync();
-  double sum = 0.0;
-  for (std::size_t c = 0; c < chunks; ++c) sum += part[c];
-  return sum;
+  return chunked(begin, end, [&](std::size_t i0, std::size_t i1) { return chunkDot(a, b, i0, i1); });
 }
 
 const Member& Member::solo() {

@@ -41,20 +41,11 @@ class Member {
   /// sum_i f(i) over [begin, end) in the same fixed chunks, the same value on every thread.
   template <class Fn>
   double sum(std::size_t begin, std::size_t end, Fn&& f) const {
-    if (end <= begin) return 0.0;
-    const std::size_t chunks = (end - begin + kChunk - 1) / kChunk;
-    std::vector<double>& part = parts(chunks);
-    const std::size_t n = chunks < 4 ? 1 : std::size_t(size_), id = std::size_t(id_);
-    if (id < n)
-      for (std::size_t c = chunks * id / n; c < chunks * (id + 1) / n; ++c) {
-        double s = 0.0;
-        for (std::size_t i = begin + c * kChunk; i < std::min(end, begin + (c + 1) * kChunk); ++i) s += f(i);
-        part[c] = s;
-      }
-    sync();
-    double total = 0.0;
-    for (std::size_t c = 0; c < chunks; ++c) total += part[c];
-    return total;
+    return chunked(begin, end, [&](std::size_t i0, std::size_t i1) {
+      double s = 0.0;
+      for (std::size_t i = i0; i < i1; ++i) s += f(i);
+      return s;
+    });
   }
 
   /// Elements per chunk of dot and sum.
@@ -74,6 +65,24 @@ class Member {
   TeamBarrier* barrier_;
   /// The next chunk-sum buffer, at least `chunks` long (contains a sync).
   std::vector<double>& parts(std::size_t chunks) const;
+  /// sum over the chunks of [begin, end) of chunk(i0, i1), the chunks split over the team, their
+  /// sums added in chunk order by every member.
+  template <class Chunk>
+  double chunked(std::size_t begin, std::size_t end, Chunk&& chunk) const {
+    if (end <= begin) return 0.0;
+    const std::size_t chunks = (end - begin + kChunk - 1) / kChunk;
+    std::vector<double>& part = parts(chunks);
+    const std::size_t n = chunks < 4 ? 1 : std::size_t(size_), id = std::size_t(id_);
+    if (id < n)
+      for (std::size_t c = chunks * id / n; c < chunks * (id + 1) / n; ++c) {
+        const std::size_t i0 = begin + c * kChunk;
+        part[c] = chunk(i0, std::min(end, i0 + kChunk));
+      }
+    sync();
+    double total = 0.0;
+    for (std::size_t c = 0; c < chunks; ++c) total += part[c];
+    return total;
+  }
   Shared* shared_;
   mutable int dots_ = 0;
 };
