@@ -116,8 +116,7 @@ void validateSteadySettings(const SteadySettings& s) {
 }  // namespace
 
 SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
-  detail::validateParticles(p);
-  validateSteadySettings(s);
+  validateSteadySettings(s);  // the discretisation checks the particles
   return solveSteady(Discretisation(p, s), s);
 }
 

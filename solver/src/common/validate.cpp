@@ -51,14 +51,14 @@ void validateParticles(const ParticleSet& p) {
          std::to_string(p.kind.size()) + ")");
   std::size_t fluid = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::string at = " of particle " + std::to_string(i);
+    auto at = [i] { return " of particle " + std::to_string(i); };  // built only for a message
     const int k = int(p.kind[i]);
-    if (k < 0 || k > 2) fail("kind" + at + " = " + std::to_string(k) + " must be 0 (fluid), 1 (inlet) or 2 (outlet)");
+    if (k < 0 || k > 2) fail("kind" + at() + " = " + std::to_string(k) + " must be 0 (fluid), 1 (inlet) or 2 (outlet)");
     for (int a = 0; a < p.dim; ++a)
-      if (!std::isfinite(p.position[i][a])) fail("position" + at + " is not finite");
-    if (!std::isfinite(p.volume[i]) || p.volume[i] <= 0.0) fail("volume" + at + " = " + num(p.volume[i]) + " must be > 0");
+      if (!std::isfinite(p.position[i][a])) fail("position" + at() + " is not finite");
+    if (!std::isfinite(p.volume[i]) || p.volume[i] <= 0.0) fail("volume" + at() + " = " + num(p.volume[i]) + " must be > 0");
     if (!std::isfinite(p.diffusivity[i]) || p.diffusivity[i] <= 0.0)
-      fail("diffusivity" + at + " = " + num(p.diffusivity[i]) + " must be finite and > 0");
+      fail("diffusivity" + at() + " = " + num(p.diffusivity[i]) + " must be finite and > 0");
     if (p.kind[i] == Kind::Fluid) ++fluid;
   }
   if (fluid == 0) fail("particle set has no fluid particle");

@@ -18,6 +18,8 @@ namespace poresph::detail {
 
 namespace {
 
+constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // no particle on the site
+
 // Row kernels compiled for AVX-512, AVX2 and the baseline and chosen at load time (as in
 // time/heun_lattice.cpp); ISO C++ mode does not contract into FMAs, so every clone gives the same bits.
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)
@@ -76,9 +78,9 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   const std::size_t n = sites();
   // diag_ = 0 marks dynamic sites, -1 the rest.
   diag_ = Eigen::VectorXd::Constant(long(n), -1.0);
-  std::vector<std::uint8_t> present(n, 0);
+  std::vector<std::uint8_t> present(n, 0);  // 1: a particle, 2: an inlet particle
   for (std::size_t i = 0; i < g.site.size(); ++i) {
-    present[std::size_t(g.site[i])] = 1;
+    present[std::size_t(g.site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
     if (dynamic[i]) {
       diag_[g.site[i]] = 0.0;
       ++dynamic_count_;
@@ -105,22 +107,25 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     }
   }
   interactions_ = pairs;
-  std::vector<double> inlet(p.size(), 0.0);  // the steady problem's held values
-  for (std::size_t i = 0; i < p.size(); ++i) inlet[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
   begin_ = end_ = 0;
   for (long r = 0; r < rows; ++r)
     if (xe_[std::size_t(r)] > 0) {
       if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
       end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
     }
-  b_ = heldSource(inlet);
+  // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
+  b_ = sourceFrom([&](long j) { return present[std::size_t(j)] == 0 ? kNone : present[std::size_t(j)] == 2 ? 1.0 : 0.0; });
 }
 
 Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) const {
-  // The held values on their sites (NaN on empty ones, never read: only present sites are summed).
-  Eigen::VectorXd value = Eigen::VectorXd::Constant(long(sites()), std::numeric_limits<double>::quiet_NaN());
+  Eigen::VectorXd value = Eigen::VectorXd::Constant(long(sites()), kNone);
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
     if (!(*dynamic_)[i]) value[grid_->site[i]] = held[i];
+  return sourceFrom([&](long j) { return value[j]; });
+}
+
+template <class Held>
+Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
   Eigen::VectorXd b = Eigen::VectorXd::Zero(long(sites()));
   const long nx = dims_[0], rows = dims_[1] * dims_[2];
 #pragma omp parallel for num_threads(threads_) schedule(static)
@@ -131,7 +136,9 @@ Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) con
       double src = 0.0;
       for (const auto& [off, w] : nbr_) {
         const long j = s + off;
-        if (diag_[j] < 0.0 && !std::isnan(value[j])) src += w * value[j];
+        if (diag_[j] >= 0.0) continue;
+        const double v = held(j);
+        if (!std::isnan(v)) src += w * v;
       }
       b[s] = src;
     }

@@ -64,6 +64,10 @@ class LatticeOperator final : public Operator {
   std::size_t end() const override { return end_; }
 
  private:
+  /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
+  template <class Held>
+  Eigen::VectorXd sourceFrom(Held&& held) const;
+
   const ParticleSet* particles_;
   const LatticeGrid* grid_;
   const std::vector<bool>* dynamic_;
