@@ -185,3 +185,34 @@ TEST(Transient, BadSettingsAndParticleDataAreRefused) {
   p.volume.pop_back();
   expectInvalid(p, s, "same length");
 }
+
+TEST(Transient, SettingsThatWouldGiveAWrongAnswerAreRefused) {
+  // Each of these ran to the end before and reported a tau with exit 0.
+  const auto set = latticeColumn(3, {6, 6, 10}, 2e-4, 2);
+  poresph::TransientSettings s;
+  s.output_tv = {0.05, 0.1};
+  auto message = [&](const poresph::TransientSettings& st) -> std::string {
+    try {
+      poresph::runTransient(set, st);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  };
+  auto st = s;
+  st.integrator = poresph::Integrator::BDF2;
+  st.cg_tolerance = 2.0;  // CG would stop before its first iteration
+  EXPECT_NE(message(st).find("cg_tolerance"), std::string::npos) << message(st);
+  st.cg_tolerance = 1e-6;
+  st.dt = 1e-30;  // 10^30 steps: the count overflowed a long
+  EXPECT_NE(message(st).find("steps"), std::string::npos) << message(st);
+  EXPECT_THROW(poresph::runTransient(set, st), std::invalid_argument);
+
+  st = s;
+  st.beta = 5.0;  // forced far beyond the explicit step's stable range: diverges
+  st.force_beta = true;
+  EXPECT_THROW(poresph::runTransient(set, st), std::runtime_error);
+  EXPECT_NE(message(st).find("diverged"), std::string::npos) << message(st);
+  st.beta = 0.14;  // inside it: runs
+  EXPECT_EQ(message(st), "");
+}

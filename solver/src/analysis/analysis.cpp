@@ -74,7 +74,10 @@ void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
   validateFitSettings(s.fit);
   slabFrame(p, s.slab_faces, s.free_diffusivity, t.h_factor);
   validateTauRuleSettings(s.rule);
-  if (s.steady) detail::requirePositive(s.steady_tolerance, "steady_tolerance");
+  if (s.steady) {
+    detail::requirePositive(s.steady_tolerance, "steady_tolerance");
+    if (s.steady_tolerance >= 1.0) fail("steady_tolerance = " + num(s.steady_tolerance) + " must be below 1");
+  }
 }
 
 AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {

@@ -108,6 +108,9 @@ ParticleSet openColumn(const ParticleSet& p, double h_factor) {
 
 void validateSteadySettings(const SteadySettings& s) {
   detail::requirePositive(s.tolerance, "steady tolerance");
+  if (s.tolerance >= 1.0)
+    throw std::invalid_argument("steady tolerance = " + detail::num(s.tolerance) +
+                                " must be below 1: a relative residual of 1 stops CG before its first iteration");
   if (s.max_iterations < 0) throw std::invalid_argument("steady max_iterations must be >= 0");
   if (!s.exclude_closed)
     throw std::invalid_argument("steady solve: exclude_closed must be true (closed pores make the system singular)");

@@ -19,6 +19,8 @@ double defaultBeta(int dim) { return dim == 2 ? 0.1 : 0.125; }
 
 namespace {
 
+constexpr double kMaxSteps = 1e9;  // days of computing on any medium: a typed step this small is a mistake
+
 /// validateTransientSettings without the particle checks (a Discretisation has made them).
 void validateSettings(const ParticleSet& p, const TransientSettings& s) {
   const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
@@ -37,6 +39,9 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s) {
     if (s.dt_factor != 0.0) detail::requirePositive(s.dt_factor, "dt_factor");
     if (s.dt == 0.0 && s.dt_factor == 0.0) detail::requirePositive(s.steps_per_tv, "steps_per_tv");
     detail::requirePositive(s.cg_tolerance, "cg_tolerance");
+    if (s.cg_tolerance >= 1.0)
+      throw std::invalid_argument("cg_tolerance = " + detail::num(s.cg_tolerance) +
+                                  " must be below 1: a relative residual of 1 stops CG before its first iteration");
   }
   if (s.output_tv.empty()) throw std::invalid_argument("output_tv is empty: give at least one output time");
   for (std::size_t k = 0; k < s.output_tv.size(); ++k) {
@@ -63,6 +68,41 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s) {
     for (double c : s.initial)
       if (!std::isfinite(c)) throw std::invalid_argument("initial holds a non-finite concentration");
   }
+  // The number of steps, at most (the largest diffusivity of any particle sets the explicit
+  // step), so that an absurd step is refused before the work instead of overflowing a count.
+  double d_max = 0.0;
+  for (double d : p.diffusivity) d_max = std::max(d_max, s.D_e * d);
+  const double h = s.h_factor * p.dx, t_scale = p.length() * p.length() / s.D_e;
+  const double dt = s.integrator == Integrator::Heun ? beta * h * h / d_max
+                    : s.dt > 0.0                     ? s.dt
+                    : s.dt_factor > 0.0              ? s.dt_factor * beta * h * h / d_max
+                                                     : t_scale / s.steps_per_tv;
+  double steps = 0.0, t = 0.0;
+  for (double tv : s.output_tv) {
+    steps += std::max(1.0, std::ceil((tv * t_scale - t) / dt));
+    t = tv * t_scale;
+  }
+  if (!(steps <= kMaxSteps)) {
+    std::ostringstream m;
+    m << "a time step of " << dt << " s needs " << steps << " steps to reach T_v = " << s.output_tv.back()
+      << " (more than " << kMaxSteps << "): "
+      << (s.integrator == Integrator::Heun ? "check D_e, h_factor and beta" : "raise dt, dt_factor or lower steps_per_tv");
+    throw std::invalid_argument(m.str());
+  }
+}
+
+/// Throws std::runtime_error when a profile shows the explicit step diverging: a non-finite mean
+/// or one far outside the range of the initial and held values (diffusion cannot leave it).
+void requireBounded(const Profile& pr, double lo, double hi, const TransientSettings& s, double beta) {
+  const double margin = 0.5 * std::max(hi - lo, 1.0);
+  for (double c : pr.C)
+    if (!std::isfinite(c) || c < lo - margin || c > hi + margin) {
+      std::ostringstream m;
+      m << "the solution diverged by T_v = " << pr.tv << " (a slice mean of " << c << ", outside [" << lo << ", "
+        << hi << "])";
+      if (s.integrator == Integrator::Heun) m << ": beta = " << beta << " is beyond the explicit step's stable range";
+      throw std::runtime_error(m.str());
+    }
 }
 
 /// Slice index along the gradient axis: floor(x / dx), clamped to the column's N slices.
@@ -141,6 +181,8 @@ TransientResult runTransient(const Discretisation& d, const TransientSettings& s
   std::vector<double> c(p.size(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::Fluid) c[i] = s.initial.empty() ? 1.0 : s.initial[i];
+  double c_lo = 0.0, c_hi = 0.0;  // the range of the initial and held values
+  for (double v : c) c_lo = std::min(c_lo, v), c_hi = std::max(c_hi, v);
   int slices = 0;
   const std::vector<int> slice = sliceOf(p, slices);
   std::vector<bool> averaged = dynamic;
@@ -203,6 +245,7 @@ TransientResult runTransient(const Discretisation& d, const TransientSettings& s
     t = t_out;
     if (stepper) stepper->gather(c);
     r.profiles.push_back(makeProfile(tv, p, averaged, slice, slices, c));
+    requireBounded(r.profiles.back(), c_lo, c_hi, s, beta);
     for (double st : s.snapshot_tv)
       if (std::abs(st - tv) <= 1e-12 * tv) r.snapshots.push_back(c);
   }
