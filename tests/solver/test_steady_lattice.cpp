@@ -14,6 +14,7 @@
 #include "lattice_column.hpp"
 #include "poresph/connectivity.hpp"
 #include "poresph/steady.hpp"
+#include "poresph/transient.hpp"
 
 namespace {
 
@@ -169,4 +170,21 @@ TEST(SteadyLattice, OffLatticeOrMixedSetsTakeTheGeneralPath) {
   p = sphereColumn(10, 14, 0.6, 1);
   p.position[3][0] += 0.3 * p.dx;
   EXPECT_FALSE(poresph::solveSteady(p, {}).lattice_path);
+}
+
+TEST(SteadyLattice, AParticleSetListedTwiceIsRefused) {
+  // Every particle twice doubled each site's volume in the general operator (tau 0.885 instead of
+  // 1.75 on a medium file); the lattice detection names the first pair instead.
+  auto p = latticeColumn(3, {4, 4, 6}, 2e-4, 2, [](int i, int, int k) { return i == 1 && k == 2; });
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) p.add(p.position[i], p.volume[i], p.diffusivity[i], p.kind[i]);
+  try {
+    poresph::solveSteady(p, poresph::SteadySettings{});
+    ADD_FAILURE() << "accepted a set listed twice";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("particles 0 and " + std::to_string(n)), std::string::npos) << e.what();
+  }
+  poresph::TransientSettings t;
+  t.output_tv = {0.05};
+  EXPECT_THROW(poresph::runTransient(p, t), std::invalid_argument);
 }

@@ -3,6 +3,8 @@
 #include "discretisation/lattice_detect.hpp"
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "poresph/kernel.hpp"
 
@@ -43,7 +45,13 @@ std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double 
       k[a] -= lo[a];
     }
     g.site[i] = k[0] + g.dims[0] * (k[1] + g.dims[1] * k[2]);
-    if (taken[std::size_t(g.site[i])]++) return std::nullopt;  // two particles on one site
+    // Two particles on one site double its volume and mass in every sum: no answer is right.
+    if (taken[std::size_t(g.site[i])]++) {
+      std::size_t first = 0;
+      while (g.site[first] != g.site[i]) ++first;
+      throw std::invalid_argument("particles " + std::to_string(first) + " and " + std::to_string(i) +
+                                  " sit on the same lattice site (a particle set listed twice?)");
+    }
   }
   // K = pairDiffusivity(D, D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
   const CubicSpline kernel(p.dim, h);

@@ -3,7 +3,8 @@
 // emits) and maps it onto a dense, padded box of sites: the one set of rules behind every lattice
 // path (the Heun stencil, the implicit and steady matrix-free solvers, the flood-fill
 // connectivity). Every position within 1e-6 dx of a site centre, volumes within 1e-12, identical
-// diffusivities, h <= dx, at most one particle per site and a box at most 64 x the set (+ 1e6 sites).
+// diffusivities, h <= dx and a box at most 64 x the set (+ 1e6 sites); two particles on one site
+// are refused (std::invalid_argument), not sent to the general path.
 //
 //   std::optional<LatticeGrid> g = detectLattice(particles, h, D_e);
 //   if (g) site = g->site[i];   // dense index x + nx (y + ny z), one padding site on each side
@@ -28,7 +29,8 @@ struct LatticeGrid {
 };
 
 /// The dense-box description of a uniform lattice set, or nothing (h > dx, off-lattice positions,
-/// mixed volumes or diffusivities, two particles on one site, a box too sparse to be worth it).
+/// mixed volumes or diffusivities, a box too sparse to be worth it). Throws std::invalid_argument
+/// when two particles of a lattice set sit on one site.
 std::optional<LatticeGrid> detectLattice(const ParticleSet& particles, double h, double D_e);
 
 }  // namespace poresph::detail
