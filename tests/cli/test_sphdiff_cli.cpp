@@ -271,6 +271,14 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"terms", "--terms 0", "terms", good},
       {"tvrange", "--tv-range 0.2:0.1:0.02", "--tv-range", good},
       {"tvlist", "--tv 0.1,abc", "--tv", good},
+      // Typed values that used to become the defaults, or a wrong tau with exit 0.
+      {"betazero", "--beta 0", "--beta", good},
+      {"dtzero", "--integrator bdf2 --dt 0", "--dt", good},
+      {"tauatzero", "--tau-at 0", "--tau-at", good},
+      {"reportempty", "--report ''", "--report", good},
+      {"prefixempty", "--csv-prefix ' '", "--csv-prefix", good},
+      {"cgtolerance", "--integrator bdf2 --cg-tolerance 2", "cg_tolerance", good},
+      {"dttiny", "--integrator bdf2 --dt 1e-30", "steps", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);
          m.info.flood_filled = true;

@@ -196,6 +196,8 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --inline",                                       // two modes
                       "--inline --angle 30",                                     // option of another mode
                       "--plates --dx 0.2furlong",                                // bad unit
+                      "--plates --dx 0",                                         // typed 0: not the default
+                      "--plates --size ''",                                      // typed empty: not the default
                       "--plates --size 4mm,4mm",                                 // 2 extents for 3-D
                       "--plates --azimuth sideways",
                       "--plates --bogus"));

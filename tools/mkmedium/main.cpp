@@ -16,6 +16,7 @@
 #include "poresph/geom/preview.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
+#include "typed_values.hpp"
 #include "units.hpp"
 
 namespace {
@@ -132,6 +133,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     throw BadInput(e.what());
   }
+  poresph::cli::refuseSilentDefaults(app, {"--dx"});
 
   if (int(spheres) + int(plates) + int(inline_) != 1)
     throw BadInput("mode: give exactly one of --spheres, --plates, --inline");

@@ -15,6 +15,7 @@
 #include "poresph/medium_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
+#include "typed_values.hpp"
 
 namespace poresph::sphdiff {
 int runN1Check(const Options& o);  // n1_check.cpp
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    poresph::cli::refuseSilentDefaults(app, {"--beta", "--dt", "--dt-factor", "--tau-at"});
     s.steady = !no_steady;
     s.slab_faces = slab_faces == "column" ? poresph::SlabFaces::ColumnFaces : poresph::SlabFaces::HeldPlanes;
     s.free_diffusivity =

@@ -1,0 +1,39 @@
+#pragma once
+/// \file typed_values.hpp
+/// The tools' one check that a typed value is never silently replaced by a default: CLI11 accepts
+/// `--report ""` or `--beta 0`, and the tools use "" and 0 internally to mean "not given". Call
+/// after parsing; throws std::invalid_argument naming the first option given an empty value, or
+/// given 0 where 0 would mean its default.
+///
+///   app.parse(argc, argv);
+///   poresph::cli::refuseSilentDefaults(app, {"--beta", "--dt"});
+#include <cmath>
+#include <initializer_list>
+#include <stdexcept>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+namespace poresph::cli {
+
+inline void refuseSilentDefaults(const CLI::App& app, std::initializer_list<const char*> zero_is_default) {
+  for (const CLI::Option* opt : app.get_options()) {
+    if (opt->count() == 0 || opt->get_type_size() == 0) continue;  // not given, or a flag
+    for (const std::string& v : opt->results())
+      if (v.find_first_not_of(" \t") == std::string::npos)
+        throw std::invalid_argument(opt->get_name() + ": empty value (leave the option out for its default)");
+  }
+  for (const char* name : zero_is_default) {
+    const CLI::Option* opt = app.get_option_no_throw(name);
+    if (!opt || opt->count() == 0) continue;
+    for (const std::string& v : opt->results()) {
+      char* end = nullptr;
+      const double x = std::strtod(v.c_str(), &end);
+      if (end != v.c_str() && x == 0.0)
+        throw std::invalid_argument(std::string(name) + " = " + v +
+                                    ": must be > 0 (0 would mean its default: leave the option out for that)");
+    }
+  }
+}
+
+}  // namespace poresph::cli
