@@ -279,6 +279,9 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"prefixempty", "--csv-prefix ' '", "--csv-prefix", good},
       {"cgtolerance", "--integrator bdf2 --cg-tolerance 2", "cg_tolerance", good},
       {"dttiny", "--integrator bdf2 --dt 1e-30", "steps", good},
+      // Outputs that would overwrite the medium or each other.
+      {"reportismedium", "--report {dir}/medium.vdb", "the same file as the medium", good},
+      {"csvisreport", "--report {dir}/x_series.csv --csv-prefix {dir}/x", "the same file as --report", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);
          m.info.flood_filled = true;
@@ -289,7 +292,9 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
     const fs::path dir = freshDir("bad_" + c.name);
     const fs::path medium = dir / "medium.vdb";
     c.make(medium);
-    const RunResult r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 " + c.args);
+    std::string args = c.args;  // {dir}: the case's own directory
+    for (std::size_t at; (at = args.find("{dir}")) != std::string::npos;) args.replace(at, 5, dir.string());
+    const RunResult r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 " + args);
     EXPECT_EQ(r.status, 2) << c.name << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;

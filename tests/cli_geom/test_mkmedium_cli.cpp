@@ -198,6 +198,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --dx 0.2furlong",                                // bad unit
                       "--plates --dx 0",                                         // typed 0: not the default
                       "--plates --size ''",                                      // typed empty: not the default
+                      "--plates --size 4mm,4mm,6mm -o /tmp/poresph_same.vdb --stl /tmp/./poresph_same.vdb",
                       "--plates --size 4mm,4mm",                                 // 2 extents for 3-D
                       "--plates --azimuth sideways",
                       "--plates --bogus"));

@@ -16,6 +16,7 @@
 #include "poresph/geom/preview.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
+#include "distinct_paths.hpp"
 #include "typed_values.hpp"
 #include "units.hpp"
 
@@ -164,6 +165,12 @@ int run(int argc, char** argv) {
   if (!radius.empty()) o.radius = poresph::cli::parseLength(radius, "--radius");
   o.pitch = poresph::cli::parseLength(pitch, "--pitch");
 
+  {
+    poresph::cli::NamedPaths out{{o.output, "--output"}};
+    if (!o.stl.empty()) out.emplace_back(o.stl, "--stl");
+    if (!o.preview.empty()) out.emplace_back(o.preview, "--preview");
+    poresph::cli::refuseClobbering({}, out);
+  }
   checkWritable(o.output, "--output");
   if (!o.stl.empty()) checkWritable(o.stl, "--stl");
   if (!o.preview.empty()) checkWritable(o.preview, "--preview");

@@ -15,6 +15,7 @@
 #include "poresph/medium_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
+#include "distinct_paths.hpp"
 #include "typed_values.hpp"
 
 namespace poresph::sphdiff {
@@ -86,6 +87,13 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
 
 int runMedium(Options& o) {
   // Everything that can be refused is refused before the run, so bad input writes nothing.
+  {
+    const OutputPaths paths = outputPaths(o);
+    poresph::cli::NamedPaths out{{o.report, "--report"}, {paths.series_csv, "--csv-prefix"},
+                                 {paths.profiles_csv, "--csv-prefix"}};
+    for (const std::string& v : paths.snapshots) out.emplace_back(v, "--snapshot-tv");
+    poresph::cli::refuseClobbering({{o.medium, "the medium"}}, out);
+  }
   checkWritable(o.report, "--report");
   checkWritable(o.prefix + "_series.csv", "--csv-prefix");
   const Medium m = readMedium(o.medium);
