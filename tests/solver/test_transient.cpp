@@ -9,7 +9,9 @@
 
 #include "golden_fit.hpp"
 #include "lattice_column.hpp"
+#include "poresph/fit.hpp"
 #include "poresph/slab_solution.hpp"
+#include "poresph/steady.hpp"
 #include "poresph/transient.hpp"
 
 namespace {
@@ -215,4 +217,19 @@ TEST(Transient, SettingsThatWouldGiveAWrongAnswerAreRefused) {
   EXPECT_NE(message(st).find("diverged"), std::string::npos) << message(st);
   st.beta = 0.14;  // inside it: runs
   EXPECT_EQ(message(st), "");
+
+  // Physically meaningless values are refused with the accepted range, before any work (an
+  // h_factor of 10^6 used to hang in the neighbour search).
+  st = s;
+  st.D_e = 1e-300;
+  EXPECT_NE(message(st).find("accepted range"), std::string::npos) << message(st);
+  st = s;
+  st.h_factor = 1e6;
+  EXPECT_NE(message(st).find("accepted range"), std::string::npos) << message(st);
+  poresph::SteadySettings ss;
+  ss.h_factor = 1e6;
+  EXPECT_THROW(poresph::solveSteady(set, ss), std::invalid_argument);
+  poresph::FitSettings fs;
+  fs.terms = 2000000000;  // used to hang in the series
+  EXPECT_THROW(poresph::validateFitSettings(fs), std::invalid_argument);
 }

@@ -25,7 +25,7 @@
 namespace poresph {
 
 struct FitSettings {
-  int terms = kDefaultSeriesTerms; ///< series terms k = 1..terms of eq. 12 (>= 1)
+  int terms = kDefaultSeriesTerms; ///< series terms k = 1..terms of eq. 12 (1 to 10,000)
   double xtol = 1e-12;             ///< GSL step test on ln tau
   double gtol = 1e-14;             ///< GSL gradient test
   int max_iterations = 200;

@@ -79,7 +79,9 @@ struct GslHandlerOff {
 }  // namespace
 
 void validateFitSettings(const FitSettings& s) {
-  if (s.terms < 1) throw std::invalid_argument("fit: terms must be >= 1 (got " + std::to_string(s.terms) + ")");
+  if (s.terms < 1 || s.terms > 10000)
+    throw std::invalid_argument("fit: terms must be in 1..10000 (got " + std::to_string(s.terms) +
+                                "; the series of eq. 12 converges within a few dozen)");
   if (!(s.xtol > 0.0) || !(s.gtol > 0.0)) throw std::invalid_argument("fit: xtol and gtol must be > 0");
   if (s.max_iterations < 1) throw std::invalid_argument("fit: max_iterations must be >= 1");
 }

@@ -107,6 +107,7 @@ ParticleSet openColumn(const ParticleSet& p, double h_factor) {
 }
 
 void validateSteadySettings(const SteadySettings& s) {
+  detail::requireMeaningful(s);
   detail::requirePositive(s.tolerance, "steady tolerance");
   if (s.tolerance >= 1.0)
     throw std::invalid_argument("steady tolerance = " + detail::num(s.tolerance) +

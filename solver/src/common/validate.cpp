@@ -30,6 +30,14 @@ void requireSameDiscretisation(const DiscretisationSettings& built, const Discre
     differ("exclude_closed", built.exclude_closed ? "true" : "false", asked.exclude_closed ? "true" : "false");
 }
 
+void requireMeaningful(const DiscretisationSettings& s) {
+  requirePositive(s.D_e, "D_e");
+  requirePositive(s.h_factor, "h_factor");
+  if (s.D_e < 1e-16 || s.D_e > 1e-3)
+    fail("D_e = " + num(s.D_e) + " m^2/s is outside the accepted range 1e-16 to 1e-3 m^2/s (solids to gases)");
+  if (s.h_factor > 4.0) fail("h_factor = " + num(s.h_factor) + " is outside the accepted range (0, 4]");
+}
+
 void requirePositive(double value, const char* what) {
   if (!std::isfinite(value) || value <= 0.0) fail(std::string(what) + " = " + num(value) + " must be finite and > 0");
 }

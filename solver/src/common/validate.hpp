@@ -14,6 +14,9 @@ void requirePositive(double value, const char* what);
 /// Throws unless a solver's settings ask for the discretisation it is given (naming the first
 /// field that differs), so that a typed value is never silently replaced by the discretisation's.
 void requireSameDiscretisation(const DiscretisationSettings& built, const DiscretisationSettings& asked);
+/// Throws unless D_e and h_factor are physically meaningful: 1e-16 <= D_e <= 1e-3 m^2/s (solids to
+/// gases) and 0 < h_factor <= 4 (a kernel reaching 8 dx already has thousands of neighbours).
+void requireMeaningful(const DiscretisationSettings& s);
 /// A number as error messages show it (shortest stream form).
 std::string num(double v);
 

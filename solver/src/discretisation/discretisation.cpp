@@ -17,6 +17,8 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
   detail::validateParticles(p);
   detail::requirePositive(s.D_e, "D_e");
   detail::requirePositive(s.h_factor, "h_factor");
+  if (s.h_factor > 8.0)  // the solvers accept up to 4 (requireMeaningful); the flood fill up to 8
+    throw std::invalid_argument("h_factor = " + detail::num(s.h_factor) + " must be at most 8");
   threads_ = detail::threadsFor(p.size(), detail::resolveThreads(s.threads));
   if (!s.general_path)
     if (auto grid = detail::detectLattice(p, h(), s.D_e)) lattice_ = std::make_unique<detail::LatticeGrid>(std::move(*grid));

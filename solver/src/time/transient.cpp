@@ -24,8 +24,7 @@ constexpr double kMaxSteps = 1e9;  // days of computing on any medium: a typed s
 /// validateTransientSettings without the particle checks (a Discretisation has made them).
 void validateSettings(const ParticleSet& p, const TransientSettings& s) {
   const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
-  detail::requirePositive(s.D_e, "D_e");
-  detail::requirePositive(s.h_factor, "h_factor");
+  detail::requireMeaningful(s);
   if (!std::isfinite(beta) || beta <= 0.0 || (beta >= 0.15 && !s.force_beta)) {
     std::ostringstream m;
     m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force it to run >= 0.15)";
