@@ -226,7 +226,14 @@ void writeMedium(const std::string& path, const Medium& m) {
 }
 
 static Medium readValidated(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) fail(path, "no such file");
+  {
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (!fs::exists(st)) fail(path, "no such file");
+    if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
+    if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
+  }
   vdb::io::File file(path);
   try {
     file.open(false);

@@ -3,6 +3,7 @@
 #include "poresph/medium_file.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointAttribute.h>
 #include <openvdb/points/PointDataGrid.h>
@@ -160,6 +161,14 @@ TEST(MediumFile, WriteFailureLeavesNothingBehind) {
 
 TEST(MediumFile, RefusesMissingAndForeignFiles) {
   expectRefused(tmpPath("does_not_exist.vdb"), "no such file");
+  const std::string dir = tmpPath("a_directory.vdb");
+  fs::create_directories(dir);
+  expectRefused(dir, "is a directory");
+  const std::string fifo = tmpPath("a_fifo.vdb");
+  fs::remove(fifo);
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  expectRefused(fifo, "not a regular file");  // refused without opening it (which would block)
+  fs::remove(fifo);
   const std::string junk = tmpPath("junk.vdb");
   { std::FILE* f = std::fopen(junk.c_str(), "w"); std::fputs("not a vdb", f); std::fclose(f); }
   expectRefused(junk, "not a readable OpenVDB file");
