@@ -282,6 +282,11 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       // Outputs that would overwrite the medium or each other.
       {"reportismedium", "--report {dir}/medium.vdb", "the same file as the medium", good},
       {"csvisreport", "--report {dir}/x_series.csv --csv-prefix {dir}/x", "the same file as --report", good},
+      {"reportisdir", "--report {dir}/sub --csv-prefix {dir}/x", "is a directory", [&](const fs::path& p) {
+         good(p);
+         fs::create_directories(p.parent_path() / "sub");
+       }},
+      {"reportnotutf8", "--report \"$(printf '{dir}/\\377.json')\"", "UTF-8", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);
          m.info.flood_filled = true;
@@ -299,7 +304,7 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
     EXPECT_EQ(lines(r.err), 1) << c.name << ": " << r.err;
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(r.out, "") << c.name;
-    EXPECT_TRUE(otherFiles(dir, {"medium.vdb"}).empty()) << c.name << ": wrote output";
+    EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "sub"}).empty()) << c.name << ": wrote output";
   }
 }
 

@@ -63,17 +63,6 @@ void parseAngle(const std::string& text, const std::string& flag, double& value,
   }
 }
 
-/// The directory must exist and be writable, the path must not be a directory.
-void checkWritable(const std::string& path, const std::string& flag) {
-  if (path.empty()) throw BadInput(flag + ": empty path");
-  fs::path dir = fs::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw BadInput(flag + ": directory '" + dir.string() + "' does not exist");
-  if (::access(dir.c_str(), W_OK) != 0) throw BadInput(flag + ": directory '" + dir.string() + "' is not writable");
-  if (fs::is_directory(path, ec)) throw BadInput(flag + ": '" + path + "' is a directory");
-}
-
 std::string thousands(std::size_t n) {
   std::string s = std::to_string(n);
   for (int i = int(s.size()) - 3; i > 0; i -= 3) s.insert(std::size_t(i), ",");
@@ -171,9 +160,9 @@ int run(int argc, char** argv) {
     if (!o.preview.empty()) out.emplace_back(o.preview, "--preview");
     poresph::cli::refuseClobbering({}, out);
   }
-  checkWritable(o.output, "--output");
-  if (!o.stl.empty()) checkWritable(o.stl, "--stl");
-  if (!o.preview.empty()) checkWritable(o.preview, "--preview");
+  poresph::cli::checkWritable(o.output, "--output");
+  if (!o.stl.empty()) poresph::cli::checkWritable(o.stl, "--stl");
+  if (!o.preview.empty()) poresph::cli::checkWritable(o.preview, "--preview");
   const std::string csv = fs::path(o.output).replace_extension(".spheres.csv").string();
 
   mkmedium::Built b = mkmedium::buildColumn(o);

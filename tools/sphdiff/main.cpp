@@ -94,8 +94,8 @@ int runMedium(Options& o) {
     for (const std::string& v : paths.snapshots) out.emplace_back(v, "--snapshot-tv");
     poresph::cli::refuseClobbering({{o.medium, "the medium"}}, out);
   }
-  checkWritable(o.report, "--report");
-  checkWritable(o.prefix + "_series.csv", "--csv-prefix");
+  poresph::cli::checkWritable(o.report, "--report");
+  poresph::cli::checkWritable(o.prefix + "_series.csv", "--csv-prefix");
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
   s.refuse_closed = m.info.flood_filled;

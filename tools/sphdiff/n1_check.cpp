@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "distinct_paths.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
 #include "poresph/analysis.hpp"
@@ -29,7 +30,7 @@ int runN1Check(const Options& o) {
   s.transient.output_tv = {0.005, 0.05, 0.1};
   s.transient.snapshot_tv.clear();
   s.steady = false;
-  if (!o.prefix.empty()) checkWritable(o.prefix + "_profiles.csv", "--csv-prefix");
+  if (!o.prefix.empty()) poresph::cli::checkWritable(o.prefix + "_profiles.csv", "--csv-prefix");
   const AnalysisResult r = analyse(p, s);
 
   const int terms = s.fit.terms;

@@ -62,15 +62,6 @@ OutputPaths outputPaths(const Options& o) {
   return p;
 }
 
-void checkWritable(const std::string& path, const std::string& what) {
-  fs::path dir = fs::path(path).parent_path();
-  if (dir.empty()) dir = ".";
-  std::error_code ec;
-  if (!fs::is_directory(dir, ec)) throw std::invalid_argument(what + ": directory '" + dir.string() + "' does not exist");
-  if (access(dir.c_str(), W_OK) != 0)
-    throw std::invalid_argument(what + ": directory '" + dir.string() + "' is not writable");
-}
-
 void writeAtomically(const std::string& path, const std::string& content) {
   const std::string tmp = path + ".tmp." + std::to_string(getpid());
   {

@@ -24,7 +24,7 @@ OutputPaths outputPaths(const Options& o);
 void writeAtomically(const std::string& path, const std::string& content);
 
 /// Throws std::invalid_argument when the directory that would hold `path` is missing or not writable.
-void checkWritable(const std::string& path, const std::string& what);
+
 
 /// "heun", "bdf2" or "cn": the --integrator spelling, also used in the report.
 const char* integratorName(Integrator integrator);
