@@ -7,11 +7,15 @@
 #include <openvdb/points/PointConversion.h>
 #include <openvdb/points/PointCount.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
-#include <unistd.h>
 
 namespace poresph {
 namespace {
@@ -216,6 +220,27 @@ void writeMedium(const std::string& path, const Medium& m) {
     std::error_code ignored;
     fs::remove(temp, ignored);
     fail(path, std::string("cannot write: ") + e.what());
+  }
+  // OpenVDB's writer does not report a failed write (a full disk leaves a truncated file without
+  // an error), so the file is flushed to disk and read back before it replaces the target.
+  std::string problem;
+  const int fd = ::open(temp.c_str(), O_RDONLY);
+  if (fd < 0 || ::fsync(fd) != 0) problem = std::string("cannot flush it to disk: ") + std::strerror(errno);
+  if (fd >= 0) ::close(fd);
+  if (problem.empty()) {
+    try {
+      vdb::io::File check(temp.string());
+      check.open();
+      for (const auto& g : grids) check.readGrid(g->getName());
+      check.close();
+    } catch (const std::exception&) {
+      problem = "the written file reads back incomplete (is the disk full?)";
+    }
+  }
+  if (!problem.empty()) {
+    std::error_code ignored;
+    fs::remove(temp, ignored);
+    fail(path, "cannot write: " + problem);
   }
   std::error_code ec;
   fs::rename(temp, target, ec);
