@@ -197,6 +197,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--inline --angle 30",                                     // option of another mode
                       "--plates --dx 0.2furlong",                                // bad unit
                       "--plates --dx 0",                                         // typed 0: not the default
+                      "--plates --dx 1um",                                       // 3.7e11 sites: refused up front
                       "--plates --size ''",                                      // typed empty: not the default
                       "--plates --size 4mm,4mm,6mm -o /tmp/poresph_same.vdb --stl /tmp/./poresph_same.vdb",
                       "--plates --size 4mm,4mm",                                 // 2 extents for 3-D

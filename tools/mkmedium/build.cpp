@@ -1,9 +1,12 @@
 // mkmedium: the three generators, from parsed options to a voxelised column and its parameters.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "options.hpp"
 #include "poresph/geom/inline_array.hpp"
@@ -22,6 +25,35 @@ std::string fmt(const char* f, double a) {
 }
 
 json range(const g::LengthRange& r) { return json{{"min", r.min}, {"max", r.max}}; }
+
+/// The memory this machine has free for a new process (MemAvailable), or 0 when unknown.
+double availableBytes() {
+  std::ifstream f("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  while (f >> key >> kb) {
+    if (key == "MemAvailable:") return kb * 1024.0;
+    f.ignore(256, '\n');
+  }
+  return 0.0;
+}
+
+/// Refuses, before any work, a lattice that cannot fit in memory: at least 24 bytes a site (the
+/// mask, the flood fill's marks and the particles of the pore sites), against what is free.
+void refuseHopelessLattice(const Options& o) {
+  double sites = 1.0;
+  std::string dims;
+  for (double extent : o.size) {
+    const double n = std::max(1.0, std::round(extent / o.dx));
+    sites *= n;
+    dims += (dims.empty() ? "" : " x ") + fmt("%.0f", n);
+  }
+  const double need = 24.0 * sites, have = availableBytes();
+  if (have > 0.0 && need > have)
+    throw std::invalid_argument("dx: the " + dims + " lattice (" + fmt("%.3g", sites) + " sites) needs at least " +
+                                fmt("%.3g", need / 1e9) + " GB, more than the " + fmt("%.3g", have / 1e9) +
+                                " GB free: use a coarser --dx or a smaller --size");
+}
 
 /// Fills in the mode's defaults and checks the shared options.
 void complete(Options& o) {
@@ -42,6 +74,7 @@ void complete(Options& o) {
   if (o.porosity && !(*o.porosity > 0.0 && *o.porosity < 1.0))
     throw std::invalid_argument("porosity: must lie in (0, 1), got " + fmt("%g", *o.porosity));
   if (!(o.h_factor > 0.0 && o.h_factor <= 8.0)) throw std::invalid_argument("h-factor: must lie in (0, 8]");
+  refuseHopelessLattice(o);
 }
 
 poresph::Vec3 vec(const std::vector<double>& v) { return {v[0], v[1], v.size() > 2 ? v[2] : 0.0}; }
