@@ -286,6 +286,10 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
          good(p);
          fs::create_directories(p.parent_path() / "sub");
        }},
+      {"profilesisdir", "--report {dir}/sub/x.json", "is a directory", [&](const fs::path& p) {
+         good(p);
+         fs::create_directories(p.parent_path() / "sub" / "x_profiles.csv");
+       }},
       {"reportnotutf8", "--report \"$(printf '{dir}/\\377.json')\"", "UTF-8", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);

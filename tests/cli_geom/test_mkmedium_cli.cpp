@@ -189,6 +189,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--spheres --sphere-count 20 --size 12mm,12mm,17.5mm",     // too few spheres
                       "--plates --size 4mm,4mm,6mm --dx 0.5mm",                  // dx too coarse
                       "--inline --dx 2.5mm",
+                      "--inline --radius 0",                                     // said "use dx <= 0 mm"
                       "--plates --size 4mm,4mm,6mm -o /nonexistent-dir/m.vdb",   // unwritable output
                       "--plates --size 4mm,4mm,6mm -o /tmp",                     // output is a directory
                       "--plates --size 4mm,4mm,6mm --stl /nonexistent-dir/s.stl",

@@ -172,6 +172,7 @@ void spheres(Options& o, Built& b) {
 
 void inlineArray(Options& o, Built& b) {
   if (o.radius && o.porosity) throw std::invalid_argument("radius: give --radius or --porosity, not both");
+  if (o.radius && !(*o.radius > 0.0)) throw std::invalid_argument("radius: must be a positive length");
   const double r = o.radius ? *o.radius
                  : o.porosity ? g::inlineRadiusForPorosity(o.dim, o.pitch, *o.porosity)
                               : 1.0e-3;

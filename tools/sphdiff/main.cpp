@@ -93,9 +93,8 @@ int runMedium(Options& o) {
                                  {paths.profiles_csv, "--csv-prefix"}};
     for (const std::string& v : paths.snapshots) out.emplace_back(v, "--snapshot-tv");
     poresph::cli::refuseClobbering({{o.medium, "the medium"}}, out);
+    for (const auto& [path, what] : out) poresph::cli::checkWritable(path, what);
   }
-  poresph::cli::checkWritable(o.report, "--report");
-  poresph::cli::checkWritable(o.prefix + "_series.csv", "--csv-prefix");
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
   s.refuse_closed = m.info.flood_filled;
@@ -103,6 +102,9 @@ int runMedium(Options& o) {
 
   const AnalysisResult r = analyse(m.particles, s);
   const OutputPaths paths = outputPaths(o);
+  // A report from an earlier run must not survive beside this run's files if writing them fails.
+  std::error_code no_report;
+  std::filesystem::remove(o.report, no_report);
   if (r.connected) {
     writeAtomically(paths.series_csv, seriesCsv(r));
     writeAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
