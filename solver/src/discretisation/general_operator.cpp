@@ -7,6 +7,7 @@
 
 #include "common/parallel.hpp"
 #include "discretisation/neighbours.hpp"
+#include "linear/shifted_product.hpp"
 #include "poresph/kernel.hpp"
 
 namespace poresph::detail {
@@ -21,9 +22,13 @@ inline double pairWeight(const ParticleSet& p, const CubicSpline& kernel, double
 
 SphSystem buildSphSystem(const ParticleSet& p, const std::vector<bool>& dynamic, const std::vector<double>& held,
                          double D_e, double h, int threads) {
+  return buildSphSystem(p, CellList(p.position, p.dim, 2.0 * h), dynamic, held, D_e, h, threads);
+}
+
+SphSystem buildSphSystem(const ParticleSet& p, const CellList& cells, const std::vector<bool>& dynamic,
+                         const std::vector<double>& held, double D_e, double h, int threads) {
   const int nt = resolveThreads(threads);
   const CubicSpline kernel(p.dim, h);
-  const CellList cells(p.position, p.dim, kernel.support());
   SphSystem s;
   s.unknown.assign(p.size(), -1);
   for (std::size_t i : cells.order())
@@ -96,7 +101,7 @@ GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& 
       cells_(p.position, p.dim, 2.0 * h) {
   std::vector<double> held(p.size(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) held[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
-  sys_ = buildSphSystem(p, dynamic, held, D_e, h, threads);
+  sys_ = buildSphSystem(p, cells_, dynamic, held, D_e, h, threads);
   const long n = sys_.A.rows();
   v_.resize(n);
   for (long r = 0; r < n; ++r) v_[r] = p.volume[sys_.particle[std::size_t(r)]];
@@ -106,24 +111,9 @@ GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& 
   f_ = v_.cwiseProduct(sys_.b);
 }
 
-void GeneralOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s,
-                            double gamma, double delta, const Eigen::VectorXd* basev) const {
-  const int* outer = K_.outerIndexPtr();
-  const int* inner = K_.innerIndexPtr();
-  const double* value = K_.valuePtr();
-  const double* x = xv.data();
-  const double* v = v_.data();
-  double* y = yv.data();
-  const double* base = basev ? basev->data() : y;
-  const bool keep = gamma != 0.0;
-  const auto [i0, i1] = m.range(0, size(), 16);  // a row costs about 16 products
-  for (std::size_t i = i0; i < i1; ++i) {
-    double kx = 0.0;
-    for (int j = outer[i]; j < outer[i + 1]; ++j) kx += value[j] * x[inner[j]];
-    const double ax = delta * (a * v[i] * x[i] + s * kx);
-    y[i] = keep ? gamma * base[i] + ax : ax;
-  }
-  m.sync();
+void GeneralOperator::apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s,
+                            double gamma, double delta, const Eigen::VectorXd* base) const {
+  shiftedProduct(m, K_, v_, x, y, a, s, gamma, delta, base, 16);  // a row costs about 16 products
 }
 
 Eigen::VectorXd GeneralOperator::heldSource(const std::vector<double>& held) const {

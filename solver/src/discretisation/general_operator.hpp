@@ -11,15 +11,12 @@
 #include <cstddef>
 #include <vector>
 
-#include <Eigen/SparseCore>
-
 #include "discretisation/neighbours.hpp"
 #include "discretisation/operator.hpp"
+#include "linear/shifted_product.hpp"  // RowMatrix
 #include "poresph/particle_set.hpp"
 
 namespace poresph::detail {
-
-using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor, int>;
 
 struct SphSystem {
   RowMatrix A;
@@ -31,6 +28,9 @@ struct SphSystem {
 
 /// D_e [m^2/s] scales the relative diffusivities; h is the smoothing length.
 SphSystem buildSphSystem(const ParticleSet& particles, const std::vector<bool>& dynamic,
+                         const std::vector<double>& held, double D_e, double h, int threads);
+/// The same with the set's cell list (cutoff 2h) already built.
+SphSystem buildSphSystem(const ParticleSet& particles, const CellList& cells, const std::vector<bool>& dynamic,
                          const std::vector<double>& held, double D_e, double h, int threads);
 
 /// The Operator of an arbitrary set (held particles at the steady values: 1 on inlets, 0 on the
@@ -49,7 +49,6 @@ class GeneralOperator final : public Operator {
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
-  void massTimes(Eigen::VectorXd& x) const override { x.array() *= v_.array(); }
   const Eigen::VectorXd* mass() const override { return &v_; }
   const Eigen::VectorXd& inletSource() const override { return f_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;

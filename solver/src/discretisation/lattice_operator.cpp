@@ -167,8 +167,6 @@ void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::V
   m.sync();
 }
 
-void LatticeOperator::massTimes(Eigen::VectorXd&) const {}  // M = I: the system is divided by V
-
 double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
   // An outlet site's neighbours are unknowns, held at 0, or inlet sites held at 1.
   const ParticleSet& p = *particles_;

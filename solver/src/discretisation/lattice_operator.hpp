@@ -38,8 +38,7 @@ class LatticeOperator final : public Operator {
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
-  void massTimes(Eigen::VectorXd& x) const override;
-  const Eigen::VectorXd* mass() const override { return nullptr; }
+  const Eigen::VectorXd* mass() const override { return nullptr; }  // M = I: the system is divided by V
   const Eigen::VectorXd& inletSource() const override { return b_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;

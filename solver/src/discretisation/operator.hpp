@@ -48,10 +48,12 @@ class Operator {
              const Eigen::VectorXd* base = nullptr) const {
     Team(threads()).run([&](const Member& m) { apply(m, x, y, a, s, gamma, delta, base); });
   }
-  /// x = M x.
-  virtual void massTimes(Eigen::VectorXd& x) const = 0;
   /// M's diagonal, or nullptr where M = I.
   virtual const Eigen::VectorXd* mass() const = 0;
+  /// x = M x.
+  void massTimes(Eigen::VectorXd& x) const {
+    if (const Eigen::VectorXd* v = mass()) x.array() *= v->array();
+  }
   /// f when the inlet particles are held at C = 1 and every other held particle at 0: the steady
   /// problem's right-hand side.
   virtual const Eigen::VectorXd& inletSource() const = 0;

@@ -17,7 +17,7 @@
 
 #include "common/parallel.hpp"
 #include "common/team.hpp"
-#include "discretisation/general_operator.hpp"  // RowMatrix
+#include "linear/shifted_product.hpp"
 
 namespace poresph::detail {
 
@@ -180,22 +180,9 @@ struct LatticeMultigrid::Level {
   std::size_t size() const { return std::size_t(mass.size()); }
 
   /// y = gamma base + delta (a mass + s K) x, base = y when null; every team member its piece, then a sync.
-  void apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s, double gamma,
-             double delta, const Eigen::VectorXd* basev = nullptr) const {
-    const int* outer = K.outerIndexPtr();
-    const int* inner = K.innerIndexPtr();
-    const double* val = K.valuePtr();
-    const double* x = xv.data();
-    double* y = yv.data();
-    const double* base = basev ? basev->data() : y;
-    const auto [i0, i1] = m.range(0, size());
-    for (std::size_t i = i0; i < i1; ++i) {
-      double sum = 0.0;
-      for (int p = outer[i]; p < outer[i + 1]; ++p) sum += val[p] * x[inner[p]];
-      const double v = delta * (a * mass[long(i)] * x[i] + s * sum);
-      y[i] = gamma != 0.0 ? gamma * base[i] + v : v;
-    }
-    m.sync();
+  void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
+             double delta, const Eigen::VectorXd* base = nullptr) const {
+    shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
   }
 };
 
