@@ -30,6 +30,10 @@ struct ParticleSet {
   double dx = 0.0;  ///< lattice spacing [m]; sets h = h_factor * dx and the profile's slice width
   Vec3 lo{0, 0, 0}; ///< column box, lower corner [m] (lo[axis] = 0)
   Vec3 hi{0, 0, 0}; ///< column box, upper corner [m] (hi[axis] = L)
+  /// Axes along which the medium's geometry is periodic with period hi[a] - lo[a]: its shapes wrap
+  /// across those faces (mkmedium --periodic). What a solver wraps is its own setting; a file
+  /// periodic along the gradient axis still carries boundary layers beyond both ends.
+  std::array<bool, 3> periodic{false, false, false};
 
   std::vector<Vec3> position;      ///< [m]
   std::vector<double> volume;      ///< [m^dim]
