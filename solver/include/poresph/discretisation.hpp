@@ -25,6 +25,7 @@
 ///     poresph::SteadyResult s = poresph::solveSteady(disc, steady_settings);
 ///   }
 /// \endcode
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -49,6 +50,12 @@ struct DiscretisationSettings {
   /// Hold closed fluid particles fixed (not unknowns). false: every fluid particle is an unknown
   /// (for sets without boundary particles, e.g. conservation checks); the steady solve needs true.
   bool exclude_closed = true;
+  /// Axes the operator wraps: a particle near one face interacts with those near the opposite
+  /// face, the period being the box (hi - lo). The column solvers wrap lateral axes only (the
+  /// gradient axis has its boundary layers); a set without boundary particles may wrap every axis
+  /// (the tensor's cell). Every particle must lie in the box along a wrapped axis.
+  std::array<bool, 3> wrap{false, false, false};
+  bool wrapsAny() const { return wrap[0] || wrap[1] || wrap[2]; }
 };
 
 class Discretisation {

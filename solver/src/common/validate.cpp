@@ -28,6 +28,31 @@ void requireSameDiscretisation(const DiscretisationSettings& built, const Discre
     differ("general_path", built.general_path ? "true" : "false", asked.general_path ? "true" : "false");
   if (built.exclude_closed != asked.exclude_closed)
     differ("exclude_closed", built.exclude_closed ? "true" : "false", asked.exclude_closed ? "true" : "false");
+  if (built.wrap != asked.wrap) differ("wrap", axesText(built.wrap), axesText(asked.wrap));
+}
+
+std::string axesText(const std::array<bool, 3>& axes) {
+  std::string t;
+  for (int a = 0; a < 3; ++a)
+    if (axes[std::size_t(a)]) t += "xyz"[a];
+  return t.empty() ? "none" : t;
+}
+
+void requireWrappable(const ParticleSet& p, const std::array<bool, 3>& wrap) {
+  for (int a = 0; a < 3; ++a) {
+    if (!wrap[std::size_t(a)]) continue;
+    const std::string axis(1, "xyz"[a]);
+    if (a >= p.dim) fail("cannot wrap axis " + axis + " of a " + std::to_string(p.dim) + "-D particle set");
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (a == p.axis && p.kind[i] != Kind::Fluid)
+        fail("cannot wrap the gradient axis " + axis + " of a set with boundary particles (particle " +
+             std::to_string(i) + ")");
+      const double x = p.position[i][a];
+      if (!(x >= p.lo[a] && x <= p.hi[a]))
+        fail("particle " + std::to_string(i) + " lies outside the box along the wrapped axis " + axis + " (" +
+             num(x) + " not in [" + num(p.lo[a]) + ", " + num(p.hi[a]) + "])");
+    }
+  }
 }
 
 void requireMeaningful(const DiscretisationSettings& s) {

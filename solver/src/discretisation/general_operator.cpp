@@ -92,13 +92,13 @@ SphSystem buildSphSystem(const ParticleSet& p, const CellList& cells, const std:
 }
 
 GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& dynamic, double D_e, double h,
-                                 int threads)
+                                 int threads, const Wrap& wrap)
     : particles_(&p),
       dynamic_(&dynamic),
       D_e_(D_e),
       h_(h),
       threads_(threadsFor(p.size(), threads)),
-      cells_(p.position, p.dim, 2.0 * h) {
+      cells_(p.position, p.dim, 2.0 * h, wrap) {
   std::vector<double> held(p.size(), 0.0);
   for (std::size_t i = 0; i < p.size(); ++i) held[i] = p.kind[i] == Kind::Inlet ? 1.0 : 0.0;
   sys_ = buildSphSystem(p, cells_, dynamic, held, D_e, h, threads);
@@ -150,6 +150,41 @@ double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
     });
   }
   return flow;
+}
+
+Eigen::VectorXd GeneralOperator::cellSource(int axis) const {
+  const ParticleSet& p = *particles_;
+  const CubicSpline kernel(p.dim, h_);
+  Eigen::VectorXd f(static_cast<long>(size()));
+  forRange(0, size(), threads_, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      const std::size_t i = sys_.particle[r];
+      const double Di = D_e_ * p.diffusivity[i];
+      double sum = 0.0;
+      cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+        if ((*dynamic_)[j]) sum += pairWeight(p, kernel, Di, D_e_, j, dist) * d[std::size_t(axis)];
+      });
+      f[long(r)] = p.volume[i] * sum;
+    }
+  });
+  return f;
+}
+
+std::array<double, 3> GeneralOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
+  const ParticleSet& p = *particles_;
+  const CubicSpline kernel(p.dim, h_);
+  std::array<double, 3> flux{0, 0, 0};
+  for (std::size_t r = 0; r < size(); ++r) {
+    const std::size_t i = sys_.particle[r];
+    const double Di = D_e_ * p.diffusivity[i];
+    cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+      if (!(*dynamic_)[j]) return;
+      const double vw = p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist);
+      const double dc = d[std::size_t(axis)] + chi[sys_.unknown[j]] - chi[long(r)];
+      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += 0.5 * vw * d[std::size_t(b)] * dc;
+    });
+  }
+  return flux;
 }
 
 Eigen::VectorXd GeneralOperator::scatter(const std::vector<double>& c) const {

@@ -37,7 +37,9 @@ SphSystem buildSphSystem(const ParticleSet& particles, const CellList& cells, co
 /// rest). particles must outlive it.
 class GeneralOperator final : public Operator {
  public:
-  GeneralOperator(const ParticleSet& particles, const std::vector<bool>& dynamic, double D_e, double h, int threads);
+  /// wrap: the periodic axes (neighbours.hpp's Wrap; none by default).
+  GeneralOperator(const ParticleSet& particles, const std::vector<bool>& dynamic, double D_e, double h, int threads,
+                  const Wrap& wrap = {});
 
   /// dC/dt = A C + b on the unknowns, A in the particles' own form (Heun's explicit step uses it).
   const RowMatrix& A() const { return sys_.A; }
@@ -53,6 +55,8 @@ class GeneralOperator final : public Operator {
   const Eigen::VectorXd& inletSource() const override { return f_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;
+  Eigen::VectorXd cellSource(int axis) const override;
+  std::array<double, 3> cellFlux(const Eigen::VectorXd& chi, int axis) const override;
   Eigen::VectorXd scatter(const std::vector<double>& c) const override;
   void gather(const Eigen::VectorXd& x, std::vector<double>& c) const override;
   std::size_t interactions() const override { return sys_.interactions; }

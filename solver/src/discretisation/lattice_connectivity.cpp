@@ -22,7 +22,8 @@ Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
     state[std::size_t(g.site[i])] = std::uint8_t(kPresent | (p.kind[i] == Kind::Inlet    ? kInlet
                                                              : p.kind[i] == Kind::Outlet ? kOutlet
                                                                                          : 0));
-  // The padding layer is never present, so a site's neighbours are always inside the box.
+  // The padding layer is never present, so a site's neighbours are always inside the box; across a
+  // wrapped face they are the padding's images.
   std::vector<std::int64_t> queue;
   auto flood = [&](std::uint8_t seed, std::uint8_t mark) {
     queue.clear();
@@ -33,10 +34,11 @@ Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
       }
     for (std::size_t q = 0; q < queue.size(); ++q)
       for (long off : offsets) {
-        std::uint8_t& t = state[std::size_t(queue[q] + off)];
+        const long s = g.wrapsAny() ? g.image(queue[q] + off) : queue[q] + off;
+        std::uint8_t& t = state[std::size_t(s)];
         if ((t & kPresent) && !(t & mark)) {
           t |= mark;
-          queue.push_back(queue[q] + off);
+          queue.push_back(s);
         }
       }
   };

@@ -16,6 +16,6 @@ namespace poresph::detail {
 Connectivity latticeConnectivity(const ParticleSet& particles, const LatticeGrid& grid);
 
 /// Any particle set: union-find over the pairs with 0 < r < 2h from a cell list (connectivity.cpp).
-Connectivity unionFindConnectivity(const ParticleSet& particles, double h);
+Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const std::array<bool, 3>& wrap = {false, false, false});
 
 }  // namespace poresph::detail

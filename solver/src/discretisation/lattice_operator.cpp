@@ -72,7 +72,10 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     : particles_(&p), grid_(&g), dynamic_(&dynamic), dims_(g.dims), w_(g.w), threads_(threads) {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
   for (const StencilOffset& o : interactionStencil(nz > 1 ? 3 : 2, 1.0))  // h <= dx: the 3^d cube at most
-    if (const double w = w_[std::size_t(o.r2 - 1)]; w != 0.0) nbr_.emplace_back(o.d[0] + nx * (o.d[1] + ny * o.d[2]), w);
+    if (const double w = w_[std::size_t(o.r2 - 1)]; w != 0.0) {
+      nbr_.emplace_back(o.d[0] + nx * (o.d[1] + ny * o.d[2]), w);
+      nbr_d_.push_back({o.d[0], o.d[1], o.d[2]});
+    }
   // The 2-D sweep has no corner class.
   if (nz == 1) w_[2] = 0.0;
   const std::size_t n = sites();
@@ -95,9 +98,10 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
       if (diag_[s] < 0.0) continue;
+      const bool face = g.wrapsAny() && g.onWrappedFace(s);
       double d = 0.0;
       for (const auto& [off, w] : nbr_) {
-        if (!present[std::size_t(s + off)]) continue;
+        if (!present[std::size_t(face ? g.image(s + off) : s + off)]) continue;
         d += w;
         ++pairs;
       }
@@ -113,6 +117,19 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
       if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
       end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
     }
+  // The couplings across wrapped faces, which the sweep (reading zeros in the padding) leaves out.
+  wrap_start_.assign(std::size_t(rows) + 1, 0);
+  if (g.wrapsAny()) {
+    for (long r = 0; r < rows; ++r) {
+      for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
+        const long s = r * nx + x;
+        if (diag_[s] < 0.0 || !g.onWrappedFace(s)) continue;
+        for (const auto& [off, w] : nbr_)
+          if (const long j = g.image(s + off); j != s + off && diag_[j] >= 0.0) wrap_.push_back({s, j, w});
+      }
+      wrap_start_[std::size_t(r) + 1] = wrap_.size();
+    }
+  }
   // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
   b_ = sourceFrom([&](long j) { return present[std::size_t(j)] == 0 ? kNone : present[std::size_t(j)] == 2 ? 1.0 : 0.0; });
 }
@@ -133,9 +150,10 @@ Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
     for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
       const long s = r * nx + x;
       if (diag_[s] < 0.0) continue;
+      const bool face = grid_->wrapsAny() && grid_->onWrappedFace(s);
       double src = 0.0;
       for (const auto& [off, w] : nbr_) {
-        const long j = s + off;
+        const long j = face ? grid_->image(s + off) : s + off;
         if (diag_[j] >= 0.0) continue;
         const double v = held(j);
         if (!std::isnan(v)) src += w * v;
@@ -163,6 +181,8 @@ void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::V
            x + o + nx - plane, x + o + nx + plane, dg + o, base + o, y + o, k, x0, x1);
     else
       row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
+    for (std::size_t p = wrap_start_[std::size_t(r)]; p < wrap_start_[std::size_t(r) + 1]; ++p)
+      y[wrap_[p].site] -= delta * s * wrap_[p].w * x[wrap_[p].image];
   }
   m.sync();
 }
@@ -177,11 +197,42 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
   for (std::size_t o = 0; o < p.size(); ++o) {
     if (p.kind[o] != Kind::Outlet) continue;
     for (const auto& [off, w] : nbr_) {
-      const long j = long(grid_->site[o]) + off;
+      const long j = grid_->image(long(grid_->site[o]) + off);
       flow += w * (diag_[j] >= 0.0 ? x[j] : inlet[std::size_t(j)] ? 1.0 : 0.0);
     }
   }
   return grid_->volume * flow;
+}
+
+Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
+  const double dx = particles_->dx;
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(long(sites()));
+  forRange(begin_, end_, threads_, [&](std::size_t s0, std::size_t s1) {
+    for (long s = long(s0); s < long(s1); ++s) {
+      if (diag_[s] < 0.0) continue;
+      double sum = 0.0;
+      for (std::size_t k = 0; k < nbr_.size(); ++k)
+        if (diag_[grid_->image(s + nbr_[k].first)] >= 0.0) sum += nbr_[k].second * nbr_d_[k][std::size_t(axis)];
+      f[s] = dx * sum;
+    }
+  });
+  return f;
+}
+
+std::array<double, 3> LatticeOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
+  const double dx = particles_->dx;
+  std::array<double, 3> flux{0, 0, 0};
+  for (long s = long(begin_); s < long(end_); ++s) {
+    if (diag_[s] < 0.0) continue;
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      const long j = grid_->image(s + nbr_[k].first);
+      if (diag_[j] < 0.0) continue;
+      const double dc = nbr_d_[k][std::size_t(axis)] * dx + chi[j] - chi[s];
+      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * dc;
+    }
+  }
+  for (double& v : flux) v *= 0.5 * grid_->volume;
+  return flux;
 }
 
 Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {

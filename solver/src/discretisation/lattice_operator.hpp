@@ -11,6 +11,9 @@
 // Dense vectors hold 0 on every site that is not dynamic; every operation here keeps it so.
 //
 // The held particles keep the steady problem's values: C = 1 on inlet particles, 0 on the rest.
+// Across a wrapped face (LatticeGrid::image) the sweep reads the padding's zeros; those couplings
+// are kept in a short list per row and added after the row's sweep, so a box without wrapped axes
+// runs the sweep alone.
 //
 //   LatticeOperator op(particles, grid, dynamic, threads);
 //   Eigen::VectorXd x = Eigen::VectorXd::Zero(op.sites()), y = x;
@@ -42,6 +45,8 @@ class LatticeOperator final : public Operator {
   const Eigen::VectorXd& inletSource() const override { return b_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;
+  Eigen::VectorXd cellSource(int axis) const override;
+  std::array<double, 3> cellFlux(const Eigen::VectorXd& chi, int axis) const override;
   Eigen::VectorXd scatter(const std::vector<double>& c) const override;
   void gather(const Eigen::VectorXd& x, std::vector<double>& c) const override;
   std::unique_ptr<Preconditioner> preconditioner() const override;
@@ -58,6 +63,14 @@ class LatticeOperator final : public Operator {
   int threads() const override { return threads_; }
   /// Dense-index offsets of the interacting neighbours and their weights w (nonzero classes only).
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
+  /// Calls fn(j, w) for each coupling of dynamic site s to a dynamic site j across a wrapped face
+  /// (those neighbours() does not reach).
+  template <class Fn>
+  void forEachWrapCoupling(long s, Fn&& fn) const {
+    const std::size_t row = std::size_t(s / dims_[0]);
+    for (std::size_t p = wrap_start_[row]; p < wrap_start_[row + 1]; ++p)
+      if (wrap_[p].site == s) fn(wrap_[p].image, wrap_[p].w);
+  }
   /// Dense index range [begin, end) holding every dynamic site.
   std::size_t begin() const override { return begin_; }
   std::size_t end() const override { return end_; }
@@ -73,8 +86,15 @@ class LatticeOperator final : public Operator {
   std::array<long, 3> dims_;
   std::array<double, 3> w_;
   std::vector<std::pair<long, double>> nbr_;
+  std::vector<std::array<int, 3>> nbr_d_;  // the lattice offset of each entry of nbr_
   Eigen::VectorXd diag_, b_;
   std::vector<std::int32_t> xb_, xe_;  // per row (y, z): x range of dynamic sites (empty if xe = 0)
+  struct WrapCoupling {
+    long site, image;  // dynamic site, and the dynamic site across the wrapped face it couples to
+    double w;
+  };
+  std::vector<WrapCoupling> wrap_;         // by row
+  std::vector<std::size_t> wrap_start_;    // per row, into wrap_; size rows + 1
   std::size_t dynamic_count_ = 0, interactions_ = 0, begin_ = 0, end_ = 0;
   int threads_ = 1;
 };

@@ -4,6 +4,9 @@
 // cells. Particles are kept sorted by cell (a counting sort), which also gives a cache-friendly
 // order for the operator's unknowns. Queries are read-only, so rows can be scanned in parallel;
 // the order in which a row's neighbours are visited depends only on the positions.
+// Periodic axes (Wrap) are searched across the faces with the minimum-image displacement; the
+// period must then be at least twice the cutoff, so that no pair interacts through two images
+// (the Discretisation refuses shorter ones).
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,10 +19,27 @@
 
 namespace poresph::detail {
 
+/// The axes a neighbour search wraps: period[a] > 0 wraps axis a, whose positions lie in
+/// [lo[a], lo[a] + period[a]].
+struct Wrap {
+  std::array<double, 3> period{0, 0, 0};
+  Vec3 lo{0, 0, 0};
+  bool any() const { return period[0] > 0.0 || period[1] > 0.0 || period[2] > 0.0; }
+};
+
+/// The Wrap of a particle set's box along `axes`.
+inline Wrap wrapOf(const ParticleSet& p, const std::array<bool, 3>& axes) {
+  Wrap w;
+  w.lo = p.lo;
+  for (int a = 0; a < p.dim; ++a)
+    if (axes[std::size_t(a)]) w.period[std::size_t(a)] = p.hi[a] - p.lo[a];
+  return w;
+}
+
 class CellList {
  public:
   /// Pairs with 0 < r < cutoff (1 - kSupportTolerance) are neighbours.
-  CellList(const std::vector<Vec3>& position, int dim, double cutoff);
+  CellList(const std::vector<Vec3>& position, int dim, double cutoff, const Wrap& wrap = {});
 
   /// Particle indices in cell order (the counting-sort permutation).
   const std::vector<std::size_t>& order() const { return order_; }
@@ -28,41 +48,57 @@ class CellList {
   template <class Fn>
   void forEachNeighbour(std::size_t i, Fn&& f) const {
     const Vec3& xi = (*pos_)[i];
-    std::array<long, 3> c{0, 0, 0};
-    for (int a = 0; a < dim_; ++a) c[a] = cellCoord(xi[a], a);
-    const long z0 = dim_ == 3 ? std::max(0L, c[2] - 1) : 0, z1 = dim_ == 3 ? std::min(n_[2] - 1, c[2] + 1) : 0;
-    const long y0 = std::max(0L, c[1] - 1), y1 = std::min(n_[1] - 1, c[1] + 1);
-    const long x0 = std::max(0L, c[0] - 1), x1 = std::min(n_[0] - 1, c[0] + 1);
-    for (long z = z0; z <= z1; ++z)
-      for (long y = y0; y <= y1; ++y) {
-        const std::size_t row = std::size_t((z * n_[1] + y) * n_[0]);
-        for (std::size_t s = start_[row + x0]; s < start_[row + x1 + 1]; ++s) {
-          const std::size_t j = order_[s];
-          const Vec3& xj = (*pos_)[j];
-          Vec3 d{xj[0] - xi[0], xj[1] - xi[1], dim_ == 3 ? xj[2] - xi[2] : 0.0};
-          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-          if (r2 > 0.0 && r2 < limit2_) f(j, d, std::sqrt(r2));
+    std::array<long, 3> c{0, 0, 0}, lo{0, 0, 0}, hi{0, 0, 0};
+    for (int a = 0; a < dim_; ++a) {
+      c[a] = cellCoord(xi[a], a);
+      if (period_[a] > 0.0 && n_[a] < 3) {  // every cell is adjacent: visit each once
+        lo[a] = 0;
+        hi[a] = n_[a] - 1;
+      } else if (period_[a] > 0.0) {
+        lo[a] = c[a] - 1;
+        hi[a] = c[a] + 1;
+      } else {
+        lo[a] = std::max(0L, c[a] - 1);
+        hi[a] = std::min(n_[a] - 1, c[a] + 1);
+      }
+    }
+    auto wrapped = [&](long k, int a) { return k < 0 ? k + n_[a] : k >= n_[a] ? k - n_[a] : k; };
+    for (long zc = lo[2]; zc <= hi[2]; ++zc)
+      for (long yc = lo[1]; yc <= hi[1]; ++yc) {
+        const std::size_t row = std::size_t((wrapped(zc, 2) * n_[1] + wrapped(yc, 1)) * n_[0]);
+        for (long xc = lo[0]; xc <= hi[0]; ++xc) {
+          const std::size_t cell = row + std::size_t(wrapped(xc, 0));
+          for (std::size_t s = start_[cell]; s < start_[cell + 1]; ++s) {
+            const std::size_t j = order_[s];
+            const Vec3& xj = (*pos_)[j];
+            Vec3 d{xj[0] - xi[0], xj[1] - xi[1], dim_ == 3 ? xj[2] - xi[2] : 0.0};
+            for (int a = 0; a < dim_; ++a)
+              if (period_[a] > 0.0) d[a] -= period_[a] * std::round(d[a] / period_[a]);
+            const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            if (r2 > 0.0 && r2 < limit2_) f(j, d, std::sqrt(r2));
+          }
         }
       }
   }
 
  private:
   long cellCoord(double x, int a) const {
-    const long c = long(std::floor((x - origin_[a]) / cell_));
+    const long c = long(std::floor((x - origin_[a]) / cell_[a]));
     return std::clamp(c, 0L, n_[a] - 1);
   }
 
   const std::vector<Vec3>* pos_;
   int dim_;
-  double cell_ = 0.0, limit2_ = 0.0;
+  double limit2_ = 0.0;
+  std::array<double, 3> cell_{0, 0, 0}, period_{0, 0, 0};
   Vec3 origin_{0, 0, 0};
   std::array<long, 3> n_{1, 1, 1};
   std::vector<std::size_t> start_;  // per cell (x fastest), offsets into order_; size cells + 1
   std::vector<std::size_t> order_;
 };
 
-inline CellList::CellList(const std::vector<Vec3>& position, int dim, double cutoff)
-    : pos_(&position), dim_(dim) {
+inline CellList::CellList(const std::vector<Vec3>& position, int dim, double cutoff, const Wrap& wrap)
+    : pos_(&position), dim_(dim), period_(wrap.period) {
   const double lim = cutoff * (1.0 - kSupportTolerance);
   limit2_ = lim * lim;
   Vec3 lo{0, 0, 0}, hi{0, 0, 0};
@@ -72,18 +108,27 @@ inline CellList::CellList(const std::vector<Vec3>& position, int dim, double cut
       lo[a] = std::min(lo[a], x[a]);
       hi[a] = std::max(hi[a], x[a]);
     }
-  origin_ = lo;
   // Cells of edge `cutoff`, enlarged if a sparse, spread-out set would need far more cells than
-  // particles (correct for any edge >= cutoff; only the number of candidates grows).
-  cell_ = cutoff;
-  const double max_cells = 8.0 * double(position.size()) + 64.0;
-  for (;;) {
+  // particles (correct for any edge >= cutoff; only the number of candidates grows). A periodic
+  // axis is cut into whole cells from the box's lo.
+  auto layout = [&](double edge) {
     double cells = 1.0;
-    for (int a = 0; a < dim; ++a) cells *= std::floor((hi[a] - lo[a]) / cell_) + 1.0;
-    if (cells <= max_cells) break;
-    cell_ *= 1.25;
-  }
-  for (int a = 0; a < dim; ++a) n_[a] = long(std::floor((hi[a] - lo[a]) / cell_)) + 1;
+    for (int a = 0; a < dim; ++a) {
+      if (period_[a] > 0.0) {
+        origin_[a] = wrap.lo[a];
+        n_[a] = std::max(1L, long(std::floor(period_[a] / edge)));
+        cell_[a] = period_[a] / double(n_[a]);
+      } else {
+        origin_[a] = lo[a];
+        n_[a] = long(std::floor((hi[a] - lo[a]) / edge)) + 1;
+        cell_[a] = edge;
+      }
+      cells *= double(n_[a]);
+    }
+    return cells;
+  };
+  const double max_cells = 8.0 * double(position.size()) + 64.0;
+  for (double edge = cutoff; layout(edge) > max_cells;) edge *= 1.25;
   const std::size_t cells = std::size_t(n_[0] * n_[1] * n_[2]);
   std::vector<std::size_t> cell_of(position.size());
   start_.assign(cells + 1, 0);

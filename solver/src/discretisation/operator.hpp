@@ -7,6 +7,7 @@
 // sites, matrix-free, M = I after dividing by the common V) and the general one
 // (general_operator.hpp: any particle set, K assembled). State vectors are the implementation's
 // own (see size()); scatter and gather translate to and from per-particle values.
+#include <array>
 #include <cstddef>
 #include <memory>
 #include <vector>
@@ -62,6 +63,14 @@ class Operator {
   virtual Eigen::VectorXd heldSource(const std::vector<double>& held) const = 0;
   /// Mass per time into the outlet particles from the state x, inlet held at 1 [V C / s].
   virtual double outletFlow(const Eigen::VectorXd& x) const = 0;
+
+  /// The homogenisation cell problem (every axis wrapped, every particle an unknown): with
+  /// C = x_axis + chi, the steady state is  K chi = f  with this f (f_i = V_i sum_j w_ij d_ij,axis,
+  /// d_ij the minimum-image displacement x_j - x_i).
+  virtual Eigen::VectorXd cellSource(int axis) const = 0;
+  /// (1/2) sum_i V_i sum_j w_ij d_ij,b (d_ij,axis + chi_j - chi_i) for b = 0, 1, 2: the cell's
+  /// volume times the mean flux -J_b of C = x_axis + chi [m^5/s, divided by the cell volume D_b,axis].
+  virtual std::array<double, 3> cellFlux(const Eigen::VectorXd& chi, int axis) const = 0;
 
   /// The state of per-particle values c (read on the unknowns' particles only), and back: gather
   /// writes the unknowns' entries of c and leaves the others alone.

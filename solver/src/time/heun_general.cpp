@@ -73,7 +73,10 @@ std::unique_ptr<Stepper> makeSparseStepper(const Discretisation& d, const std::v
 
 std::unique_ptr<Stepper> makeHeunStepper(const Discretisation& d, const std::vector<double>& c,
                                          bool single_precision) {
-  return d.onLattice() ? makeLatticeStepper(d, c, single_precision) : makeSparseStepper(d, c);
+  if (!d.onLattice()) return makeSparseStepper(d, c);
+  if (!d.settings().wrapsAny()) return makeLatticeStepper(d, c, single_precision);
+  if (single_precision) throw std::invalid_argument("single-precision Heun is not available with periodic faces");
+  return makeOperatorHeunStepper(d, c);
 }
 
 }  // namespace poresph::detail

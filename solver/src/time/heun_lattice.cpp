@@ -22,6 +22,7 @@
 #include <memory>
 #include <new>
 #include <optional>
+#include <stdexcept>
 #include <type_traits>
 #include <vector>
 
@@ -474,6 +475,7 @@ class LatticeStepper final : public Stepper {
 
 std::unique_ptr<Stepper> makeLatticeStepper(const Discretisation& d, const std::vector<double>& c,
                                            bool single_precision) {
+  if (d.settings().wrapsAny()) throw std::logic_error("makeLatticeStepper: the stencil has no periodic faces");
   if (single_precision) return std::make_unique<LatticeStepper<float>>(d, c, d.threads());
   return std::make_unique<LatticeStepper<double>>(d, c, d.threads());
 }

@@ -1,0 +1,183 @@
+// Periodic faces and the tortuosity tensor (issue 13): exact references (solid-free cells, the
+// laminate's arithmetic and harmonic means), invariance under a periodic shift, the lattice and
+// general paths against each other, and the tensor against the periodic column.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "lattice_column.hpp"
+#include "poresph/kernel.hpp"
+#include "poresph/steady.hpp"
+#include "poresph/tensor.hpp"
+#include "poresph/transient.hpp"
+
+namespace {
+
+using poresph::ParticleSet;
+using poresph::test::latticeColumn;
+
+constexpr double kDx = 1e-4;
+
+// A pseudo-random porous pattern that is not symmetric under any lattice symmetry.
+bool speckle(int i, int j, int k) {
+  const unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
+  return (h % 7u) < 3u;
+}
+
+// The same pattern rolled by `s` sites along x over a period of n.
+poresph::test::SiteFn rolled(poresph::test::SiteFn f, int s, int n) {
+  return [=](int i, int j, int k) { return f((i + s) % n, j, k); };
+}
+
+poresph::SteadySettings steadyWith(bool general, std::array<bool, 3> wrap) {
+  poresph::SteadySettings s;
+  s.general_path = general;
+  s.wrap = wrap;
+  s.tolerance = 1e-12;
+  return s;
+}
+
+TEST(Periodic, SolidFreeCellHasTheIdentityTensor) {
+  for (bool general : {false, true}) {
+    for (int dim : {2, 3}) {
+      ParticleSet p = latticeColumn(dim, {8, 9, 10}, kDx, dim - 1, {}, {}, 0);
+      poresph::TensorSettings s;
+      s.general_path = general;
+      const poresph::TensorResult t = poresph::solveTensor(p, s);
+      EXPECT_EQ(t.lattice_path, !general);
+      for (int b = 0; b < dim; ++b)
+        for (int a = 0; a < dim; ++a) EXPECT_NEAR(t.d_p[b][a], a == b ? 1.0 : 0.0, 1e-9) << dim << "-D " << b << a;
+      EXPECT_NEAR(t.porosity, 1.0, 1e-12);
+    }
+  }
+}
+
+// A steady column whose lateral faces are wrapped does not depend on where the period starts;
+// between walls it does (so the test can tell the two apart).
+TEST(Periodic, SteadyTauIsInvariantUnderAPeriodicShift) {
+  const int n = 12;
+  const ParticleSet a = latticeColumn(3, {n, 10, 16}, kDx, 2, speckle);
+  const ParticleSet b = latticeColumn(3, {n, 10, 16}, kDx, 2, rolled(speckle, 5, n));
+  for (bool general : {false, true}) {
+    const auto s = steadyWith(general, {true, true, false});
+    const poresph::SteadyResult ra = poresph::solveSteady(a, s), rb = poresph::solveSteady(b, s);
+    ASSERT_TRUE(ra.connected);
+    EXPECT_EQ(ra.lattice_path, !general);
+    EXPECT_NEAR(ra.tau, rb.tau, 1e-8 * ra.tau) << "general " << general;
+    const auto w = steadyWith(general, {false, false, false});
+    EXPECT_GT(std::abs(poresph::solveSteady(a, w).tau - poresph::solveSteady(b, w).tau), 1e-4);
+  }
+}
+
+TEST(Periodic, LatticeAndGeneralPathsAgree) {
+  const ParticleSet p = latticeColumn(3, {10, 12, 14}, kDx, 2, speckle);
+  const poresph::SteadyResult l = poresph::solveSteady(p, steadyWith(false, {true, true, false}));
+  const poresph::SteadyResult g = poresph::solveSteady(p, steadyWith(true, {true, true, false}));
+  EXPECT_TRUE(l.lattice_path);
+  EXPECT_NEAR(l.tau, g.tau, 1e-8 * g.tau);
+
+  const ParticleSet cell = latticeColumn(3, {10, 12, 14}, kDx, 2, speckle, {}, 0);
+  poresph::TensorSettings ts;
+  const poresph::TensorResult tl = poresph::solveTensor(cell, ts);
+  ts.general_path = true;
+  const poresph::TensorResult tg = poresph::solveTensor(cell, ts);
+  for (int b = 0; b < 3; ++b)
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(tl.d_p[b][a], tg.d_p[b][a], 1e-7) << b << a;
+}
+
+// Every transient integrator on a wrapped lattice against the general path's.
+TEST(Periodic, TransientPathsAgree) {
+  const ParticleSet p = latticeColumn(3, {8, 9, 12}, kDx, 2, speckle);
+  for (poresph::Integrator scheme : {poresph::Integrator::Heun, poresph::Integrator::BDF2}) {
+    poresph::TransientSettings s;
+    s.integrator = scheme;
+    s.wrap = {true, true, false};
+    s.output_tv = {0.05, 0.2};
+    s.snapshot_tv = {0.2};
+    s.cg_tolerance = 1e-12;  // the two paths have different preconditioners
+    const poresph::TransientResult l = poresph::runTransient(p, s);
+    s.general_path = true;
+    const poresph::TransientResult g = poresph::runTransient(p, s);
+    EXPECT_TRUE(l.lattice_path);
+    EXPECT_FALSE(g.lattice_path);
+    ASSERT_EQ(l.snapshots.size(), 1u);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(l.snapshots[0][i] - g.snapshots[0][i]));
+    EXPECT_LT(worst, 1e-7) << int(scheme);
+    // Periodic faces differ from walls on this medium.
+    s.wrap = {false, false, false};
+    const poresph::TransientResult w = poresph::runTransient(p, s);
+    double apart = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) apart = std::max(apart, std::abs(w.snapshots[0][i] - g.snapshots[0][i]));
+    EXPECT_GT(apart, 1e-3);
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Layers of relative diffusivity 1 and 0.1 whose normal is (k1, k2) / |k| in the x-y plane: the
+// pattern is periodic over the L x L box. Exact: D_par = arithmetic mean, D_perp = harmonic mean.
+struct Laminate {
+  int k1, k2, n;
+  bool fast(int i, int j) const {
+    const double phase = (k1 * (i + 0.5) + k2 * (j + 0.5)) / n;
+    return phase - std::floor(phase) < 0.5;
+  }
+  double diffusivity(int i, int j) const { return fast(((i % n) + n) % n, ((j % n) + n) % n) ? 1.0 : 0.1; }
+  double fastFraction() const {
+    int c = 0;
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) c += fast(i, j);
+    return double(c) / (n * n);
+  }
+  double normalAngleDeg() const { return std::atan2(double(k1), double(k2)) * 180.0 / M_PI; }
+};
+
+// Layers along a lattice axis: with the gradient along them chi = 0, so D_par is the pair sum
+// sum_ij K(D_i, D_j) F(r_ij) d_ij,x^2 exactly (the harmonic pair means of the diagonal bonds that
+// cross an interface make it fall below the arithmetic mean, by O(dx / thickness)); across them
+// the bonds are in series and D_perp is the harmonic mean exactly.
+TEST(Tensor, AlignedLaminateMatchesTheOperatorsExactValues) {
+  for (const Laminate lam : {Laminate{0, 4, 64}, Laminate{4, 0, 64}}) {
+    const ParticleSet cell = latticeColumn(2, {lam.n, lam.n, 1}, kDx, 1, {},
+                                           [&](int i, int j, int) { return lam.diffusivity(i, j); }, 0);
+    const poresph::TensorResult t = poresph::solveTensor(cell);
+    const poresph::CubicSpline kernel(2, kDx);
+    const int along = lam.k1 == 0 ? 0 : 1;  // the lab axis along the layers
+    double pair = 0.0, free = 0.0;
+    for (int j = 0; j < lam.n; ++j)
+      for (int i = 0; i < lam.n; ++i)
+        for (int dj = -1; dj <= 1; ++dj)
+          for (int di = -1; di <= 1; ++di) {
+            if (di == 0 && dj == 0) continue;
+            const double r = std::hypot(di, dj) * kDx, d2 = std::pow(along == 0 ? di : dj, 2);
+            pair += poresph::pairDiffusivity(lam.diffusivity(i, j), lam.diffusivity(i + di, j + dj)) * kernel.F(r) * d2;
+            free += poresph::pairDiffusivity(1.0, 1.0) * kernel.F(r) * d2;
+          }
+    const double phi = lam.fastFraction(), par = pair / free, perp = 1.0 / (phi + (1 - phi) / 0.1);
+    EXPECT_NEAR(t.principal_tau[0], 1.0 / par, 1e-8);
+    EXPECT_NEAR(t.principal_tau[1], 1.0 / perp, 1e-8);
+    EXPECT_NEAR(t.axis_angle_deg[1], lam.normalAngleDeg(), 1e-6);
+  }
+}
+
+// Tilted layers tens of sites thick: the continuum laminate within 1 %, its normal within 1 deg.
+TEST(Tensor, TiltedLaminateGivesArithmeticAndHarmonicMeansOnItsAxes) {
+  for (const Laminate lam : {Laminate{1, 2, 224}, Laminate{1, 1, 128}, Laminate{0, 1, 96}, Laminate{1, 0, 96}}) {
+    const ParticleSet cell = latticeColumn(2, {lam.n, lam.n, 1}, kDx, 1, {},
+                                           [&](int i, int j, int) { return lam.diffusivity(i, j); }, 0);
+    const poresph::TensorResult t = poresph::solveTensor(cell);
+    const double phi = lam.fastFraction();
+    const double par = phi + (1 - phi) * 0.1, perp = 1.0 / (phi + (1 - phi) / 0.1);
+    EXPECT_NEAR(t.principal_tau[0], 1.0 / par, 0.01 / par) << lam.k1 << "," << lam.k2;
+    EXPECT_NEAR(t.principal_tau[1], 1.0 / perp, 0.01 / perp) << lam.k1 << "," << lam.k2;
+    // principal_tau[1] (the slow direction) lies along the layers' normal.
+    EXPECT_NEAR(t.axis_angle_deg[1], lam.normalAngleDeg(), 1.0) << lam.k1 << "," << lam.k2;
+    EXPECT_LT(t.symmetry_defect, 1e-8);
+  }
+}
+
+}  // namespace
