@@ -56,6 +56,30 @@ void installProgress(Options& o) {
   };
 }
 
+// --lateral and --tensor against what the file says of its geometry.
+void applyPeriodicity(Options& o, const ParticleSet& p) {
+  bool file_lateral = true;
+  for (int a = 0; a < p.dim; ++a)
+    if (a != p.axis) file_lateral = file_lateral && p.periodic[std::size_t(a)];
+  const bool periodic = o.lateral.empty() ? file_lateral : o.lateral == "periodic";
+  for (int a = 0; a < p.dim; ++a) o.analysis.transient.wrap[std::size_t(a)] = a != p.axis && periodic;
+  o.lateral_seamed = periodic && !file_lateral;
+  if (o.analysis.tensor)
+    for (int a = 0; a < p.dim; ++a)
+      if (!p.periodic[std::size_t(a)])
+        throw std::invalid_argument(std::string("--tensor needs a medium periodic along every axis (mkmedium "
+                                                "--periodic all); ") +
+                                    o.medium + " is not periodic along " + "xyz"[a]);
+}
+
+void printTensor(const TensorResult& t) {
+  std::printf("  tensor (periodic cell, %d CG solves): principal tau", t.dim);
+  for (int k = 0; k < t.dim; ++k) std::printf(" %.5g", t.principal_tau[std::size_t(k)]);
+  std::printf(" at");
+  for (int k = 0; k < t.dim; ++k) std::printf(" %.1f", t.axis_angle_deg[std::size_t(k)]);
+  std::printf(" deg from the gradient axis\n");
+}
+
 void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
   if (o.quiet) {
     if (r.connected) std::printf("tau = %.6g\n", r.tau);
@@ -68,6 +92,9 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
               "xyz"[p.axis], p.length() * 1e3, p.dx * 1e3, r.n_particles, r.n_fluid, r.n_boundary);
   std::printf("  porosity %.4f (file), open %.4f; closed fluid particles excluded: %zu\n", m.info.porosity,
               r.porosity_open, r.n_fluid_closed);
+  std::printf("  lateral faces: %s%s\n", o.analysis.transient.wrapsAny() ? "periodic" : "walls (no flux)",
+              o.lateral_seamed ? " (the file's geometry is not periodic: wrapped with a seam)" : "");
+  if (r.tensor) printTensor(*r.tensor);
   if (!r.connected) {
     std::printf("  no open path from inlet to outlet: tau is infinite\n  report: %s\ntau = inf\n", o.report.c_str());
     return;
@@ -98,6 +125,7 @@ int runMedium(Options& o) {
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
   s.refuse_closed = m.info.flood_filled;
+  applyPeriodicity(o, m.particles);
   validateAnalysis(m.particles, s);
 
   const AnalysisResult r = analyse(m.particles, s);
@@ -173,6 +201,13 @@ int main(int argc, char** argv) {
   app.add_flag("--no-steady", no_steady, "skip the steady-state estimate");
   app.add_flag("--profile-closed", s.transient.profile_closed,
                "average closed pores (held at C_0) into the profiles, as the paper did");
+  app.add_option("--lateral", o.lateral,
+                 "lateral faces: walls (no flux) or periodic (wrapped); default: periodic where the medium file "
+                 "says its geometry is")
+      ->check(CLI::IsMember({"walls", "periodic"}));
+  app.add_flag("--tensor", s.tensor,
+               "also compute the effective diffusivity tensor (a medium periodic along every axis: mkmedium "
+               "--periodic all)");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_flag("--float-state", s.transient.single_precision,
                "Heun on the lattice path: float state (about 1.8x faster, tau moves by a few 1e-5)");
@@ -213,6 +248,8 @@ int main(int argc, char** argv) {
     installProgress(o);
     if (o.n1_check) {
       if (o.n1_dim != 2 && o.n1_dim != 3) throw std::invalid_argument("--dim must be 2 or 3");
+      if (!o.lateral.empty() || s.tensor)
+        throw std::invalid_argument("--lateral and --tensor apply to a medium file, not to --n1-check");
       return runN1Check(o);
     }
     if (o.medium.empty()) throw std::invalid_argument("no medium file given (usage: sphdiff medium.vdb [options])");

@@ -19,6 +19,8 @@ struct Options {
   bool n1_check = false;
   int n1_dim = 2;
   std::string command_line;
+  std::string lateral;          ///< --lateral as typed: "walls", "periodic" or "" (what the file says)
+  bool lateral_seamed = false;  ///< lateral faces wrapped though the file's geometry is not periodic there
 };
 
 /// "0.05,0.1,0.2" -> values; throws std::invalid_argument naming `flag` on a bad entry.

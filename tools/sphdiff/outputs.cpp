@@ -85,6 +85,54 @@ const char* integratorName(Integrator integrator) {
   return integrator == Integrator::BDF2 ? "bdf2" : integrator == Integrator::CrankNicolson ? "cn" : "heun";
 }
 
+namespace {
+
+// dim x dim rows of a 3 x 3 array (+inf as null).
+json matrix(const Matrix3& a, int dim) {
+  json rows = json::array();
+  for (int b = 0; b < dim; ++b) {
+    json row = json::array();
+    for (int c = 0; c < dim; ++c) row.push_back(num(a[std::size_t(b)][std::size_t(c)]));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json vector(const std::array<double, 3>& v, int dim) {
+  json out = json::array();
+  for (int k = 0; k < dim; ++k) out.push_back(num(v[std::size_t(k)]));
+  return out;
+}
+
+json tensorJson(const TensorResult& t) {
+  json iterations = json::array();
+  for (int k = 0; k < t.dim; ++k) iterations.push_back(t.iterations[std::size_t(k)]);
+  return {{"d_p", matrix(t.d_p, t.dim)},
+          {"tau", matrix(t.tau, t.dim)},
+          {"principal_tau", vector(t.principal_tau, t.dim)},
+          {"principal_axes", matrix(t.principal_axes, t.dim)},
+          {"axis_angle_deg", vector(t.axis_angle_deg, t.dim)},
+          {"symmetry_defect", num(t.symmetry_defect)},
+          {"open_sided_tau", vector(t.open_sided_tau, t.dim)},
+          {"confined_tau", vector(t.confined_tau, t.dim)},
+          {"porosity", t.porosity},
+          {"free_diffusivity", t.free_diffusivity},
+          {"seamed", t.seamed},
+          {"cg_iterations", iterations},
+          {"lattice_path", t.lattice_path},
+          {"wall_seconds", t.wall_seconds}};
+}
+
+// "xz", or "" for none.
+std::string axesName(const std::array<bool, 3>& axes) {
+  std::string t;
+  for (int a = 0; a < 3; ++a)
+    if (axes[std::size_t(a)]) t += "xyz"[a];
+  return t;
+}
+
+}  // namespace
+
 json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths) {
   const TransientSettings& t = o.analysis.transient;
   const ParticleSet& p = m.particles;
@@ -116,6 +164,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                  {"closed_pore_fraction", m.info.closed_pore_fraction},
                  {"closed_pore_count", m.info.closed_pore_count},
                  {"flood_filled", m.info.flood_filled},
+                 {"periodic_axes", axesName(p.periodic)},
                  {"generator", m.info.generator},
                  {"generator_version", m.info.generator_version},
                  {"generator_params", params},
@@ -138,6 +187,9 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"steady", o.analysis.steady},
                    {"profile_closed", t.profile_closed},
                    {"float_state", t.single_precision},
+                   {"lateral", t.wrapsAny() ? "periodic" : "walls"},
+                   {"lateral_seamed", o.lateral_seamed},
+                   {"tensor", o.analysis.tensor},
                    {"threads", t.threads},
                    {"rule", {{"max_slope", o.analysis.rule.max_slope},
                              {"min_r2", o.analysis.rule.min_r2},
@@ -214,6 +266,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
   j["outputs"] = {{"series_csv", r.connected ? json(paths.series_csv) : json(nullptr)},
                   {"profiles_csv", r.connected ? json(paths.profiles_csv) : json(nullptr)},
                   {"snapshots", r.connected ? json(paths.snapshots) : json::array()}};
+  j["tensor"] = r.tensor ? tensorJson(*r.tensor) : json(nullptr);
   j["wall_seconds"] = r.wall_seconds;
   return j;
 }

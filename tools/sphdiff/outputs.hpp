@@ -23,9 +23,6 @@ OutputPaths outputPaths(const Options& o);
 /// Writes `content` to `path` through `path.tmp.<pid>` and a rename; throws std::runtime_error.
 void writeAtomically(const std::string& path, const std::string& content);
 
-/// Throws std::invalid_argument when the directory that would hold `path` is missing or not writable.
-
-
 /// "heun", "bdf2" or "cn": the --integrator spelling, also used in the report.
 const char* integratorName(Integrator integrator);
 

@@ -25,6 +25,7 @@
 #include "poresph/particle_set.hpp"
 #include "poresph/steady.hpp"
 #include "poresph/tau_rule.hpp"
+#include "poresph/tensor.hpp"
 #include "poresph/transient.hpp"
 
 namespace poresph {
@@ -63,6 +64,9 @@ struct AnalysisSettings {
   double tau_at = 0.0;
   bool steady = true;           ///< also run solveSteady
   double steady_tolerance = 1e-10;
+  /// Also compute the effective diffusivity tensor (solveTensor, with steady_tolerance) of the
+  /// fluid particles as one period of the medium, whether or not the column is connected.
+  bool tensor = false;
   /// Refuse fluid particles that are not connected to either end (closed pores): set when the
   /// medium file claims it was flood-filled, so a broken generator is caught, not silently fixed.
   bool refuse_closed = false;
@@ -94,6 +98,7 @@ struct AnalysisResult {
 
   std::optional<SteadyResult> steady;             ///< when settings.steady and connected
   std::optional<double> steady_relative_difference; ///< (tau - tau_steady) / tau_steady
+  std::optional<TensorResult> tensor;              ///< when settings.tensor
 
   TransientResult transient;         ///< dt, beta, h, steps, snapshots, ... (default when not connected)
   double wall_seconds = 0.0;

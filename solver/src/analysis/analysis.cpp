@@ -106,6 +106,13 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
     fail("medium claims flood_filled, but " + std::to_string(r.n_fluid_closed) +
          " fluid particles are not connected to either end (closed pores left in the particle set)");
 
+  if (s.tensor) {
+    TensorSettings ts;
+    static_cast<DiscretisationSettings&>(ts) = s.transient;
+    ts.tolerance = s.steady_tolerance;
+    r.tensor = solveTensor(p, ts);
+  }
+
   r.connected = conn.spans;
   if (!r.connected) {
     r.tau = inf;
