@@ -181,3 +181,33 @@ TEST(Tensor, TiltedLaminateGivesArithmeticAndHarmonicMeansOnItsAxes) {
 }
 
 }  // namespace
+
+namespace {
+
+// The column readings of an anisotropic medium (issue 13's hypothesis, its steady half): a column
+// with periodic sides measures 1 / d_p,zz (open-sided), one between no-flux walls tends to
+// (d_p^-1)_zz (confined) as it lengthens, once it is several periods wide (a wall that cuts the
+// layers has a boundary layer about a period thick: at W = one period, 8 W long, the walled column
+// reads 3.5 % above the confined value). A 45-degree laminate, W = 4 periods.
+TEST(Tensor, LaminateColumnsReadOpenSidedWithPeriodicSidesAndConfinedBetweenWalls) {
+  const Laminate lam{4, 4, 64};
+  auto d = [&](int i, int j, int) { return j < 0 ? 1.0 : lam.diffusivity(i, j); };
+  const ParticleSet cell = latticeColumn(2, {lam.n, lam.n, 1}, kDx, 1, {}, d, 0);
+  const poresph::TensorResult t = poresph::solveTensor(cell);
+  ASSERT_GT(t.confined_tau[1], 1.2 * t.open_sided_tau[1]);  // the two readings are far apart
+  std::vector<double> walls, periodic;
+  for (int periods : {2, 8}) {
+    const int L = periods * lam.n;
+    auto dc = [&](int i, int j, int k) { return j >= L ? 1.0 : d(i, j, k); };
+    const ParticleSet col = latticeColumn(2, {lam.n, L, 1}, kDx, 1, {}, dc);
+    periodic.push_back(poresph::solveSteady(col, steadyWith(true, {true, false, false})).tau);
+    walls.push_back(poresph::solveSteady(col, steadyWith(true, {false, false, false})).tau);
+  }
+  // 8 W long: the ends' resistance (boundary layers of D = 1) has faded to a few 1e-3.
+  EXPECT_NEAR(periodic[1], t.open_sided_tau[1], 0.005 * t.open_sided_tau[1]);
+  EXPECT_NEAR(walls[1], t.confined_tau[1], 0.01 * t.confined_tau[1]);
+  EXPECT_LT(std::abs(periodic[1] - t.open_sided_tau[1]), std::abs(periodic[0] - t.open_sided_tau[1]));
+  EXPECT_LT(std::abs(walls[1] - t.confined_tau[1]), std::abs(walls[0] - t.confined_tau[1]));
+}
+
+}  // namespace
