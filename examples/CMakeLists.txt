@@ -7,6 +7,8 @@ add_executable(report_field helpers/report_field.cpp)
 target_link_libraries(report_field PRIVATE nlohmann_json::nlohmann_json)
 add_executable(tau_powerfit helpers/tau_powerfit.cpp)
 target_link_libraries(tau_powerfit PRIVATE GSL::gsl)
+add_executable(laminate_columns helpers/laminate_columns.cpp)
+target_link_libraries(laminate_columns PRIVATE poresph::solver CLI11::CLI11)
 
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.
