@@ -20,11 +20,18 @@ void check(const SolidMask& m, const FloodFill& f) {
 
 ParticleSet emitParticles(const SolidMask& m, const FloodFill& f, const EmitSettings& s) {
   check(m, f);
-  if (s.keep_closed) return particlesFromMask(m, s.dim, s.axis, s.boundary_layers);
-  SolidMask open_only = m;  // closed pores become solid: no particles there
-  for (std::size_t site = 0; site < m.sites(); ++site)
-    if (!m.solid[site] && !f.open(site)) open_only.solid[site] = 1;
-  return particlesFromMask(open_only, s.dim, s.axis, s.boundary_layers);
+  if (s.dim == 2 && s.periodic[2]) throw std::invalid_argument("periodic: a 2-D medium has no z axis to wrap");
+  ParticleSet p;
+  if (s.keep_closed) {
+    p = particlesFromMask(m, s.dim, s.axis, s.boundary_layers);
+  } else {
+    SolidMask open_only = m;  // closed pores become solid: no particles there
+    for (std::size_t site = 0; site < m.sites(); ++site)
+      if (!m.solid[site] && !f.open(site)) open_only.solid[site] = 1;
+    p = particlesFromMask(open_only, s.dim, s.axis, s.boundary_layers);
+  }
+  p.periodic = s.periodic;
+  return p;
 }
 
 MediumInfo describeMedium(const SolidMask& m, const FloodFill& f, bool keep_closed) {

@@ -21,9 +21,15 @@ std::vector<Sphere> inlineArray(const InlineSettings& s) {
   int lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (int a = 0; a < s.dim; ++a) {
     if (!(s.size[a] > 0.0)) throw std::invalid_argument("size: every column extent must be a positive length");
-    // Cells m whose body (centre (m + 1/2) p, radius r) overlaps [0, L].
-    lo[a] = int(std::floor(-s.radius / s.pitch - 0.5)) + 1;
-    hi[a] = int(std::ceil((s.size[a] + s.radius) / s.pitch - 0.5)) - 1;
+    if (s.periodic[a]) {
+      // Cells m whose centre (m + 1/2) p lies in [0, L): the wrap supplies the rest.
+      lo[a] = 0;
+      hi[a] = int(std::ceil(s.size[a] / s.pitch - 0.5)) - 1;
+    } else {
+      // Cells m whose body (centre (m + 1/2) p, radius r) overlaps [0, L].
+      lo[a] = int(std::floor(-s.radius / s.pitch - 0.5)) + 1;
+      hi[a] = int(std::ceil((s.size[a] + s.radius) / s.pitch - 0.5)) - 1;
+    }
     if (hi[a] - lo[a] > 100000) throw std::invalid_argument("pitch: more than 100000 bodies along one axis");
   }
   std::vector<Sphere> bodies;

@@ -84,15 +84,17 @@ PlateMedium makePlateMedium(const PlateSettings& s) {
   SolidMask& mask = out.mask;
   const double sites = double(mask.sites());
 
-  // Centre region: the actual column, dilated by the largest plate's circumradius by default.
+  // Centre region: the actual column, dilated by the largest plate's circumradius by default;
+  // along periodic axes exactly one period (the wrap covers the faces).
   const double R = s.centres == CentreRegion::Dilated
                        ? 0.5 * std::sqrt(s.length.max * s.length.max + s.width.max * s.width.max +
                                          s.thickness.max * s.thickness.max)
                        : 0.0;
   Vec3 lo, hi;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = -R;
-    hi[a] = mask.dims[a] * mask.dx + R;
+    const double r = s.periodic[a] ? 0.0 : R;
+    lo[a] = -r;
+    hi[a] = mask.dims[a] * mask.dx + r;
   }
 
   RngPtr rng(gsl_rng_alloc(gsl_rng_mt19937), &gsl_rng_free);
@@ -116,7 +118,7 @@ PlateMedium makePlateMedium(const PlateSettings& s) {
     const double before = 1.0 - double(solid) / sites;
     out.plates.push_back(drawPlate());
     changed.clear();
-    const std::size_t added = addCuboid(mask, out.plates.back(), &changed);
+    const std::size_t added = addCuboid(mask, out.plates.back(), &changed, s.periodic);
     solid += added;
     if (added) ++out.plates_in_column;
     if (s.count > 0) continue;

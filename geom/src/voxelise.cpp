@@ -43,6 +43,57 @@ std::size_t fill(SolidMask& m, const IndexRange (&r)[3], Inside inside, std::vec
   return added;
 }
 
+
+std::size_t sphereAt(SolidMask& m, int dim, const Vec3& c, double radius, std::vector<std::size_t>* changed) {
+  IndexRange r[3];
+  for (int a = 0; a < 3; ++a)
+    r[a] = a < dim ? sitesWithin(m, a, c[a] - radius, c[a] + radius) : IndexRange{0, 0};
+  const double r2 = radius * radius;
+  if (dim == 2)
+    return fill(m, r, [&](double x, double y, double) {
+      return (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) <= r2;
+    }, changed);
+  return fill(m, r, [&](double x, double y, double z) {
+    return (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]) <= r2;
+  }, changed);
+}
+
+/// `ext`: half-extents of the cuboid's axis-aligned bounding box.
+std::size_t cuboidAt(SolidMask& m, const Cuboid& c, const Vec3& ext, std::vector<std::size_t>* changed) {
+  IndexRange r[3];
+  for (int e = 0; e < 3; ++e) r[e] = sitesWithin(m, e, c.centre[e] - ext[e], c.centre[e] + ext[e]);
+  return fill(m, r, [&](double x, double y, double z) {
+    const double d[3] = {x - c.centre[0], y - c.centre[1], z - c.centre[2]};
+    for (int a = 0; a < 3; ++a) {
+      const double s = d[0] * c.axis[a][0] + d[1] * c.axis[a][1] + d[2] * c.axis[a][2];
+      if (std::abs(s) > c.half[a]) return false;
+    }
+    return true;
+  }, changed);
+}
+
+/// Voxelises, through `at(centre)`, the body at `centre` and, along each periodic axis a < dim,
+/// each of its images shifted by n P_a (P_a = dims[a] dx) whose bounding box (centre +- ext)
+/// reaches into the column. Along other axes only the body itself: clipping is the faces' rule.
+template <class At>
+std::size_t forEachImage(const SolidMask& m, int dim, const Vec3& centre, const Vec3& ext, const PeriodicAxes& periodic,
+                         At at) {
+  int first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
+  double period[3] = {0, 0, 0};
+  for (int a = 0; a < dim; ++a) {
+    if (!periodic[a]) continue;
+    period[a] = m.dims[a] * m.dx;
+    first[a] = int(std::ceil((m.origin[a] - centre[a] - ext[a]) / period[a]));
+    last[a] = int(std::floor((m.origin[a] + period[a] - centre[a] + ext[a]) / period[a]));
+  }
+  std::size_t added = 0;
+  for (int n2 = first[2]; n2 <= last[2]; ++n2)
+    for (int n1 = first[1]; n1 <= last[1]; ++n1)
+      for (int n0 = first[0]; n0 <= last[0]; ++n0)
+        added += at(Vec3{centre[0] + n0 * period[0], centre[1] + n1 * period[1], centre[2] + n2 * period[2]});
+  return added;
+}
+
 }  // namespace
 
 int sitesAlong(double length, double dx) {
@@ -67,41 +118,25 @@ SolidMask makeLattice(int dim, const Vec3& size, double dx) {
   return m;
 }
 
-std::size_t addSphere(SolidMask& m, int dim, const Sphere& s, std::vector<std::size_t>* changed) {
-  IndexRange r[3];
-  for (int a = 0; a < 3; ++a)
-    r[a] = a < dim ? sitesWithin(m, a, s.centre[a] - s.radius, s.centre[a] + s.radius) : IndexRange{0, 0};
-  const double r2 = s.radius * s.radius;
-  const Vec3 c = s.centre;
-  if (dim == 2)
-    return fill(m, r, [&](double x, double y, double) {
-      return (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) <= r2;
-    }, changed);
-  return fill(m, r, [&](double x, double y, double z) {
-    return (x - c[0]) * (x - c[0]) + (y - c[1]) * (y - c[1]) + (z - c[2]) * (z - c[2]) <= r2;
-  }, changed);
+std::size_t addSphere(SolidMask& m, int dim, const Sphere& s, std::vector<std::size_t>* changed,
+                      const PeriodicAxes& periodic) {
+  return forEachImage(m, dim, s.centre, {s.radius, s.radius, s.radius}, periodic,
+                      [&](const Vec3& c) { return sphereAt(m, dim, c, s.radius, changed); });
 }
 
-std::size_t addCuboid(SolidMask& m, const Cuboid& c, std::vector<std::size_t>* changed) {
-  IndexRange r[3];
-  for (int e = 0; e < 3; ++e) {
-    // Half-extent of the cuboid's axis-aligned bounding box along world axis e.
-    double ext = 0.0;
-    for (int a = 0; a < 3; ++a) ext += c.half[a] * std::abs(c.axis[a][e]);
-    r[e] = sitesWithin(m, e, c.centre[e] - ext, c.centre[e] + ext);
-  }
-  return fill(m, r, [&](double x, double y, double z) {
-    const double d[3] = {x - c.centre[0], y - c.centre[1], z - c.centre[2]};
-    for (int a = 0; a < 3; ++a) {
-      const double s = d[0] * c.axis[a][0] + d[1] * c.axis[a][1] + d[2] * c.axis[a][2];
-      if (std::abs(s) > c.half[a]) return false;
-    }
-    return true;
-  }, changed);
+std::size_t addCuboid(SolidMask& m, const Cuboid& c, std::vector<std::size_t>* changed, const PeriodicAxes& periodic) {
+  Vec3 ext{0, 0, 0};  // half-extents of the cuboid's axis-aligned bounding box
+  for (int e = 0; e < 3; ++e)
+    for (int a = 0; a < 3; ++a) ext[e] += c.half[a] * std::abs(c.axis[a][e]);
+  return forEachImage(m, 3, c.centre, ext, periodic, [&](const Vec3& centre) {
+    Cuboid image = c;
+    image.centre = centre;
+    return cuboidAt(m, image, ext, changed);
+  });
 }
 
-void addSpheres(SolidMask& m, int dim, const std::vector<Sphere>& spheres) {
-  for (const Sphere& s : spheres) addSphere(m, dim, s);
+void addSpheres(SolidMask& m, int dim, const std::vector<Sphere>& spheres, const PeriodicAxes& periodic) {
+  for (const Sphere& s : spheres) addSphere(m, dim, s, nullptr, periodic);
 }
 
 std::size_t solidCount(const SolidMask& m) {

@@ -13,6 +13,8 @@
 ///   m.info.generator_params = json.dump();  m.info.seed = seed;
 ///   poresph::writeMedium("medium.vdb", m);
 /// \endcode
+#include <array>
+
 #include "poresph/geom/flood_fill.hpp"
 #include "poresph/medium_file.hpp"
 
@@ -23,9 +25,13 @@ struct EmitSettings {
   int axis = 2;              ///< gradient axis; the project's media use the last dimension
   int boundary_layers = 3;
   bool keep_closed = false;  ///< true: closed pores stay in the particle set (flood_filled = false)
+  /// Recorded as ParticleSet::periodic; the boundary layers are emitted whatever it says (a solver
+  /// that wraps the gradient axis ignores them). Give the flood fill the same axes.
+  std::array<bool, 3> periodic{false, false, false};
 };
 
-/// The particle set. Throws std::invalid_argument on bad settings or a flood fill of another mask.
+/// The particle set. Throws std::invalid_argument on bad settings (periodic[2] in 2-D among them)
+/// or a flood fill of another mask.
 ParticleSet emitParticles(const SolidMask& mask, const FloodFill& fill, const EmitSettings& s);
 
 /// Porosities and closed-pore figures of MediumInfo (generator fields left empty).

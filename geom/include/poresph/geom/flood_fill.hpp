@@ -7,6 +7,10 @@
 /// A pore site in slice k along the gradient axis touches the inlet reservoir (boundary particles
 /// at slices -1, -2, -3, across the whole cross-section) when (k + 1)^2 < (2 h/dx)^2, the
 /// outlet when (N - k)^2 < (2 h/dx)^2. Everything else not reached is a closed pore.
+/// Along the `periodic` lateral axes the offsets wrap (site N_a - 1 neighbours site 0), so a pore
+/// that reaches an end face only through a periodic face is open. The gradient axis never wraps:
+/// every site within reach of the opposite end slice is already a seed of that end, so the wrap
+/// there could open nothing, and it would let `spans` count a path that bypasses the column.
 /// OpenVDB's segmentActiveVoxels is 6-connected, hence this breadth-first search of our own.
 ///
 /// \code
@@ -36,9 +40,11 @@ struct FloodFill {
   bool open(std::size_t site) const { return reach[site] != 0; }
 };
 
-/// Flood fill of the pore space of `mask` from both end faces of gradient axis `axis`.
-/// Throws std::invalid_argument on dim not 2 or 3, axis outside [0, dim), h_factor <= 0, or a
-/// mask whose solid vector does not match its dims.
-FloodFill floodFill(const SolidMask& mask, int dim, int axis, double h_factor = 1.0);
+/// Flood fill of the pore space of `mask` from both end faces of gradient axis `axis`, wrapping
+/// along the periodic axes other than `axis`. Throws std::invalid_argument on dim not 2 or 3,
+/// axis outside [0, dim), h_factor <= 0, a mask whose solid vector does not match its dims, or
+/// periodic[2] in 2-D.
+FloodFill floodFill(const SolidMask& mask, int dim, int axis, double h_factor = 1.0,
+                    const std::array<bool, 3>& periodic = {false, false, false});
 
 }  // namespace poresph::geom

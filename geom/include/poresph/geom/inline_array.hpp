@@ -3,7 +3,10 @@
 /// In-line (square / simple cubic) arrays of circles (2-D) or spheres (3-D) for validation
 /// against the classical conduction results (METHOD.md section 7). Body centres sit at the cell
 /// centres ((m + 1/2) pitch) along every axis; bodies cut by a column face are kept and clipped
-/// by voxelisation. The defaults are the paper's 2-D case (METHOD.md section 2): a 12 mm square,
+/// by voxelisation. Along `periodic` axes only the bodies centred in [0, size) are returned, to be
+/// voxelised with the same axes wrapped (voxelise.hpp); when size is a whole number of pitches
+/// this is the same mask as the clipped array, otherwise the wrapped one has a seam at the face
+/// (two bodies closer, or further apart, than the pitch). The defaults are the paper's 2-D case (METHOD.md section 2): a 12 mm square,
 /// 4 x 4 circles of radius 1.0 mm on a 3 mm pitch.
 ///
 /// \code
@@ -11,6 +14,7 @@
 ///   std::vector<poresph::geom::Sphere> c = poresph::geom::inlineArray(s);   // 16 circles
 ///   double r = poresph::geom::inlineRadiusForPorosity(2, 3e-3, 0.649);      // ~1.0 mm
 /// \endcode
+#include <array>
 #include <vector>
 
 #include "poresph/geom/shapes.hpp"
@@ -22,9 +26,11 @@ struct InlineSettings {
   Vec3 size{12e-3, 12e-3, 0.0};  ///< column extents [m]; in 2-D size[2] is ignored
   double radius = 1.0e-3;        ///< [m]
   double pitch = 3.0e-3;         ///< centre-to-centre distance [m]
+  std::array<bool, 3> periodic{false, false, false};  ///< axes the bodies will wrap along
 };
 
-/// The bodies of the array that reach into the column [0, size]. Throws std::invalid_argument
+/// The bodies of the array that reach into the column [0, size] (centred in it along periodic
+/// axes). Throws std::invalid_argument
 /// on dim not 2 or 3, a non-positive radius, pitch or size.
 std::vector<Sphere> inlineArray(const InlineSettings& s);
 

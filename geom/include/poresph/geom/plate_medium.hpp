@@ -18,6 +18,10 @@
 /// column the solid fraction drops near the faces. `CentreRegion::Column` gives the literal
 /// reading "centres uniform in the column" (what the paper's ~720 plates suggest).
 ///
+/// Periodic axes (`periodic`): plates wrap across those faces (voxelise.hpp) and their centres
+/// are uniform in [0, P_a) there whatever `centres` says: with the wrap every position of the
+/// period is equally covered, so no dilation is needed, and one would over-weight the faces.
+///
 /// Count. Plates are drawn one by one and voxelised incrementally; the first count at which the
 /// column's (voxel) porosity reaches or passes the target stops the draw, and of the last two
 /// counts the one closer to the target is kept, so the porosity is within one plate's worth.
@@ -35,6 +39,7 @@
 #include <vector>
 
 #include "poresph/geom/shapes.hpp"
+#include "poresph/geom/voxelise.hpp"
 #include "poresph/medium_file.hpp"
 
 namespace poresph::geom {
@@ -60,7 +65,8 @@ struct PlateSettings {
   double target_porosity = 0.45;     ///< used when count == 0
   long count = 0;                    ///< > 0: draw exactly this many plates
   long max_count = 200000;           ///< give up (porosity unreachable) after this many plates
-  CentreRegion centres = CentreRegion::Dilated;
+  CentreRegion centres = CentreRegion::Dilated;  ///< along the non-periodic axes
+  PeriodicAxes periodic{false, false, false};    ///< axes along which plates wrap
   std::uint64_t seed = 1;
 };
 

@@ -3,7 +3,10 @@
 /// The column lattice and exact voxelisation of solid bodies at lattice-site centres
 /// (METHOD.md section 4): site (i, j, k) is solid when its centre
 /// origin + ((i + 1/2) dx, (j + 1/2) dx, (k + 1/2) dx) lies inside (or on) a body.
-/// Bodies are clipped at the column faces simply because only sites inside the column exist.
+/// Bodies are clipped at the column faces simply because only sites inside the column exist,
+/// except along the axes marked `periodic`: there a body that crosses a face reappears on the
+/// opposite one (every image shifted by a whole number of periods P_a = dims[a] dx that reaches
+/// into the column is voxelised too), so the mask is one cell of a periodic medium.
 ///
 /// Why no OpenVDB voxeliser here: OpenVDB 10 has no oriented-box rasteriser, and
 /// ParticlesToLevelSet drops spheres outside its radius limits; an exact centre-inside test per
@@ -15,6 +18,7 @@
 ///   poresph::geom::addSphere(m, 2, {{1.5e-3, 1.5e-3, 0}, 1e-3});
 ///   double n = poresph::geom::porosity(m);
 /// \endcode
+#include <array>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -33,14 +37,21 @@ int sitesAlong(double length, double dx);
 /// dx <= 0 or a non-positive size.
 SolidMask makeLattice(int dim, const Vec3& size, double dx);
 
-/// Marks the sites whose centres lie in the body; returns how many turned from pore to solid.
-/// If `changed` is given, the indices of those sites are appended (so a caller can undo a body).
-/// In 2-D (dim = 2) a Sphere is a circle in the x-y plane.
-std::size_t addSphere(SolidMask& mask, int dim, const Sphere& s, std::vector<std::size_t>* changed = nullptr);
-std::size_t addCuboid(SolidMask& mask, const Cuboid& c, std::vector<std::size_t>* changed = nullptr);
+/// Axes along which bodies wrap across the column faces (x, y, z).
+using PeriodicAxes = std::array<bool, 3>;
+
+/// Marks the sites whose centres lie in the body (or, along `periodic` axes, in one of its images
+/// shifted by whole periods); returns how many turned from pore to solid. If `changed` is given,
+/// the indices of those sites are appended (so a caller can undo a body). In 2-D (dim = 2) a
+/// Sphere is a circle in the x-y plane and periodic[2] is ignored.
+std::size_t addSphere(SolidMask& mask, int dim, const Sphere& s, std::vector<std::size_t>* changed = nullptr,
+                      const PeriodicAxes& periodic = {false, false, false});
+std::size_t addCuboid(SolidMask& mask, const Cuboid& c, std::vector<std::size_t>* changed = nullptr,
+                      const PeriodicAxes& periodic = {false, false, false});
 
 /// Convenience: every body of a list.
-void addSpheres(SolidMask& mask, int dim, const std::vector<Sphere>& spheres);
+void addSpheres(SolidMask& mask, int dim, const std::vector<Sphere>& spheres,
+                const PeriodicAxes& periodic = {false, false, false});
 
 /// Number of solid sites.
 std::size_t solidCount(const SolidMask& mask);
