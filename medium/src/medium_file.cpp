@@ -91,13 +91,14 @@ vdb::MetaMap fileMetadata(const Medium& m) {
   const ParticleSet& p = m.particles;
   const MediumInfo& info = m.info;
   vdb::MetaMap meta;
-  meta.insertMeta("poresph_schema_version", vdb::Int32Metadata(info.schema_version));
+  meta.insertMeta("poresph_schema_version", vdb::Int32Metadata(kMediumSchemaVersion));
   meta.insertMeta("dimension", vdb::Int32Metadata(p.dim));
   meta.insertMeta("gradient_axis", vdb::Int32Metadata(p.axis));
   meta.insertMeta("dx", vdb::DoubleMetadata(p.dx));
   meta.insertMeta("column_length", vdb::DoubleMetadata(p.length()));
   meta.insertMeta("column_lo", vdb::Vec3DMetadata(vdb::Vec3d(p.lo[0], p.lo[1], p.lo[2])));
   meta.insertMeta("column_hi", vdb::Vec3DMetadata(vdb::Vec3d(p.hi[0], p.hi[1], p.hi[2])));
+  meta.insertMeta("periodic_axes", vdb::Vec3IMetadata(vdb::Vec3i(p.periodic[0], p.periodic[1], p.periodic[2])));
   meta.insertMeta("lattice_dims", vdb::Vec3IMetadata(vdb::Vec3i(m.solid.dims[0], m.solid.dims[1], m.solid.dims[2])));
   meta.insertMeta("porosity", vdb::DoubleMetadata(info.porosity));
   meta.insertMeta("porosity_open", vdb::DoubleMetadata(info.porosity_open));
@@ -128,6 +129,20 @@ void checkParticleSet(const ParticleSet& p, const std::string& path) {
   if (!(p.dx > 0) || !std::isfinite(p.dx)) fail(path, "dx must be a positive length, got " + std::to_string(p.dx));
   for (int a = 0; a < p.dim; ++a)
     if (!(p.hi[a] > p.lo[a])) fail(path, "column box is empty along axis " + std::to_string(a));
+  if (p.dim == 2 && p.periodic[2]) fail(path, "periodic_axes: a 2-D medium cannot be periodic along z");
+}
+
+/// periodic_axes of a schema-2 file: a vec3i of 0/1 flags for x, y, z.
+std::array<bool, 3> readPeriodic(const vdb::MetaMap& meta, const std::string& path) {
+  const vdb::Vec3i v = requireMeta<vdb::Vec3IMetadata>(meta, path, "periodic_axes");
+  std::array<bool, 3> out{};
+  for (int a = 0; a < 3; ++a) {
+    if (v[a] != 0 && v[a] != 1)
+      fail(path, "periodic_axes = (" + std::to_string(v[0]) + ", " + std::to_string(v[1]) + ", " + std::to_string(v[2]) +
+                     "): each entry must be 0 or 1");
+    out[a] = v[a] == 1;
+  }
+  return out;
 }
 
 void checkMask(const SolidMask& mask, const std::string& path) {
@@ -271,10 +286,15 @@ static Medium readValidated(const std::string& path) {
 
   Medium m;
   m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
-  if (m.info.schema_version != kMediumSchemaVersion)
-    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads version " +
+  if (m.info.schema_version != 1 && m.info.schema_version != kMediumSchemaVersion)
+    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 and " +
                    std::to_string(kMediumSchemaVersion) + ")");
   ParticleSet& p = m.particles;
+  if (m.info.schema_version == 1) {
+    if ((*meta)["periodic_axes"]) fail(path, "metadata 'periodic_axes' is not part of schema version 1");
+  } else {
+    p.periodic = readPeriodic(*meta, path);
+  }
   p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
   p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
   p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");

@@ -16,7 +16,9 @@
 
 namespace poresph {
 
-inline constexpr int kMediumSchemaVersion = 1;
+/// The version writeMedium() writes. readMedium() also reads version 1 (no `periodic_axes`: a
+/// version-1 medium is periodic along no axis).
+inline constexpr int kMediumSchemaVersion = 2;
 
 /// Any problem with a medium file; what() is one line naming the file and the fault.
 struct MediumError : std::runtime_error {
@@ -39,7 +41,7 @@ struct SolidMask {
 
 /// File metadata: what the medium is and what made it.
 struct MediumInfo {
-  int schema_version = kMediumSchemaVersion;
+  int schema_version = kMediumSchemaVersion;  ///< as read; writeMedium() always writes kMediumSchemaVersion
   double porosity = 0.0;             ///< total pore fraction of the column, closed pores included
   double porosity_open = 0.0;        ///< pore fraction connected to an end face (the fluid particles)
   double closed_pore_fraction = 0.0; ///< closed pore volume / total pore volume
