@@ -74,6 +74,8 @@ void complete(Options& o) {
   if (o.porosity && !(*o.porosity > 0.0 && *o.porosity < 1.0))
     throw std::invalid_argument("porosity: must lie in (0, 1), got " + fmt("%g", *o.porosity));
   if (!(o.h_factor > 0.0 && o.h_factor <= 8.0)) throw std::invalid_argument("h-factor: must lie in (0, 8]");
+  const int wrapped = o.periodic == Periodic::All ? o.dim : o.periodic == Periodic::Lateral ? o.dim - 1 : 0;
+  for (int a = 0; a < 3; ++a) o.periodic_axes[a] = a < wrapped;  // the gradient axis is the last
   refuseHopelessLattice(o);
 }
 
@@ -84,6 +86,7 @@ void plates(Options& o, Built& b) {
   s.size = vec(o.size);
   s.dx = o.dx;
   s.seed = o.seed;
+  s.periodic = o.periodic_axes;
   if (o.porosity) s.target_porosity = *o.porosity;
   if (o.porosity && s.count > 0) throw std::invalid_argument("count: give --count or --porosity, not both");
   g::PlateMedium m = g::makePlateMedium(s);
@@ -105,8 +108,11 @@ void plates(Options& o, Built& b) {
       {"porosity_voxel", m.porosity}};
   std::ostringstream t;
   t << m.plates.size() << " plates drawn (" << m.plates_in_column << " reach into the column), tilt "
-    << s.angle_deg << " deg, centres in the " << (s.centres == g::CentreRegion::Dilated ? "dilated " : "")
-    << "column";
+    << s.angle_deg << " deg, centres ";
+  // Along periodic axes the centres fill exactly one period whatever --centres says.
+  if (o.periodic == Periodic::All) t << "uniform in the periodic cell";
+  else if (o.periodic == Periodic::Lateral && s.centres == g::CentreRegion::Dilated) t << "in the column dilated along z";
+  else t << "in the " << (s.centres == g::CentreRegion::Dilated ? "dilated " : "") << "column";
   if (s.count == 0) t << "; target porosity " << s.target_porosity;
   b.summary = t.str();
 }
@@ -181,11 +187,19 @@ void inlineArray(Options& o, Built& b) {
   s.dim = o.dim;
   s.radius = r;
   s.pitch = o.pitch;
+  s.periodic = o.periodic_axes;
   for (int a = 0; a < o.dim; ++a) s.size[a] = b.mask.dims[a] * o.dx;
   const std::string warn = g::checkResolution(2.0 * r, o.dx, o.dim == 2 ? "circle diameter" : "sphere diameter");
   if (!warn.empty()) b.warnings.push_back(warn);
+  for (int a = 0; a < o.dim; ++a) {
+    const double cells = s.size[a] / o.pitch;
+    if (s.periodic[a] && std::abs(cells - std::round(cells)) > 1e-6)
+      b.warnings.push_back("warning: periodic along " + std::string(1, "xyz"[a]) + ", the column (" +
+                           fmt("%g", s.size[a] * 1e3) + " mm) is not a whole number of pitches (" +
+                           fmt("%g", o.pitch * 1e3) + " mm): the wrapped array has a seam at that face");
+  }
   const auto bodies = g::inlineArray(s);
-  g::addSpheres(b.mask, o.dim, bodies);
+  g::addSpheres(b.mask, o.dim, bodies, s.periodic);
   const double n_cont = g::inlinePorosity(o.dim, r, o.pitch);
   b.params["inline"] = {{"dim", o.dim},
                         {"radius", r},
@@ -237,6 +251,12 @@ Built buildColumn(Options& o) {
   b.params["keep_closed"] = o.keep_closed;
   b.params["boundary_layers"] = 3;
   b.params["gradient_axis"] = o.dim - 1;
+  const char* periodic_names[] = {"none", "lateral", "all"};
+  b.params["periodic"] = periodic_names[int(o.periodic)];
+  std::string along;
+  for (int a = 0; a < 3; ++a)
+    if (o.periodic_axes[a]) along += std::string(along.empty() ? "" : ", ") + "xyz"[a];
+  if (!along.empty()) b.summary += "; periodic along " + along;
   return b;
 }
 

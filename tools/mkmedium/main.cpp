@@ -76,7 +76,7 @@ int run(int argc, char** argv) {
   bool spheres = false, plates = false, inline_ = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
               pthk = "0.4mm:0.8mm", diameter = "1mm:2.5mm", column_z0 = "0", radius = "", pitch = "3mm",
-              centres = "dilated";
+              centres = "dilated", periodic = "none";
   double porosity = 0.0;
   app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
   app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
@@ -87,6 +87,9 @@ int run(int argc, char** argv) {
   app.add_option("--size", size, "column X,Y[,Z] (default 12mm,12mm,17.5mm; inline 12mm square or cube)");
   auto* por = app.add_option("--porosity", porosity, "target porosity in (0, 1) (default 0.45; inline: sets the radius)");
   app.add_option("--h-factor", o.h_factor, "flood-fill connectivity: sites joined when r < 2 h, h = h-factor dx")
+      ->capture_default_str();
+  app.add_option("--periodic", periodic,
+                 "faces the shapes wrap across: none, lateral (all but the gradient axis) or all (plates, inline)")
       ->capture_default_str();
   app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
@@ -136,6 +139,13 @@ int run(int argc, char** argv) {
   only(sphere_opts, Mode::Spheres, "--spheres");
   only(inline_opts, Mode::Inline, "--inline");
 
+  if (periodic == "none") o.periodic = mkmedium::Periodic::None;
+  else if (periodic == "lateral") o.periodic = mkmedium::Periodic::Lateral;
+  else if (periodic == "all") o.periodic = mkmedium::Periodic::All;
+  else throw BadInput("--periodic: '" + periodic + "' is not one of none, lateral, all");
+  if (o.mode == Mode::Spheres && o.periodic != mkmedium::Periodic::None)
+    throw BadInput("--periodic is not available for --spheres yet");
+
   o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
   if (!size.empty()) o.size = parseSize(size);
@@ -168,7 +178,7 @@ int run(int argc, char** argv) {
   mkmedium::Built b = mkmedium::buildColumn(o);
   for (const auto& w : b.warnings) std::cerr << "mkmedium: " << w << '\n';
 
-  const g::FloodFill fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor);
+  const g::FloodFill fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
   if (fill.pore_sites == 0) throw BadInput("porosity: the voxelised column has no pore space at all");
   if (fill.open_sites == 0 && !o.keep_closed)
     throw BadInput("porosity: no pore space is connected to either end face (use --keep-closed to write it anyway)");
@@ -178,6 +188,7 @@ int run(int argc, char** argv) {
   es.dim = o.dim;
   es.axis = o.dim - 1;
   es.keep_closed = o.keep_closed;
+  es.periodic = o.periodic_axes;
   poresph::Medium m = g::makeMedium(b.mask, fill, es);
   m.info.generator = "mkmedium";
   m.info.generator_version = poresph::kVersion;

@@ -1,5 +1,6 @@
 #pragma once
 // mkmedium's parsed command line (lengths already in metres) and the medium it builds.
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -16,6 +17,9 @@ namespace mkmedium {
 
 enum class Mode { Spheres, Plates, Inline };
 
+/// --periodic: which faces the shapes wrap across. Lateral: every axis but the gradient axis.
+enum class Periodic { None, Lateral, All };
+
 struct Options {
   Mode mode = Mode::Plates;
   std::string output, stl, preview;
@@ -31,6 +35,8 @@ struct Options {
   bool auto_sphere_count = true;         ///< no --sphere-count: at least spheresNeeded() spheres
   std::optional<double> radius;          ///< inline
   double pitch = 3e-3;                   ///< inline
+  Periodic periodic = Periodic::None;
+  std::array<bool, 3> periodic_axes{false, false, false};  ///< from `periodic` and dim, set by buildColumn
 };
 
 /// What was built: the mask and everything worth reporting about it.
