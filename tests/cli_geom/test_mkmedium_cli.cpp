@@ -203,4 +203,74 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --size 4mm,4mm,6mm -o /tmp/poresph_same.vdb --stl /tmp/./poresph_same.vdb",
                       "--plates --size 4mm,4mm",                                 // 2 extents for 3-D
                       "--plates --azimuth sideways",
+                      "--plates --size 4mm,4mm,6mm --periodic foo",              // not none, lateral, all
+                      "--plates --size 4mm,4mm,6mm --periodic ''",
+                      "--inline --periodic xy",
+                      "--spheres --periodic lateral",                            // DEM has no periodic sides yet
+                      "--spheres --periodic all",
                       "--plates --bogus"));
+
+TEST(MkmediumCli, PeriodicSpheresAreRefusedWithTheReason) {
+  const std::string path = tmp("periodic_spheres.vdb");
+  fs::remove(path);
+  const Result r = mkmedium("--spheres --periodic lateral -o " + path);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.err, "mkmedium: --periodic is not available for --spheres yet\n");
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(tmp("periodic_spheres.spheres.csv")));
+}
+
+TEST(MkmediumCli, PeriodicAxesAreRecordedAndBoundaryLayersKept) {
+  struct Case {
+    std::string args;
+    std::array<bool, 3> axes;
+    const char* name;
+  };
+  const std::vector<Case> cases = {
+      {"--plates --size 8mm,8mm,10mm --angle 45", {false, false, false}, "none"},
+      {"--plates --size 8mm,8mm,10mm --angle 45 --periodic lateral", {true, true, false}, "lateral"},
+      {"--plates --size 8mm,8mm,10mm --angle 45 --periodic all", {true, true, true}, "all"},
+      {"--inline --periodic lateral", {true, false, false}, "lateral"},
+      {"--inline --periodic all", {true, true, false}, "all"},
+      {"--inline --dim 3 --size 6mm,6mm,6mm --periodic lateral", {true, true, false}, "lateral"}};
+  for (const Case& c : cases) {
+    const std::string path = tmp(std::string("periodic_") + c.name + ".vdb");
+    const Result r = mkmedium(c.args + " -o " + path);
+    ASSERT_EQ(r.status, 0) << c.args << "\n" << r.err;
+    const bool any = c.axes[0] || c.axes[1] || c.axes[2];
+    EXPECT_EQ(r.out.find("periodic along") != std::string::npos, any) << r.out;
+    const poresph::Medium m = poresph::readMedium(path);
+    EXPECT_EQ(m.particles.periodic, c.axes) << c.args;
+    const auto params = nlohmann::json::parse(m.info.generator_params);
+    EXPECT_EQ(params.at("periodic"), c.name) << c.args;
+    // Three boundary layers at each end whatever is periodic.
+    const std::size_t cross = m.solid.sites() / std::size_t(m.solid.dims[m.particles.axis]);
+    EXPECT_EQ(countKind(m.particles, poresph::Kind::Inlet), 3 * cross) << c.args;
+    EXPECT_EQ(countKind(m.particles, poresph::Kind::Outlet), 3 * cross) << c.args;
+    if (params.at("mode") == "plates") EXPECT_NEAR(m.info.porosity, 0.45, 0.005) << c.args;
+  }
+}
+
+TEST(MkmediumCli, PeriodicCircleCrossingAFaceReappearsOnTheOppositeFace) {
+  // 11 x 8.5 mm is not a whole number of 3 mm pitches: the circles centred at x = 10.5 mm and at
+  // y = 7.5 mm (radius 1.2 mm) cross the faces x = L and y = L. Wrapped along x, the first covers
+  // site (0, 15), 0.55 mm from its image at x = -0.5 mm; clipped, that site is 1.45 mm from the
+  // nearest centre. Along y (the gradient axis) only --periodic all wraps the second, onto site
+  // (15, 0), 1.05 mm from its image at y = -1 mm.
+  const std::string clipped = tmp("seam_clipped.vdb"), lateral = tmp("seam_lateral.vdb"), all = tmp("seam_all.vdb");
+  const std::string args = "--inline --size 11mm,8.5mm --radius 1.2mm -q -o ";
+  ASSERT_EQ(mkmedium(args + clipped).status, 0);
+  const Result r = mkmedium(args + lateral + " --periodic lateral");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("periodic along x, the column (11 mm) is not a whole number of pitches"), std::string::npos)
+      << r.err;  // the seam is said
+  ASSERT_EQ(mkmedium(args + all + " --periodic all").status, 0);
+  const poresph::SolidMask c = poresph::readMedium(clipped).solid, l = poresph::readMedium(lateral).solid,
+                           a = poresph::readMedium(all).solid;
+  EXPECT_FALSE(c.solid[c.index(0, 15, 0)]);
+  EXPECT_TRUE(l.solid[l.index(0, 15, 0)]);
+  EXPECT_TRUE(a.solid[a.index(0, 15, 0)]);
+  EXPECT_TRUE(l.solid[l.index(15, 84, 0)]);  // inside the circle at y = 7.5 mm
+  EXPECT_FALSE(l.solid[l.index(15, 0, 0)]);  // lateral: clipped at y = L
+  EXPECT_TRUE(a.solid[a.index(15, 0, 0)]);   // all: wrapped
+}

@@ -71,11 +71,12 @@ void expectSameParticles(const ParticleSet& a, const ParticleSet& b) {
   }
 }
 
-// Rewrites the file's metadata and grids through a caller's edit, bypassing writeMedium's checks.
+// Rewrites the file of `medium` (smallMedium by default) through a caller's edit of its metadata
+// and grids, bypassing writeMedium's checks.
 template <typename Edit>
-std::string tampered(const std::string& name, Edit edit) {
+std::string tampered(const std::string& name, Edit edit, const Medium& medium = smallMedium(false)) {
   const std::string good = tmpPath("good_" + name + ".vdb");
-  writeMedium(good, smallMedium(false));
+  writeMedium(good, medium);
   openvdb::io::File in(good);
   in.open();
   openvdb::GridPtrVec grids = *in.getGrids();
@@ -218,4 +219,97 @@ TEST(MediumFile, RefusesBadParticleAttributes) {
                   auto grid = particles(g);
                   grid->tree().clear();
                 }), "no particles");
+}
+
+namespace {
+// A 3 x 2 2-D column (gradient along y) with its boundary layers.
+Medium twoDimensional() {
+  Medium m;
+  m.particles.dim = 2;
+  m.particles.axis = 1;
+  m.particles.dx = 1e-4;
+  m.particles.hi = {3e-4, 2e-4, 0};
+  m.solid.dims = {3, 2, 1};
+  m.solid.dx = 1e-4;
+  m.solid.solid.assign(6, 0);
+  for (int j = -3; j < 5; ++j)
+    for (int i = 0; i < 3; ++i)
+      m.particles.add({(i + 0.5) * 1e-4, (j + 0.5) * 1e-4, 0}, 1e-8, 1.0,
+                      j < 0 ? Kind::Inlet : j >= 2 ? Kind::Outlet : Kind::Fluid);
+  return m;
+}
+}  // namespace
+
+TEST(MediumFile, PeriodicAxesRoundTripAsZeroOneVector) {
+  using Axes = std::array<bool, 3>;
+  for (const Axes& axes : {Axes{false, false, false}, Axes{true, true, false}, Axes{true, true, true}, Axes{false, true, false}}) {
+    Medium m = smallMedium(false);
+    m.particles.periodic = axes;
+    const std::string path = tmpPath("periodic.vdb");
+    writeMedium(path, m);
+    const Medium r = readMedium(path);
+    EXPECT_EQ(r.particles.periodic, axes);
+    EXPECT_EQ(r.info.schema_version, 2);
+    expectSameParticles(m.particles, r.particles);
+    openvdb::io::File f(path);
+    f.open();
+    const auto v = f.getMetadata()->metaValue<openvdb::Vec3i>("periodic_axes");
+    f.close();
+    EXPECT_EQ(v, openvdb::Vec3i(axes[0], axes[1], axes[2]));
+  }
+  Medium flat = twoDimensional();
+  flat.particles.periodic = {true, true, false};
+  writeMedium(tmpPath("periodic_2d.vdb"), flat);
+  EXPECT_EQ(readMedium(tmpPath("periodic_2d.vdb")).particles.periodic, flat.particles.periodic);
+}
+
+TEST(MediumFile, SchemaOneFilesStillReadAsNotPeriodic) {
+  Medium periodic = smallMedium(true);
+  periodic.particles.periodic = {true, true, false};
+  const std::string v1 = tampered("schema1", [](auto&, openvdb::MetaMap& m) {
+    m.removeMeta("poresph_schema_version");
+    m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(1));
+    m.removeMeta("periodic_axes");
+  }, periodic);
+  const Medium r = readMedium(v1);
+  EXPECT_EQ(r.info.schema_version, 1);
+  EXPECT_EQ(r.particles.periodic, (std::array<bool, 3>{false, false, false}));
+  EXPECT_EQ(r.solid.solid, periodic.solid.solid);
+  EXPECT_EQ(r.info.generator_params, periodic.info.generator_params);
+  expectSameParticles(periodic.particles, r.particles);
+  // Rewritten, it becomes a schema-2 file.
+  writeMedium(tmpPath("schema1_rewritten.vdb"), r);
+  EXPECT_EQ(readMedium(tmpPath("schema1_rewritten.vdb")).info.schema_version, 2);
+  expectRefused(tampered("schema1_with_axes", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("poresph_schema_version");
+                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(1));
+                }), "'periodic_axes' is not part of schema version 1");
+  expectRefused(tampered("schema3", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("poresph_schema_version");
+                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(3));
+                }), "schema version 3 is not supported");
+}
+
+TEST(MediumFile, RefusesBadPeriodicAxes) {
+  auto setAxes = [](openvdb::Vec3i v) {
+    return [v](auto&, openvdb::MetaMap& m) {
+      m.removeMeta("periodic_axes");
+      m.insertMeta("periodic_axes", openvdb::Vec3IMetadata(v));
+    };
+  };
+  expectRefused(tampered("axes_two", setAxes({1, 2, 0})), "each entry must be 0 or 1");
+  expectRefused(tampered("axes_negative", setAxes({0, 0, -1})), "each entry must be 0 or 1");
+  expectRefused(tampered("axes_missing", [](auto&, openvdb::MetaMap& m) { m.removeMeta("periodic_axes"); }),
+                "'periodic_axes' is missing");
+  expectRefused(tampered("axes_string", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("periodic_axes");
+                  m.insertMeta("periodic_axes", openvdb::StringMetadata("xy"));
+                }), "'periodic_axes' has type string");
+  expectRefused(tampered("axes_2d_z", setAxes({1, 0, 1}), twoDimensional()), "cannot be periodic along z");
+  Medium flat = twoDimensional();
+  flat.particles.periodic = {false, false, true};
+  const std::string path = tmpPath("written_2d_z.vdb");
+  fs::remove(path);
+  EXPECT_THROW(writeMedium(path, flat), MediumError);
+  EXPECT_FALSE(fs::exists(path));
 }
