@@ -43,7 +43,7 @@ std::size_t fill(SolidMask& m, const IndexRange (&r)[3], Inside inside, std::vec
   return added;
 }
 
-
+/// The sphere (circle in 2-D) of centre `c`, clipped at the column faces.
 std::size_t sphereAt(SolidMask& m, int dim, const Vec3& c, double radius, std::vector<std::size_t>* changed) {
   IndexRange r[3];
   for (int a = 0; a < 3; ++a)
@@ -58,7 +58,7 @@ std::size_t sphereAt(SolidMask& m, int dim, const Vec3& c, double radius, std::v
   }, changed);
 }
 
-/// `ext`: half-extents of the cuboid's axis-aligned bounding box.
+/// The cuboid, clipped at the column faces; `ext`: half-extents of its axis-aligned bounding box.
 std::size_t cuboidAt(SolidMask& m, const Cuboid& c, const Vec3& ext, std::vector<std::size_t>* changed) {
   IndexRange r[3];
   for (int e = 0; e < 3; ++e) r[e] = sitesWithin(m, e, c.centre[e] - ext[e], c.centre[e] + ext[e]);
