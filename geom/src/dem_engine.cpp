@@ -34,8 +34,31 @@ Engine::Engine(const std::vector<V3>& centre, const std::vector<double>& radius,
   rebuild();
 }
 
+V3 Engine::separation(const V3& a, const V3& b) const {
+  V3 d = b - a;
+  if (p_.periodic_sides) {
+    d.x() -= p_.box_x * std::round(d.x() / p_.box_x);
+    d.y() -= p_.box_y * std::round(d.y() / p_.box_y);
+  }
+  return d;
+}
+
+void Engine::wallOverlaps(std::size_t i, double (&delta)[kWalls]) const {
+  const V3& x = x_[i];
+  const double r = r_[i];
+  const bool walls = !p_.periodic_sides;
+  delta[0] = walls ? r - x.x() : -1.0;
+  delta[1] = walls ? x.x() + r - p_.box_x : -1.0;
+  delta[2] = walls ? r - x.y() : -1.0;
+  delta[3] = walls ? x.y() + r - p_.box_y : -1.0;
+  delta[4] = r - x.z();
+  delta[5] = plate_on ? x.z() + r - plate_z : -1.0;
+}
+
 // Verlet list of all pairs closer than r_i + r_j + skin, found through a cell list of cell size
 // >= 2 r_max + skin, sorted by (i, j). Tangential springs carry over from the old list by a merge.
+// With periodic sides the neighbour cells wrap; on a box of fewer than three cells a cell can be
+// its own neighbour twice, hence the de-duplication.
 void Engine::rebuild() {
   const int n = static_cast<int>(r_.size());
   const double rmax = *std::max_element(r_.begin(), r_.end());
@@ -63,20 +86,33 @@ void Engine::rebuild() {
     head[cell] = i;
   }
 
+  // The cells next to index c along an axis of m cells, each once.
+  auto neighbours = [&](int c, int m, std::vector<int>& out) {
+    out.clear();
+    if (!p_.periodic_sides) {
+      for (int k = std::max(0, c - 1); k <= std::min(m - 1, c + 1); ++k) out.push_back(k);
+      return;
+    }
+    for (int k = c - 1; k <= c + 1; ++k) out.push_back((k % m + m) % m);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
   std::vector<Pair> fresh;
   fresh.reserve(pairs_.size() + 16);
-  std::vector<int> found;
+  std::vector<int> found, cx, cy;
   for (int i = 0; i < n; ++i) {
     int ix, iy, iz;
     cellOf(x_[i], ix, iy, iz);
+    neighbours(ix, nx, cx);
+    neighbours(iy, ny, cy);
     found.clear();
     for (int kz = std::max(0, iz - 1); kz <= std::min(nz - 1, iz + 1); ++kz)
-      for (int ky = std::max(0, iy - 1); ky <= std::min(ny - 1, iy + 1); ++ky)
-        for (int kx = std::max(0, ix - 1); kx <= std::min(nx - 1, ix + 1); ++kx)
+      for (int ky : cy)
+        for (int kx : cx)
           for (int j = head[(static_cast<std::size_t>(kz) * ny + ky) * nx + kx]; j >= 0; j = next[j]) {
             if (j <= i) continue;
             const double cut = r_[i] + r_[j] + p_.skin;
-            if ((x_[j] - x_[i]).squaredNorm() < cut * cut) found.push_back(j);
+            if (separation(x_[i], x_[j]).squaredNorm() < cut * cut) found.push_back(j);
           }
     std::sort(found.begin(), found.end());
     for (int j : found) {
@@ -117,7 +153,7 @@ V3 Engine::contactForce(const V3& n, double delta, const V3& vrel, double gn, do
 
 void Engine::pairForces() {
   for (auto& q : pairs_) {
-    const V3 d = x_[q.j] - x_[q.i];
+    const V3 d = separation(x_[q.i], x_[q.j]);
     const double rs = r_[q.i] + r_[q.j];
     const double d2 = d.squaredNorm();
     if (d2 >= rs * rs) {
@@ -141,11 +177,10 @@ void Engine::wallForces() {
   plate_force_ = 0;
   const std::size_t n = r_.size();
   for (std::size_t i = 0; i < n; ++i) {
-    const V3& x = x_[i];
     const double r = r_[i];
     // Overlap with each wall; the unit normal points from the centre into the wall.
-    const double delta[kWalls] = {r - x.x(), x.x() + r - p_.box_x, r - x.y(), x.y() + r - p_.box_y, r - x.z(),
-                                  plate_on ? x.z() + r - plate_z : -1.0};
+    double delta[kWalls];
+    wallOverlaps(i, delta);
     static const V3 normal[kWalls] = {V3(-1, 0, 0), V3(1, 0, 0), V3(0, -1, 0),
                                       V3(0, 1, 0),  V3(0, 0, -1), V3(0, 0, 1)};
     for (int k = 0; k < kWalls; ++k) {
@@ -166,7 +201,7 @@ void Engine::wallForces() {
 
 void Engine::step() {
   double moved2 = 0;
-  for (std::size_t i = 0; i < x_.size(); ++i) moved2 = std::max(moved2, (x_[i] - x_built_[i]).squaredNorm());
+  for (std::size_t i = 0; i < x_.size(); ++i) moved2 = std::max(moved2, separation(x_built_[i], x_[i]).squaredNorm());
   if (4.0 * moved2 > p_.skin * p_.skin) rebuild();  // some sphere moved more than skin / 2
 
   for (std::size_t i = 0; i < x_.size(); ++i) {
@@ -190,6 +225,10 @@ void Engine::step() {
     v_[i] += f_[i] * (dt / m_[i]);
     w_[i] += t_[i] * (dt / inertia_[i]);
     x_[i] += v_[i] * dt;
+    if (p_.periodic_sides) {  // back into [0, box): the cell list and the voxeliser expect it
+      x_[i].x() -= p_.box_x * std::floor(x_[i].x() / p_.box_x);
+      x_[i].y() -= p_.box_y * std::floor(x_[i].y() / p_.box_y);
+    }
   }
   if (plate_on) plate_z += plate_v * dt;
   time_ += dt;
@@ -223,20 +262,18 @@ ContactStats Engine::contactStats() const {
   };
   for (const auto& q : pairs_) {
     const double rs = r_[q.i] + r_[q.j];
-    const double dist = (x_[q.j] - x_[q.i]).norm();
+    const double dist = separation(x_[q.i], x_[q.j]).norm();
     if (dist >= rs) continue;
     ++s.sphere_contacts;
     add((rs - dist) / std::min(r_[q.i], r_[q.j]));
   }
   for (std::size_t i = 0; i < x_.size(); ++i) {
-    const V3& x = x_[i];
-    const double r = r_[i];
-    const double delta[kWalls] = {r - x.x(), x.x() + r - p_.box_x, r - x.y(), x.y() + r - p_.box_y, r - x.z(),
-                                  plate_on ? x.z() + r - plate_z : -1.0};
+    double delta[kWalls];
+    wallOverlaps(i, delta);
     for (double d : delta)
       if (d > 0) {
         ++s.wall_contacts;
-        add(d / r);
+        add(d / r_[i]);
       }
   }
   const long total = s.sphere_contacts + s.wall_contacts;

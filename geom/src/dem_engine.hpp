@@ -3,7 +3,8 @@
 //
 // Linear spring-dashpot normal force, tangential spring with Coulomb slip (Cundall-Strack), rigid
 // floor z = 0, side walls x = 0, box_x, y = 0, box_y (unbounded in height) and an optional
-// horizontal plate moving along z. Semi-implicit (symplectic) Euler integration, Verlet neighbour
+// horizontal plate moving along z. With periodic_sides the box is periodic in x and y instead of
+// walled: centres are kept in [0, box), pairs interact through the nearest image. Semi-implicit (symplectic) Euler integration, Verlet neighbour
 // list built from a cell list. Strictly serial with pairs in a fixed order, so runs are
 // bit-reproducible.
 #include <Eigen/Core>
@@ -24,6 +25,7 @@ struct Params {
   double box_x = 0, box_y = 0;   // side walls at 0 and box_x / box_y
   double skin = 0;               // Verlet skin [m]
   double local_damping = 0;      // Cundall's local (non-viscous) damping coefficient, as in PFC
+  bool periodic_sides = false;   // x, y periodic (periods box_x, box_y, each > 2 (2 r_max + skin)): no side walls
 };
 
 // Overlap statistics over the current contacts; overlaps relative to the smaller radius.
@@ -71,6 +73,10 @@ class Engine {
   static constexpr int kWalls = 6;
 
   void rebuild();
+  // b - a, through the nearest image along x and y when the sides are periodic.
+  V3 separation(const V3& a, const V3& b) const;
+  // Overlap of sphere i with each wall (<= 0: no contact); the side walls are absent when periodic.
+  void wallOverlaps(std::size_t i, double (&delta)[kWalls]) const;
   void pairForces();
   void wallForces();
   // Shared contact law: force on sphere s from a contact with outward unit normal n (sphere ->

@@ -58,6 +58,12 @@ void validate(const PackSettings& s) {
                                 s.distribution + "\")");
   if (!(s.box_x > s.d_max) || !std::isfinite(s.box_x)) bad("box_x", "> d_max", s.box_x);
   if (!(s.box_y > s.d_max) || !std::isfinite(s.box_y)) bad("box_y", "> d_max", s.box_y);
+  if (s.periodic_sides) {
+    // The engine's cut-off is d_max + skin (0.1 d_min): under half a period, one image per pair.
+    const double least = 2.0 * (s.d_max + 0.1 * s.d_min);
+    if (!(s.box_x > least)) bad("box_x", "> 2 (d_max + 0.1 d_min) = " + std::to_string(least) + " m with periodic sides", s.box_x);
+    if (!(s.box_y > least)) bad("box_y", "> 2 (d_max + 0.1 d_min) = " + std::to_string(least) + " m with periodic sides", s.box_y);
+  }
   if (!(s.column_z0 >= 0) || !std::isfinite(s.column_z0)) bad("column_z0", ">= 0", s.column_z0);
   positive("column_height", s.column_height);
   if (!(s.target_porosity < 1) || std::isnan(s.target_porosity))
@@ -137,23 +143,48 @@ Cloud makeCloud(const PackSettings& s) {
     iy = std::clamp(static_cast<int>(x.y() / hy), 0, ny - 1);
     iz = static_cast<int>(x.z() / cell);
   };
+  // The cells next to c along an axis of m cells, each once (periodic sides wrap; with m < 3 a
+  // cell would otherwise be visited twice).
+  auto neighbours = [&](int c0, int m) {
+    std::vector<int> out;
+    if (!s.periodic_sides) {
+      for (int k = std::max(0, c0 - 1); k <= std::min(m - 1, c0 + 1); ++k) out.push_back(k);
+      return out;
+    }
+    for (int k = c0 - 1; k <= c0 + 1; ++k) out.push_back((k % m + m) % m);
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
+  };
+  auto apart = [&](const V3& a, const V3& b) {  // b - a, nearest image with periodic sides
+    V3 d = b - a;
+    if (s.periodic_sides) {
+      d.x() -= s.box_x * std::round(d.x() / s.box_x);
+      d.y() -= s.box_y * std::round(d.y() / s.box_y);
+    }
+    return d;
+  };
+  // Walled: the sphere inside the box; periodic: anywhere in one period.
+  const double margin = s.periodic_sides ? 0.0 : 1.0;
   for (int i = 0; i < s.count; ++i) {
     const double r = radius[i];
     for (int attempt = 0;; ++attempt) {
       if (attempt > 0 && attempt % 2000 == 0) c.height *= 1.1;  // no room: let the cloud grow upwards
-      const V3 x(r + (s.box_x - 2 * r) * gsl_rng_uniform(rng.get()), r + (s.box_y - 2 * r) * gsl_rng_uniform(rng.get()),
+      const V3 x(margin * r + (s.box_x - margin * 2 * r) * gsl_rng_uniform(rng.get()),
+                 margin * r + (s.box_y - margin * 2 * r) * gsl_rng_uniform(rng.get()),
                  r + (c.height - 2 * r) * gsl_rng_uniform(rng.get()));
       int ix, iy, iz;
       index(x, ix, iy, iz);
+      const std::vector<int> cx = neighbours(ix, nx), cy = neighbours(iy, ny);
       bool free = true;
       for (int kz = iz - 1; kz <= iz + 1 && free; ++kz)
-        for (int ky = std::max(0, iy - 1); ky <= std::min(ny - 1, iy + 1) && free; ++ky)
-          for (int kx = std::max(0, ix - 1); kx <= std::min(nx - 1, ix + 1) && free; ++kx) {
-            auto it = grid.find(key(kx, ky, kz));
+        for (std::size_t b = 0; b < cy.size() && free; ++b)
+          for (std::size_t a = 0; a < cx.size() && free; ++a) {
+            auto it = grid.find(key(cx[a], cy[b], kz));
             if (it == grid.end()) continue;
             for (int j : it->second) {
               const double rs = r + c.radius[j];
-              if ((c.centre[j] - x).squaredNorm() < rs * rs) {
+              if (apart(c.centre[j], x).squaredNorm() < rs * rs) {
                 free = false;
                 break;
               }

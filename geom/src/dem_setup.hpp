@@ -14,8 +14,9 @@ void validate(const PackSettings& s);
 double meanSphereVolume(const PackSettings& s);
 
 // Non-overlapping spheres at rest, uniformly random (random sequential addition, largest first)
-// in x in [r, box_x - r], y in [r, box_y - r], z in [r, height - r], height sized for the
-// settings' cloud_fraction and grown by 10 % whenever a sphere finds no room.
+// in x in [r, box_x - r], y in [r, box_y - r] (with periodic sides [0, box_x), [0, box_y), no
+// overlap through the nearest image), z in [r, height - r], height sized for the settings'
+// cloud_fraction and grown by 10 % whenever a sphere finds no room.
 struct Cloud {
   std::vector<V3> centre;
   std::vector<double> radius;

@@ -103,6 +103,26 @@ double lensVolume(double r1, double r2, double d) {
   return kPi * h * h * (d * d + 2.0 * d * (r1 + r2) - 3.0 * (r1 - r2) * (r1 - r2)) / (12.0 * d);
 }
 
+double solidVolumePeriodicSlab(const std::vector<Sphere>& spheres, double box_x, double box_y, double z0, double z1) {
+  double v = 0;
+  for (const Sphere& s : spheres) v += sphereSlabVolume(s.centre[2], s.radius, z0, z1);
+  // Lenses, counted twice above. All pairs: a few calls per packing, ~1e6 cheap tests at the
+  // paper's size, and no ordering to get wrong across the wrap.
+  for (std::size_t i = 0; i < spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < spheres.size(); ++j) {
+      const Sphere &a = spheres[i], &b = spheres[j];
+      double d[3] = {b.centre[0] - a.centre[0], b.centre[1] - a.centre[1], b.centre[2] - a.centre[2]};
+      d[0] -= box_x * std::round(d[0] / box_x);
+      d[1] -= box_y * std::round(d[1] / box_y);
+      const double d2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2], rs = a.radius + b.radius;
+      if (d2 >= rs * rs || d2 == 0) continue;
+      const double t = (d2 + a.radius * a.radius - b.radius * b.radius) / (2.0 * d2);
+      const double zc = a.centre[2] + t * d[2];
+      if (zc >= z0 && zc <= z1) v -= lensVolume(a.radius, b.radius, std::sqrt(d2));
+    }
+  return v;
+}
+
 }  // namespace poresph::geom::dem
 
 namespace poresph::geom {

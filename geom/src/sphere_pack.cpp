@@ -52,8 +52,13 @@ class Protocol {
                 engine_->radii()[i]};
     return out;
   }
-  double porosityExact() const { return 1.0 - solidVolumeInBox(spheres(), lo_, hi_) / volume_; }
-  // Slab caps only (no wall caps, no lenses): within ~1e-4 of the exact value, for the control loop.
+  double porosityExact() const {
+    const double solid = s_.periodic_sides ? dem::solidVolumePeriodicSlab(spheres(), s_.box_x, s_.box_y, lo_[2], hi_[2])
+                                           : solidVolumeInBox(spheres(), lo_, hi_);
+    return 1.0 - solid / volume_;
+  }
+  // Slab caps only (no wall caps, no lenses): within ~1e-4 of the exact value, for the control loop
+  // (with periodic sides there are no wall caps to miss).
   double porosityFast() const {
     double v = 0;
     for (std::size_t i = 0; i < engine_->size(); ++i)
@@ -118,6 +123,7 @@ void Protocol::setup() {
   p.box_y = s_.box_y;
   p.skin = 0.1 * s_.d_min;
   p.local_damping = s_.local_damping;
+  p.periodic_sides = s_.periodic_sides;
   engine_ = std::make_unique<dem::Engine>(cloud.centre, cloud.radius, s_.density, p);
   energy_scale_ = engine_->energyScale();
   fall_time_ = std::sqrt(2.0 * cloud.height / s_.gravity);

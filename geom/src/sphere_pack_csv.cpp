@@ -19,7 +19,8 @@ void writeSpheresCsv(const std::string& path, const PackResult& r, const PackSet
     out << "# poresph DEM sphere packing (docs/DEM.md)\n"
         << "# seed " << s.seed << ", count " << s.count << ", diameters " << s.distribution << " in [" << s.d_min
         << ", " << s.d_max << "] m\n"
-        << "# box " << s.box_x << " x " << s.box_y << " m, column z in [" << r.column_lo[2] << ", " << r.column_hi[2]
+        << "# box " << s.box_x << " x " << s.box_y << " m" << (s.periodic_sides ? " (periodic sides)" : "")
+        << ", column z in [" << r.column_lo[2] << ", " << r.column_hi[2]
         << "] m, target porosity " << s.target_porosity << "\n"
         << "# friction " << s.friction << ", wall friction " << s.wall_friction << ", restitution " << s.restitution
         << ", k_n " << r.normal_stiffness << " N/m, dt " << r.time_step << " s\n";

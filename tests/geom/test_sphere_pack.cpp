@@ -124,6 +124,61 @@ TEST(SpherePack, MonodisperseBedIsRandomLoose) {
   EXPECT_LT(phi, 0.64);
 }
 
+TEST(SpherePack, PeriodicSidesWrapTheBedAndMeetTheTarget) {
+  PackSettings s = smallBed();
+  s.periodic_sides = true;
+  const PackResult settled = packSpheres(s);
+  std::size_t crossing = 0;
+  for (const auto& sp : settled.spheres) {
+    EXPECT_GE(sp.centre[0], 0.0);
+    EXPECT_LT(sp.centre[0], s.box_x);
+    EXPECT_GE(sp.centre[1], 0.0);
+    EXPECT_LT(sp.centre[1], s.box_y);
+    crossing += sp.centre[0] < sp.radius || sp.centre[0] > s.box_x - sp.radius;
+  }
+  EXPECT_GT(crossing, 0u);  // no side walls: spheres sit across x = 0
+  EXPECT_LT(settled.max_overlap, 0.01);
+  // Every pair, through its nearest image, overlaps by no more than the bound.
+  double worst = 0;
+  for (std::size_t i = 0; i < settled.spheres.size(); ++i)
+    for (std::size_t j = i + 1; j < settled.spheres.size(); ++j) {
+      const Sphere &a = settled.spheres[i], &b = settled.spheres[j];
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k) {
+        double d = b.centre[k] - a.centre[k];
+        if (k < 2) d -= s.box_x * std::round(d / s.box_x);
+        d2 += d * d;
+      }
+      worst = std::max(worst, (a.radius + b.radius - std::sqrt(d2)) / std::min(a.radius, b.radius));
+    }
+  EXPECT_LT(worst, 0.01);
+  // The column porosity counts the images: against a grid count over the spheres and those of
+  // their eight lateral images that reach into the column.
+  const Vec3 lo = settled.column_lo, hi = settled.column_hi;
+  std::vector<Sphere> images;
+  for (const auto& sp : settled.spheres)
+    for (int a = -1; a <= 1; ++a)
+      for (int b = -1; b <= 1; ++b) {
+        const Sphere im{{sp.centre[0] + a * s.box_x, sp.centre[1] + b * s.box_y, sp.centre[2]}, sp.radius};
+        bool reaches = true;
+        for (int k = 0; k < 3; ++k)
+          reaches = reaches && im.centre[k] + im.radius > lo[k] && im.centre[k] - im.radius < hi[k];
+        if (reaches) images.push_back(im);
+      }
+  EXPECT_NEAR(settled.porosity_column, 1.0 - gridSolidFraction(images, lo, hi, 80), 3e-3);
+  // Without side walls the bed is denser than the walled one (no wall layer), and compression
+  // still reaches a target below it.
+  EXPECT_LT(settled.porosity_column, settledSmallBed().porosity_column);
+  s.target_porosity = settled.porosity_settled - 0.02;
+  const PackResult r = packSpheres(s);
+  EXPECT_NEAR(r.porosity_column, s.target_porosity, s.porosity_tolerance);
+  // A pair must meet through one image only: the period must exceed 2 (d_max + 0.1 d_min) = 3.4 mm.
+  s.box_x = 3.5e-3;
+  EXPECT_NO_THROW(spheresNeeded(s));
+  s.box_x = 3.3e-3;
+  EXPECT_THROW(spheresNeeded(s), std::invalid_argument);
+}
+
 TEST(SpherePack, CompressionReachesTheTargetPorosity) {
   PackSettings s = smallBed();
   // Settled, this column sits near 0.45 (see SettledBed...); ask for a clearly denser one.

@@ -3,7 +3,7 @@
 /// Gravity-packed, plate-compressed sphere columns by a discrete-element simulation (DEM).
 ///
 /// Polydisperse spheres are inserted without overlap as a loose cloud in a box with a rigid floor
-/// (z = 0) and rigid side walls; they fall under gravity and settle (linear spring-dashpot contacts
+/// (z = 0) and rigid (or periodic, `periodic_sides`) side walls; they fall under gravity and settle (linear spring-dashpot contacts
 /// with Coulomb friction, docs/DEM.md). A rigid plate then moves down and presses on the bed at a
 /// set pressure while the friction is lowered in steps, so the bed compacts, until the porosity of
 /// the sampled column reaches the target; then friction is restored, the plate holds its position
@@ -38,6 +38,10 @@ struct PackSettings {
   double box_x = 12e-3, box_y = 12e-3;    ///< box cross-section [m]; floor at z = 0
   double column_z0 = 0.0;                 ///< sampled column bottom [m] (0: from the floor)
   double column_height = 17.5e-3;         ///< sampled column: z in [column_z0, column_z0 + column_height]
+  /// Periodic sides instead of side walls: x and y wrap with periods box_x, box_y (each must exceed
+  /// 2 (d_max + 0.1 d_min), so that a pair meets through one image only); floor and plate kept.
+  /// Centres stay in [0, box); a sphere crossing a side reappears on the opposite one.
+  bool periodic_sides = false;
   double target_porosity = 0.45;          ///< porosity of the sampled column after compression; <= 0: no compression
   double porosity_tolerance = 0.002;      ///< the compression stops within this of the target
   std::uint64_t seed = 1;
