@@ -206,18 +206,34 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --size 4mm,4mm,6mm --periodic foo",              // not none, lateral, all
                       "--plates --size 4mm,4mm,6mm --periodic ''",
                       "--inline --periodic xy",
-                      "--spheres --periodic lateral",                            // DEM has no periodic sides yet
-                      "--spheres --periodic all",
+                      "--spheres --periodic all",                                // DEM has a floor and a plate
                       "--plates --bogus"));
 
-TEST(MkmediumCli, PeriodicSpheresAreRefusedWithTheReason) {
+TEST(MkmediumCli, FullyPeriodicSpheresAreRefusedWithTheReason) {
   const std::string path = tmp("periodic_spheres.vdb");
   fs::remove(path);
-  const Result r = mkmedium("--spheres --periodic lateral -o " + path);
+  const Result r = mkmedium("--spheres --periodic all -o " + path);
   EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(r.err, "mkmedium: --periodic is not available for --spheres yet\n");
+  EXPECT_EQ(r.err, "mkmedium: --periodic all is not available for --spheres (the DEM column has a floor and a plate): "
+                   "use lateral\n");
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(tmp("periodic_spheres.spheres.csv")));
+}
+
+TEST(MkmediumCli, LaterallyPeriodicSphereColumnIsOnTarget) {
+  // The small DEM bed of SphereColumnIsVoxelisedOnTarget with periodic sides: no wall layer, so a
+  // denser target; the spheres crossing a side are voxelised on both.
+  const std::string path = tmp("spheres_periodic.vdb");
+  const Result r = mkmedium("--spheres --sphere-count 150 --diameter 1mm:1.6mm --size 6mm,6mm,4mm --porosity 0.42 "
+                            "--dx 0.1mm --periodic lateral -q -o " + path);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium m = poresph::readMedium(path);
+  EXPECT_EQ(m.particles.periodic, (std::array<bool, 3>{true, true, false}));
+  EXPECT_NEAR(m.info.porosity, 0.42, 0.005);
+  const auto params = nlohmann::json::parse(m.info.generator_params);
+  EXPECT_EQ(params.at("periodic"), "lateral");
+  EXPECT_TRUE(params.at("spheres").at("periodic_sides").get<bool>());
+  EXPECT_NEAR(params.at("spheres").at("porosity_column").get<double>(), m.info.porosity, 0.003);
 }
 
 TEST(MkmediumCli, PeriodicAxesAreRecordedAndBoundaryLayersKept) {

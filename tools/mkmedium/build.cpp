@@ -125,6 +125,7 @@ void spheres(Options& o, Built& b) {
   s.box_x = b.mask.dims[0] * o.dx;
   s.box_y = b.mask.dims[1] * o.dx;
   s.column_height = b.mask.dims[2] * o.dx;
+  s.periodic_sides = o.periodic == Periodic::Lateral;  // main() refuses `all`: floor and plate stay
   s.seed = o.seed;
   if (o.porosity) s.target_porosity = *o.porosity;
   std::string auto_note;
@@ -146,12 +147,12 @@ void spheres(Options& o, Built& b) {
   std::vector<g::Sphere> moved = r.spheres;
   for (auto& sp : moved)
     for (int a = 0; a < 3; ++a) sp.centre[a] -= r.column_lo[a];  // column lo -> lattice origin
-  g::addSpheres(b.mask, 3, moved);
+  g::addSpheres(b.mask, 3, moved, o.periodic_axes);
   const double nvox = g::porosity(b.mask);
   b.params["spheres"] = {
       {"count", s.count}, {"count_automatic", o.auto_sphere_count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
       {"lognormal_sigma", s.lognormal_sigma}, {"box_x", s.box_x}, {"box_y", s.box_y},
-      {"column_z0", s.column_z0}, {"column_height", s.column_height},
+      {"column_z0", s.column_z0}, {"column_height", s.column_height}, {"periodic_sides", s.periodic_sides},
       {"target_porosity", s.target_porosity}, {"porosity_tolerance", s.porosity_tolerance},
       {"density", s.density}, {"gravity", s.gravity}, {"normal_stiffness", r.normal_stiffness},
       {"impact_overlap", s.impact_overlap}, {"tangential_ratio", s.tangential_ratio},

@@ -89,7 +89,8 @@ int run(int argc, char** argv) {
   app.add_option("--h-factor", o.h_factor, "flood-fill connectivity: sites joined when r < 2 h, h = h-factor dx")
       ->capture_default_str();
   app.add_option("--periodic", periodic,
-                 "faces the shapes wrap across: none, lateral (all but the gradient axis) or all (plates, inline)")
+                 "faces the shapes wrap across: none, lateral (all but the gradient axis; spheres: periodic DEM sides) "
+                 "or all (plates, inline)")
       ->capture_default_str();
   app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
@@ -143,8 +144,8 @@ int run(int argc, char** argv) {
   else if (periodic == "lateral") o.periodic = mkmedium::Periodic::Lateral;
   else if (periodic == "all") o.periodic = mkmedium::Periodic::All;
   else throw BadInput("--periodic: '" + periodic + "' is not one of none, lateral, all");
-  if (o.mode == Mode::Spheres && o.periodic != mkmedium::Periodic::None)
-    throw BadInput("--periodic is not available for --spheres yet");
+  if (o.mode == Mode::Spheres && o.periodic == mkmedium::Periodic::All)
+    throw BadInput("--periodic all is not available for --spheres (the DEM column has a floor and a plate): use lateral");
 
   o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
