@@ -9,6 +9,9 @@
 //       Jacobi-CG operator instead of the lattice multigrid one; tol= CG's relative residual).
 //   bench steady sites=100 threads=2 general=0|1 tol=1e-10
 //       solveSteady on a porous sites^3 column (n ~ 0.45), timed (general=1: the assembled path).
+//   bench tensor sites=0 threads=2 general=0|1 tol=1e-10
+//       solveTensor (three periodic cell problems) on the paper's column (sites=N: an N^3 one),
+//       timed, with peak memory per fluid particle.
 //   bench stream threads=2 mb=256
 //       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1 runs=1
@@ -45,6 +48,7 @@ int main(int argc, char** argv) {
     if (mode == "stream") return runStream(args);
     if (mode == "steady") return runSteady(args);
     if (mode == "implicit") return runImplicit(args);
+    if (mode == "tensor") return runTensor(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200] [float=0|1]\n"
                          "                  [factor=50] [general=0|1] [tol=1e-6]\n"
                          "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6]\n"
@@ -52,6 +56,7 @@ int main(int argc, char** argv) {
                          "       bench paper [threads=2] [path=lattice|general] [tv=0.2] [float=0|1] [runs=1]\n"
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2] [general=0|1] [tol=1e-10]\n"
+                         "       bench tensor [sites=0] [threads=2] [general=0|1] [tol=1e-10]\n"
                          "(see the comment at the top of tools/bench/bench.cpp)\n");
     return 2;
   } catch (const std::exception& e) {

@@ -71,6 +71,7 @@ int runPaper(const Args& a);     // bench_heun.cpp
 int runStream(const Args& a);    // bench_heun.cpp
 int runSteady(const Args& a);    // bench_linear.cpp
 int runImplicit(const Args& a);  // bench_linear.cpp
+int runTensor(const Args& a);    // bench_linear.cpp
 /// ops path=implicit: BDF2 steps on the ops column (bench_linear.cpp).
 int runOpsImplicit(const Args& a);
 

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "bench_common.hpp"
+#include "poresph/tensor.hpp"
 #include "poresph/connectivity.hpp"
 #include "poresph/discretisation.hpp"
 #include "poresph/fit.hpp"
@@ -54,6 +55,31 @@ int runSteady(const Args& a) {
               r.wall_seconds, cpu, peakRssBytes() / 1e6, rss0 / 1e6);
   std::printf("  connectivity %.3f s, set-up %.3f s, solve %.3f s, flux %.3f s; %.0f bytes per fluid particle\n",
               r.connectivity_seconds, r.setup_seconds, r.solve_seconds, r.flux_seconds, peakRssBytes() / double(open));
+  return 0;
+}
+
+int runTensor(const Args& a) {
+  // The paper's column by default; sites=N: an N^3 one. The sphere pattern is not periodic, so
+  // the wrap has a seam: the speed is what is measured here.
+  const int n = int(get(a, "sites", 0));
+  const auto set = n > 0 ? porousColumn(n, n, n, 0.45, 7) : porousColumn(60, 60, 88, 0.45, 7);
+  poresph::TensorSettings s;
+  s.threads = int(get(a, "threads", 2));
+  s.general_path = get(a, "general", 0) != 0;
+  s.tolerance = get(a, "tol", s.tolerance);
+  const double rss0 = peakRssBytes();
+  const double cpu0 = cpuSeconds();
+  const poresph::TensorResult t = poresph::solveTensor(set, s);
+  const double cpu = cpuSeconds() - cpu0;
+  std::size_t fluid = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) fluid += set.kind[i] == poresph::Kind::Fluid ? 1 : 0;
+  std::printf("tensor on %s threads=%d (%s path, tol %g): principal tau %.6f %.6f %.6f, CG iterations %d %d %d, "
+              "wall %.3f s, CPU %.3f s, peak RSS %.1f MB (%.1f MB with the particle set only), %.0f bytes per fluid "
+              "particle\n",
+              n > 0 ? (std::to_string(n) + "^3 sites").c_str() : "the paper's column", s.threads,
+              t.lattice_path ? "lattice" : "general", s.tolerance, t.principal_tau[0], t.principal_tau[1],
+              t.principal_tau[2], t.iterations[0], t.iterations[1], t.iterations[2], t.wall_seconds, cpu,
+              peakRssBytes() / 1e6, rss0 / 1e6, peakRssBytes() / double(fluid));
   return 0;
 }
 

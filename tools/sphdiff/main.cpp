@@ -56,11 +56,16 @@ void installProgress(Options& o) {
   };
 }
 
+bool lateralPeriodic(const ParticleSet& p) {
+  bool periodic = true;
+  for (int a = 0; a < p.dim; ++a)
+    if (a != p.axis) periodic = periodic && p.periodic[std::size_t(a)];
+  return periodic;
+}
+
 // --lateral and --tensor against what the file says of its geometry.
 void applyPeriodicity(Options& o, const ParticleSet& p) {
-  bool file_lateral = true;
-  for (int a = 0; a < p.dim; ++a)
-    if (a != p.axis) file_lateral = file_lateral && p.periodic[std::size_t(a)];
+  const bool file_lateral = lateralPeriodic(p);
   const bool periodic = o.lateral.empty() ? file_lateral : o.lateral == "periodic";
   for (int a = 0; a < p.dim; ++a) o.analysis.transient.wrap[std::size_t(a)] = a != p.axis && periodic;
   o.lateral_seamed = periodic && !file_lateral;
@@ -124,8 +129,9 @@ int runMedium(Options& o) {
   }
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
-  s.refuse_closed = m.info.flood_filled;
   applyPeriodicity(o, m.particles);
+  // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.
+  s.refuse_closed = m.info.flood_filled && !(o.lateral == "walls" && lateralPeriodic(m.particles));
   validateAnalysis(m.particles, s);
 
   const AnalysisResult r = analyse(m.particles, s);
