@@ -291,6 +291,11 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
          fs::create_directories(p.parent_path() / "sub" / "x_profiles.csv");
        }},
       {"reportnotutf8", "--report \"$(printf '{dir}/\\377.json')\"", "UTF-8", good},
+      // Periodic faces where they cannot apply.
+      {"tensornotperiodic", "--tensor", "--tensor needs a medium periodic along every axis", good},
+      {"lateralbad", "--lateral sideways", "--lateral", good},
+      {"lateralempty", "--lateral ''", "--lateral", good},
+      {"floatperiodic", "--lateral periodic --float-state", "single-precision", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);
          m.info.flood_filled = true;
@@ -310,6 +315,50 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
     EXPECT_EQ(r.out, "") << c.name;
     EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "sub"}).empty()) << c.name << ": wrote output";
   }
+}
+
+// A medium periodic along x and y (the disc does not cross a face, so the pattern tiles): the
+// lateral faces default to periodic, the tensor is reported, and walls give another steady tau.
+TEST(SphdiffCli, PeriodicMediumReportsTheTensorAndItsLateralFaces) {
+  const fs::path dir = freshDir("periodic");
+  poresph::Medium m = smallMedium();
+  m.particles.periodic = {true, true, false};
+  poresph::writeMedium((dir / "medium.vdb").string(), m);
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --tensor --integrator bdf2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  EXPECT_EQ(j["settings"]["lateral"], "periodic");
+  EXPECT_EQ(j["settings"]["lateral_seamed"], false);
+  EXPECT_EQ(j["medium"]["periodic_axes"], "xy");
+  const auto& t = j["tensor"];
+  ASSERT_TRUE(t.is_object());
+  EXPECT_EQ(t["seamed"], false);
+  ASSERT_EQ(t["d_p"].size(), 2u);
+  // The disc is symmetric under x -> -x about its centre: no off-diagonal term.
+  EXPECT_NEAR(t["d_p"][0][1].get<double>(), 0.0, 1e-9);
+  EXPECT_NEAR(t["symmetry_defect"].get<double>(), 0.0, 1e-8);
+  // The periodic column (two cells long) reads the open-sided tau_yy up to its ends.
+  const double periodic_ss = j["tau_steady"], open_sided = t["open_sided_tau"][1];
+  EXPECT_NEAR(periodic_ss, open_sided, 0.03 * open_sided);
+  EXPECT_NE(r.out.find("principal tau"), std::string::npos) << r.out;
+
+  const RunResult w = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --lateral walls --integrator bdf2");
+  ASSERT_EQ(w.status, 0) << w.err;
+  const auto jw = nlohmann::json::parse(slurp(dir / "report.json"));
+  EXPECT_EQ(jw["settings"]["lateral"], "walls");
+  EXPECT_TRUE(jw["tensor"].is_null());
+  EXPECT_GT(std::abs(jw["tau_steady"].get<double>() - periodic_ss), 1e-4);
+}
+
+TEST(SphdiffCli, PeriodicFacesOnANonPeriodicFileAreReportedAsSeamed) {
+  const fs::path dir = freshDir("seamed");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --lateral periodic");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  EXPECT_EQ(j["settings"]["lateral"], "periodic");
+  EXPECT_EQ(j["settings"]["lateral_seamed"], true);
+  EXPECT_NE(r.out.find("seam"), std::string::npos) << r.out;
 }
 
 TEST(SphdiffCli, FloatStateGivesTheSameTauToAboutTenToTheMinusFive) {

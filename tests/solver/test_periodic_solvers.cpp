@@ -211,3 +211,21 @@ TEST(Tensor, LaminateColumnsReadOpenSidedWithPeriodicSidesAndConfinedBetweenWall
 }
 
 }  // namespace
+
+namespace {
+
+// A solid row across the cell: no path along y, so tau along y is infinite (not NaN, not huge),
+// while along x the cell is a set of open channels.
+TEST(Tensor, AxisWithoutAPercolatingPathHasInfiniteTau) {
+  const ParticleSet cell = latticeColumn(2, {12, 10, 1}, kDx, 1, [](int, int j, int) { return j == 4; }, {}, 0);
+  const poresph::TensorResult t = poresph::solveTensor(cell);
+  EXPECT_TRUE(std::isinf(t.principal_tau[1]));
+  EXPECT_TRUE(std::isinf(t.open_sided_tau[1]));
+  EXPECT_TRUE(std::isinf(t.confined_tau[1]));
+  EXPECT_TRUE(std::isfinite(t.principal_tau[0]));
+  EXPECT_NEAR(t.axis_angle_deg[1], 0.0, 1e-6);  // the blocked direction is the gradient axis
+  for (int b = 0; b < 2; ++b)
+    for (int a = 0; a < 2; ++a) EXPECT_FALSE(std::isnan(t.tau[b][a])) << b << a;
+}
+
+}  // namespace
