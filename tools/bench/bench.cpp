@@ -14,10 +14,11 @@
 //       timed, with peak memory per fluid particle.
 //   bench stream threads=2 mb=256
 //       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
-//   bench paper threads=2 path=lattice tv=0.2 float=0|1 runs=1
+//   bench paper threads=2 path=lattice tv=0.2 float=0|1 runs=1 lateral=walls|periodic
 //       the paper's 3-D column: 60 x 60 x 88 sites of 0.2 mm, n ~ 0.45, h = dx, beta = 0.125,
 //       a full runTransient to T_v = 0.2 (12,391 Heun steps: 88 sites make L = 17.6 mm), `runs`
-//       times, with the wall times' minimum, median and maximum.
+//       times, with the wall times' minimum, median and maximum (lateral=periodic: the lateral
+//       faces wrapped, which on the lattice runs Heun on the operator's sweep).
 //   bench implicit threads=1 integrator=bdf2|cn factors=10,50,200 | spt=50,100,200 tol=1e-6 heun=1 tv=0.2
 //                  sites=0 general=0|1
 //       the paper's column (sites=N: the N^3 column of the steady mode; general=1: the assembled
@@ -53,7 +54,7 @@ int main(int argc, char** argv) {
                          "                  [factor=50] [general=0|1] [tol=1e-6]\n"
                          "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6]\n"
                          "                      [heun=1] [tv=0.2] [sites=0] [general=0|1]\n"
-                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2] [float=0|1] [runs=1]\n"
+                         "       bench paper [threads=2] [path=lattice|general] [tv=0.2] [float=0|1] [runs=1] [lateral=walls|periodic]\n"
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2] [general=0|1] [tol=1e-10]\n"
                          "       bench tensor [sites=0] [threads=2] [general=0|1] [tol=1e-10]\n"

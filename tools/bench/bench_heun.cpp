@@ -182,6 +182,9 @@ int runPaper(const Args& a) {
   s.general_path = a.count("path") && a.at("path") == "general";
   s.single_precision = get(a, "float", 0) != 0;
   s.output_tv = {get(a, "tv", 0.2)};
+  const std::string lateral = a.count("lateral") ? a.at("lateral") : "walls";
+  if (lateral != "walls" && lateral != "periodic") throw std::invalid_argument("lateral must be walls or periodic");
+  s.wrap = {lateral == "periodic", lateral == "periodic", false};
   const long runs = long(get(a, "runs", 1));
   if (runs < 1) throw std::invalid_argument("runs must be >= 1");
   // Each run from scratch; the details below are the last run's, the spread is over all of them
@@ -196,8 +199,9 @@ int runPaper(const Args& a) {
     walls.push_back(r.wall_seconds);
     if (runs > 1) std::printf("run %ld: wall %.3f s\n", k + 1, r.wall_seconds);
   }
-  std::printf("paper column 60x60x88: path=%s%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
-              r.lattice_path ? "lattice" : "general", s.single_precision && r.lattice_path ? " (float)" : "", s.threads,
+  std::printf("paper column 60x60x88: path=%s%s lateral=%s threads=%d open=%zu closed=%zu steps=%ld dt=%g s\n",
+              r.lattice_path ? "lattice" : "general", s.single_precision && r.lattice_path ? " (float)" : "",
+              lateral.c_str(), s.threads,
               r.n_fluid_open, r.n_fluid_closed, r.steps, r.dt);
   std::printf("  runTransient wall %.3f s (%.3f s per 1000 steps, %.3g interactions/s incl. setup)\n", r.wall_seconds,
               1000.0 * r.wall_seconds / double(r.steps), 2.0 * double(r.steps) * double(r.n_interactions) / r.wall_seconds);
