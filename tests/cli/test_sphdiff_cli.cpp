@@ -295,7 +295,6 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"tensornotperiodic", "--tensor", "--tensor needs a medium periodic along every axis", good},
       {"lateralbad", "--lateral sideways", "--lateral", good},
       {"lateralempty", "--lateral ''", "--lateral", good},
-      {"floatperiodic", "--lateral periodic --float-state", "single-precision", good},
       {"floodfilled", "", "flood_filled", [](const fs::path& p) {
          poresph::Medium m = smallMedium(false, true);
          m.info.flood_filled = true;

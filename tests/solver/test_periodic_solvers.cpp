@@ -86,25 +86,36 @@ TEST(Periodic, LatticeAndGeneralPathsAgree) {
     for (int a = 0; a < 3; ++a) EXPECT_NEAR(tl.d_p[b][a], tg.d_p[b][a], 1e-7) << b << a;
 }
 
-// Every transient integrator on a wrapped lattice against the general path's.
+// Every transient integrator on a wrapped lattice (Heun's stencil in double and float, in 3-D and
+// 2-D; BDF2's matrix-free CG) against the general path's.
 TEST(Periodic, TransientPathsAgree) {
-  const ParticleSet p = latticeColumn(3, {8, 9, 12}, kDx, 2, speckle);
-  for (poresph::Integrator scheme : {poresph::Integrator::Heun, poresph::Integrator::BDF2}) {
+  struct Case {
+    int dim;
+    poresph::Integrator scheme;
+    bool single;
+    double tolerance;
+  };
+  for (const Case k : {Case{3, poresph::Integrator::Heun, false, 1e-7}, Case{3, poresph::Integrator::Heun, true, 1e-5},
+                       Case{2, poresph::Integrator::Heun, false, 1e-7}, Case{3, poresph::Integrator::BDF2, false, 1e-7}}) {
+    const ParticleSet p = latticeColumn(k.dim, {8, 9, 12}, kDx, k.dim - 1, speckle);
+    const poresph::Integrator scheme = k.scheme;
     poresph::TransientSettings s;
     s.integrator = scheme;
-    s.wrap = {true, true, false};
+    s.single_precision = k.single;
+    s.wrap = {true, k.dim == 3, false};
     s.output_tv = {0.05, 0.2};
     s.snapshot_tv = {0.2};
     s.cg_tolerance = 1e-12;  // the two paths have different preconditioners
     const poresph::TransientResult l = poresph::runTransient(p, s);
     s.general_path = true;
+    s.single_precision = false;
     const poresph::TransientResult g = poresph::runTransient(p, s);
     EXPECT_TRUE(l.lattice_path);
     EXPECT_FALSE(g.lattice_path);
     ASSERT_EQ(l.snapshots.size(), 1u);
     double worst = 0.0;
     for (std::size_t i = 0; i < p.size(); ++i) worst = std::max(worst, std::abs(l.snapshots[0][i] - g.snapshots[0][i]));
-    EXPECT_LT(worst, 1e-7) << int(scheme);
+    EXPECT_LT(worst, k.tolerance) << k.dim << "-D scheme " << int(scheme) << " float " << k.single;
     // Periodic faces differ from walls on this medium.
     s.wrap = {false, false, false};
     const poresph::TransientResult w = poresph::runTransient(p, s);
@@ -195,14 +206,26 @@ TEST(Tensor, LaminateColumnsReadOpenSidedWithPeriodicSidesAndConfinedBetweenWall
   const ParticleSet cell = latticeColumn(2, {lam.n, lam.n, 1}, kDx, 1, {}, d, 0);
   const poresph::TensorResult t = poresph::solveTensor(cell);
   ASSERT_GT(t.confined_tau[1], 1.2 * t.open_sided_tau[1]);  // the two readings are far apart
-  std::vector<double> walls, periodic;
+  std::vector<double> walls, periodic, lateral_periodic, lateral_walls;
   for (int periods : {2, 8}) {
     const int L = periods * lam.n;
     auto dc = [&](int i, int j, int k) { return j >= L ? 1.0 : d(i, j, k); };
     const ParticleSet col = latticeColumn(2, {lam.n, L, 1}, kDx, 1, {}, dc);
-    periodic.push_back(poresph::solveSteady(col, steadyWith(true, {true, false, false})).tau);
-    walls.push_back(poresph::solveSteady(col, steadyWith(true, {false, false, false})).tau);
+    const poresph::SteadyResult p = poresph::solveSteady(col, steadyWith(true, {true, false, false}));
+    const poresph::SteadyResult w = poresph::solveSteady(col, steadyWith(true, {false, false, false}));
+    periodic.push_back(p.tau);
+    walls.push_back(w.tau);
+    lateral_periodic.push_back(p.flux_direction[0]);
+    lateral_walls.push_back(w.flux_direction[0]);
+    EXPECT_EQ(p.flux_direction[1], 1.0);
   }
+  // With periodic sides the column carries the tensor's mean lateral flux, d_p,xy / d_p,yy per unit
+  // axial flux; between walls only what the ends turn sideways, fading as 1 / L.
+  const double lateral = t.d_p[0][1] / t.d_p[1][1];
+  EXPECT_GT(std::abs(lateral), 0.2);
+  EXPECT_NEAR(lateral_periodic[1], lateral, 0.01 * std::abs(lateral));
+  EXPECT_LT(std::abs(lateral_walls[1]), 0.1 * std::abs(lateral));
+  EXPECT_LT(std::abs(lateral_walls[1]), 0.5 * std::abs(lateral_walls[0]));
   // 8 W long: the ends' resistance (boundary layers of D = 1) has faded to a few 1e-3.
   EXPECT_NEAR(periodic[1], t.open_sided_tau[1], 0.005 * t.open_sided_tau[1]);
   EXPECT_NEAR(walls[1], t.confined_tau[1], 0.01 * t.confined_tau[1]);

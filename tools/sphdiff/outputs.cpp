@@ -218,7 +218,8 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
     j["steady"] = {{"connected", r.steady->connected},   {"flux", r.steady->flux},
                    {"flux_open", r.steady->flux_open},   {"porosity_open", r.steady->porosity_open},
                    {"iterations", r.steady->iterations}, {"residual", r.steady->residual},
-                   {"lattice_path", r.steady->lattice_path}, {"wall_seconds", r.steady->wall_seconds}};
+                   {"lattice_path", r.steady->lattice_path}, {"wall_seconds", r.steady->wall_seconds},
+                   {"flux_direction", vector(r.steady->flux_direction, p.dim)}};
   else
     j["steady"] = nullptr;
 

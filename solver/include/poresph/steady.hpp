@@ -20,6 +20,7 @@
 ///   poresph::SteadyResult r = poresph::solveSteady(particles, s);
 ///   if (r.connected) use(r.tau);        // n_open J_open / J
 /// \endcode
+#include <array>
 #include <cstddef>
 
 #include "poresph/discretisation.hpp"
@@ -40,6 +41,10 @@ struct SteadyResult {
   double flux = 0.0;          ///< J_medium [mol/(m^2 s) per unit C_0], per total cross-section
   double flux_open = 0.0;     ///< J_open, same column with no solid
   double porosity_open = 0.0; ///< open fluid volume / column volume
+  /// The column's volume-mean flux vector over the axial flux (1 on the gradient axis): with
+  /// periodic lateral faces the lateral entries are the mean lateral flux an anisotropic medium
+  /// carries (d_p,ba / d_p,aa of the tensor for a long column); between walls they are ~0.
+  std::array<double, 3> flux_direction{0, 0, 0};
   int iterations = 0;         ///< CG iterations of the medium's solve
   double residual = 0.0;      ///< its final relative residual
   bool lattice_path = false;  ///< the matrix-free lattice solver ran (else the general sparse operator)

@@ -27,6 +27,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 struct FluxSolve {
   double flow = 0.0;  // mass per time into the outlet particles, per unit C_0
+  std::array<double, 3> pair_flux{0, 0, 0};  // Operator::pairFlux of the solution
   int iterations = 0;
   double residual = 0.0;
   double setup_seconds = 0.0, solve_seconds = 0.0, flux_seconds = 0.0;
@@ -50,6 +51,7 @@ FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
                              std::to_string(r.iterations) + " iterations");
   const auto t2 = Clock::now();
   out.flow = op.outletFlow(x);
+  out.pair_flux = op.pairFlux(x);
   out.flux_seconds = since(t2);
   return out;
 }
@@ -162,6 +164,9 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
     r.setup_seconds = f.setup_seconds;
     r.solve_seconds = f.solve_seconds;
     r.flux_seconds = f.flux_seconds;
+    if (f.pair_flux[std::size_t(p.axis)] != 0.0)
+      for (int b = 0; b < p.dim; ++b)
+        r.flux_direction[std::size_t(b)] = f.pair_flux[std::size_t(b)] / f.pair_flux[std::size_t(p.axis)];
     r.connected = r.flux > 0.0;
   }
   r.tau = r.connected ? r.porosity_open * r.flux_open / r.flux : std::numeric_limits<double>::infinity();

@@ -152,6 +152,24 @@ double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
   return flow;
 }
 
+std::array<double, 3> GeneralOperator::pairFlux(const Eigen::VectorXd& x) const {
+  const ParticleSet& p = *particles_;
+  const CubicSpline kernel(p.dim, h_);
+  std::array<double, 3> flux{0, 0, 0};
+  for (std::size_t r = 0; r < size(); ++r) {
+    const std::size_t i = sys_.particle[r];
+    const double Di = D_e_ * p.diffusivity[i];
+    cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+      const bool unknown = (*dynamic_)[j];
+      const double cj = unknown ? x[sys_.unknown[j]] : p.kind[j] == Kind::Inlet ? 1.0 : 0.0;
+      // A pair of unknowns is met from both ends, a pair with a held particle once.
+      const double vw = (unknown ? 0.5 : 1.0) * p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist);
+      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += vw * d[std::size_t(b)] * (cj - x[long(r)]);
+    });
+  }
+  return flux;
+}
+
 Eigen::VectorXd GeneralOperator::cellSource(int axis) const {
   const ParticleSet& p = *particles_;
   const CubicSpline kernel(p.dim, h_);

@@ -55,6 +55,7 @@ class GeneralOperator final : public Operator {
   const Eigen::VectorXd& inletSource() const override { return f_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;
+  std::array<double, 3> pairFlux(const Eigen::VectorXd& x) const override;
   Eigen::VectorXd cellSource(int axis) const override;
   std::array<double, 3> cellFlux(const Eigen::VectorXd& chi, int axis) const override;
   Eigen::VectorXd scatter(const std::vector<double>& c) const override;

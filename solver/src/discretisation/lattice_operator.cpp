@@ -204,6 +204,28 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
   return grid_->volume * flow;
 }
 
+std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const {
+  const ParticleSet& p = *particles_;
+  std::vector<std::uint8_t> held(sites(), 0);  // 1: a held particle at 0, 2: an inlet one at 1
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
+  const double dx = p.dx;
+  std::array<double, 3> flux{0, 0, 0};
+  for (long s = long(begin_); s < long(end_); ++s) {
+    if (diag_[s] < 0.0) continue;
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      const long j = grid_->image(s + nbr_[k].first);
+      const bool unknown = diag_[j] >= 0.0;
+      if (!unknown && held[std::size_t(j)] == 0) continue;  // no particle there
+      const double cj = unknown ? x[j] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
+      const double dc = (unknown ? 0.5 : 1.0) * (cj - x[s]);  // a pair of unknowns is met from both ends
+      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * dc;
+    }
+  }
+  for (double& v : flux) v *= grid_->volume;
+  return flux;
+}
+
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
   const double dx = particles_->dx;
   Eigen::VectorXd f = Eigen::VectorXd::Zero(long(sites()));

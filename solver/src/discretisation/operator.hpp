@@ -64,6 +64,10 @@ class Operator {
   /// Mass per time into the outlet particles from the state x, inlet held at 1 [V C / s].
   virtual double outletFlow(const Eigen::VectorXd& x) const = 0;
 
+  /// (1/2) sum over interacting pairs (i, j), at least one an unknown, of V_i w_ij d_ij (C_j - C_i),
+  /// C = x on the unknowns and the steady problem's held values elsewhere (1 on inlets, else 0):
+  /// minus the column's volume times its mean flux vector [V C m / s].
+  virtual std::array<double, 3> pairFlux(const Eigen::VectorXd& x) const = 0;
   /// The homogenisation cell problem (every axis wrapped, every particle an unknown): with
   /// C = x_axis + chi, the steady state is  K chi = f  with this f (f_i = V_i sum_j w_ij d_ij,axis,
   /// d_ij the minimum-image displacement x_j - x_i).

@@ -13,6 +13,10 @@
 // padding; the left neighbour of x = 0 is the previous row's padding. One padding row on each side
 // in y and one padding plane on each side in z. Every array is 64-byte aligned, so the row
 // kernels run on whole aligned vectors.
+// Periodic x or y (the lateral faces of a column along z; the 2-D plane): the padding sites are
+// ghosts holding the opposite face's values, refilled whenever a plane of C or C~ is complete, so
+// the kernels run unchanged. With x wrapped, each row keeps its own left ghost at x = 0 (real
+// sites at 1 .. nx), so that no ghost lives in another row's or ring slot's memory.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -173,6 +177,24 @@ PORESPH_INLINE void updateRow3(const T* __restrict hb, const T* __restrict ht, c
   }
 }
 
+// Ghosts of periodic faces (see the layout above): row ghosts x = 0 and gx - 1 from the opposite
+// real sites, then whole ghost rows 0 and ny - 1 from the opposite real rows.
+template <class A>
+PORESPH_INLINE void fillRowGhosts(A* row, long gx) {
+  row[0] = row[gx - 2];
+  row[gx - 1] = row[1];
+}
+
+template <class A>
+PORESPH_INLINE void fillPlaneGhosts(A* plane, long sx, long ny, long gx, bool wx, bool wy) {
+  if (wx)
+    for (long y = 0; y < ny; ++y) fillRowGhosts(plane + sx * y, gx);
+  if (wy) {
+    std::copy_n(plane + sx * (ny - 2), sx, plane);
+    std::copy_n(plane + sx, sx, plane + sx * (ny - 1));
+  }
+}
+
 /// One plane step of the 3-D wavefront (see LatticeStepper::Wavefront): sums of C on the plane
 /// above, the predictor on the own plane and the sums of its C~, the corrector on the plane below,
 /// interleaved by chunks of rows. A null pointer skips a pass (padding planes, the block's ends).
@@ -190,6 +212,8 @@ struct PlaneStep {
   const T *qb, *qa, *qk, *qc;  // corrector: H of C~ below and above, K, C~, codes -> C in place
   const Code* qdg;
   T* out;
+  long gx;         // periodic faces: the row's sites with their ghosts,
+  bool wx, wy;     // and which faces wrap (C~ and C get their ghosts here)
 };
 
 // Rows per chunk of the interleaved passes: long enough loops to amortise their set-up, short
@@ -197,24 +221,43 @@ struct PlaneStep {
 constexpr long kChunkRows = 8;
 
 template <class T>
+PORESPH_INLINE void predictRows(const PlaneStep<T>& p, long a, long b) {
+  const long o = p.sx * a, n = p.sx * (b - a);
+  if (p.copy)
+    std::copy_n(p.c + o, n, p.ct + o);
+  else
+    updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
+  if (p.wx)
+    for (long y = a; y < b; ++y) fillRowGhosts(p.ct + p.sx * y, p.gx);
+}
+
+template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
   const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
+  if (p.ct && p.wy) {
+    // C~'s ghost rows before the interleaved passes read them: its first and last real rows now
+    // (and again, with the same bits, in the loop).
+    if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, 1, 2);
+    predictRows(p, 1, 2);
+    if (last - 1 > 1) {
+      if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, last - 1, last);
+      predictRows(p, last - 1, last);
+    }
+    std::copy_n(p.ct + sx * (last - 1), sx, p.ct);
+    std::copy_n(p.ct + sx, sx, p.ct + sx * last);
+  }
   for (long a = 1; a < last; a += kChunkRows) {
     // Rows [a, b) of the plane above and the own plane, then the lagging rows [la, lb) of C~'s
     // sums and the corrector (row y needs C~ of row y + 1). Each pass is one loop over the rows'
     // sites, padding included: held and empty sites keep their value through the same arithmetic.
     const long b = std::min(a + kChunkRows, last), la = std::max(1L, a - 1), lb = b == last ? last : b - 1;
-    const long o = sx * a, n = sx * (b - a), lo = sx * la, ln = sx * (lb - la);
+    const long lo = sx * la, ln = sx * (lb - la);
     if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, a, b);
-    if (p.ct) {
-      if (p.copy)
-        std::copy_n(p.c + o, n, p.ct + o);
-      else
-        updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
-    }
+    if (p.ct) predictRows(p, a, b);
     if (p.hct) sumsRows(p.ct, sx, p.hct, p.kct, p.w, la, lb);
     if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
+  if (p.out) fillPlaneGhosts(p.out, sx, p.ny, p.gx, p.wx, p.wy);
 }
 
 template <class T>
@@ -265,14 +308,18 @@ class LatticeStepper final : public Stepper {
     const LatticeGrid& grid = *d.lattice();
     const long gx = grid.dims[0], gy = grid.dims[1];
     const bool planar = grid.dims[2] == 1;
-    stride_ = (gx - 1 + kLanes - 1) / kLanes * kLanes;  // at least one padding site per row
+    if (grid.wrap[2] && !planar) throw std::logic_error("LatticeStepper: the stencil wraps x and y only");
+    wrap_ = {grid.wrap[0], grid.wrap[1]};
+    gx_ = gx;
+    // At least one padding site per row; two when x wraps (each row's own ghosts).
+    stride_ = (gx - (wrap_[0] ? 0 : 1) + kLanes - 1) / kLanes * kLanes;
     ny_ = gy;
     nz_ = grid.dims[2];
     plane_ = stride_ * ny_;
     const std::size_t cells = std::size_t(plane_ * nz_);
     // The box pads x on both sides; here x = 0 is the first real site and the row's tail pads it.
     site_ = grid.site;
-    for (std::int64_t& s : site_) s = s % gx - 1 + stride_ * (s / gx);
+    for (std::int64_t& s : site_) s = s % gx - (wrap_[0] ? 0 : 1) + stride_ * (s / gx);
     c_ = AlignedArray<T>(cells);
     code_ = AlignedArray<Code>(cells);
     std::fill_n(code_.data(), cells, kHeld);
@@ -282,6 +329,11 @@ class LatticeStepper final : public Stepper {
       present[std::size_t(site_[i])] = 1;
       if (d.unknowns()[i]) dynamic_.push_back(i);
     }
+    if (wrap_[0] || wrap_[1])
+      for (long z = 0; z < nz_; ++z) {
+        fillPlaneGhosts(c_.data() + plane_ * z, stride_, ny_, gx_, wrap_[0], wrap_[1]);
+        fillPlaneGhosts(present.data() + plane_ * z, stride_, ny_, gx_, wrap_[0], wrap_[1]);
+      }
     const std::vector<StencilOffset> stencil = interactionStencil(planar ? 2 : 3, 1.0);  // h <= dx: the 3^d cube
     for (std::size_t i : dynamic_) {
       const long s = site_[i];
@@ -341,12 +393,20 @@ class LatticeStepper final : public Stepper {
           wf.step(k % 2, weights(k, steps, dt, dt_last));
         }
       } else {
+        // A completed half step's ghosts, before the other half step reads them.
+        const auto refill = [&](T* a) {
+          if (!wrap_[0] && !wrap_[1]) return;
+          if (id == 0) fillPlaneGhosts(a, stride_, ny_, gx_, wrap_[0], wrap_[1]);
+          barrier.wait();
+        };
         for (long k = 0; k < steps; ++k) {
           const Weights<T> w = weights(k, steps, dt, dt_last);
           sweep2(id, nt, c_.data(), ct_.data(), w, false);
           barrier.wait();
+          refill(ct_.data());
           sweep2(id, nt, ct_.data(), c_.data(), w, true);
           barrier.wait();
+          refill(c_.data());
         }
       }
     }
@@ -406,6 +466,7 @@ class LatticeStepper final : public Stepper {
         if (needed(z)) {
           PlaneStep<T> p{};
           p.sx = sx_, p.ny = ny_, p.w = w;
+          p.gx = s_.gx_, p.wx = s_.wrap_[0], p.wy = s_.wrap_[1];
           p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
           planeStep(p);
         }
@@ -414,6 +475,7 @@ class LatticeStepper final : public Stepper {
       for (long z = zlo; z <= zhi; ++z) {
         PlaneStep<T> p{};
         p.sx = sx_, p.ny = ny_, p.w = w;
+        p.gx = s_.gx_, p.wx = s_.wrap_[0], p.wy = s_.wrap_[1];
         if (needed(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
         if (needed(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
@@ -457,6 +519,8 @@ class LatticeStepper final : public Stepper {
   };
 
   long stride_ = 0, ny_ = 0, nz_ = 0, plane_ = 0;  // row stride, rows and planes (padding included)
+  long gx_ = 0;                                      // the box's sites per row, padding included
+  std::array<bool, 2> wrap_{false, false};           // x, y periodic (ghosts in the padding)
   std::vector<std::int64_t> site_;                          // particle -> dense site
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;
@@ -475,7 +539,6 @@ class LatticeStepper final : public Stepper {
 
 std::unique_ptr<Stepper> makeLatticeStepper(const Discretisation& d, const std::vector<double>& c,
                                            bool single_precision) {
-  if (d.settings().wrapsAny()) throw std::logic_error("makeLatticeStepper: the stencil has no periodic faces");
   if (single_precision) return std::make_unique<LatticeStepper<float>>(d, c, d.threads());
   return std::make_unique<LatticeStepper<double>>(d, c, d.threads());
 }

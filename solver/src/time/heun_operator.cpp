@@ -1,5 +1,5 @@
-// Heun over the Operator interface, for the lattice operator with wrapped axes (M = I): the
-// wavefront stencil of heun_lattice.cpp has no periodic faces, the operator's sweep has.
+// Heun over the Operator interface, for the lattice operator of a 3-D set with z wrapped (M = I):
+// the wavefront stencil of heun_lattice.cpp walks z plane by plane and wraps x and y only.
 //   C~ = C + dt (b - K C),   C(t + dt) = (C + C~ + dt (b - K C~)) / 2,
 // each a single apply() (a = 1, s = -dt, base b scaled by dt); one thread team runs a batch.
 #include <stdexcept>

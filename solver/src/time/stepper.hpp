@@ -32,19 +32,19 @@ class Stepper {
   virtual long linearIterations() const { return 0; }
 };
 
-/// Heun on the lattice stencil (d.onLattice() must hold, no wrapped axis); float state when single_precision.
+/// Heun on the lattice stencil (d.onLattice() must hold; x and y may wrap, z only in 2-D); float
+/// state when single_precision.
 std::unique_ptr<Stepper> makeLatticeStepper(const Discretisation& d, const std::vector<double>& c,
                                            bool single_precision = false);
 
 /// Heun on the general sparse operator (any discretisation; the lattice one's set too).
 std::unique_ptr<Stepper> makeSparseStepper(const Discretisation& d, const std::vector<double>& c);
 
-/// Heun on the lattice operator's sweep (heun_operator.cpp): the lattice with wrapped axes.
+/// Heun on the lattice operator's sweep (heun_operator.cpp): a 3-D lattice with z wrapped.
 std::unique_ptr<Stepper> makeOperatorHeunStepper(const Discretisation& d, const std::vector<double>& c);
 
-/// Heun: the lattice stencil where the discretisation is a lattice without wrapped axes, the
-/// operator's sweep on a wrapped lattice (double only: std::invalid_argument for
-/// single_precision), else the sparse operator.
+/// Heun: the lattice stencil on a lattice discretisation, the operator's sweep where a 3-D one
+/// wraps z (double only: std::invalid_argument for single_precision), else the sparse operator.
 std::unique_ptr<Stepper> makeHeunStepper(const Discretisation& d, const std::vector<double>& c,
                                          bool single_precision = false);
 
