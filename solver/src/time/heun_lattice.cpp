@@ -234,9 +234,10 @@ PORESPH_INLINE void predictRows(const PlaneStep<T>& p, long a, long b) {
 template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
   const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
-  if (p.ct && p.wy) {
-    // C~'s ghost rows before the interleaved passes read them: its first and last real rows now
-    // (and again, with the same bits, in the loop).
+  const bool ends_first = p.ct && p.wy;
+  if (ends_first) {
+    // C~'s ghost rows before the interleaved passes read them: its first and last real rows now,
+    // so the loop below leaves them out.
     if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, 1, 2);
     predictRows(p, 1, 2);
     if (last - 1 > 1) {
@@ -252,8 +253,9 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
     // sites, padding included: held and empty sites keep their value through the same arithmetic.
     const long b = std::min(a + kChunkRows, last), la = std::max(1L, a - 1), lb = b == last ? last : b - 1;
     const long lo = sx * la, ln = sx * (lb - la);
-    if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, a, b);
-    if (p.ct) predictRows(p, a, b);
+    const long pa = ends_first ? std::max(a, 2L) : a, pb = ends_first ? std::min(b, last - 1) : b;
+    if (p.cn && pb > pa) sumsRows(p.cn, sx, p.hn, p.kn, p.w, pa, pb);
+    if (p.ct && pb > pa) predictRows(p, pa, pb);
     if (p.hct) sumsRows(p.ct, sx, p.hct, p.kct, p.w, la, lb);
     if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
