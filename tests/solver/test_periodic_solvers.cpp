@@ -249,6 +249,48 @@ TEST(Tensor, AxisWithoutAPercolatingPathHasInfiniteTau) {
   EXPECT_NEAR(t.axis_angle_deg[1], 0.0, 1e-6);  // the blocked direction is the gradient axis
   for (int b = 0; b < 2; ++b)
     for (int a = 0; a < 2; ++a) EXPECT_FALSE(std::isnan(t.tau[b][a])) << b << a;
+
+  // Circles whose lattice images touch in both directions: no path at all.
+  const ParticleSet closed = latticeColumn(2, {20, 20, 1}, kDx, 1, [](int i, int j, int) {
+    const double u = i % 10 + 0.5 - 5.0, v = j % 10 + 0.5 - 5.0;
+    return u * u + v * v < 4.75 * 4.75;
+  }, {}, 0);
+  const poresph::TensorResult none = poresph::solveTensor(closed);
+  EXPECT_TRUE(std::isinf(none.principal_tau[0]));
+  EXPECT_TRUE(std::isinf(none.principal_tau[1]));
+}
+
+}  // namespace
+
+namespace {
+
+// Simple cubic spheres and the 2-D square circle array: cubic symmetry makes the tensor
+// isotropic, and a column with periodic sides, several cells long, reads its diagonal. (Spheres
+// of radius 4.75 at pitch 10, 2 x 2 x 8 cells: tensor 1.4562, periodic column 1.4471, as an
+// independent solve of the same operator gives in issue 14.)
+TEST(Tensor, CubicArraysAreIsotropicAndTheirPeriodicColumnReadsTheDiagonal) {
+  for (int dim : {2, 3}) {
+    const int pitch = 10;
+    const double radius = dim == 3 ? 4.75 : 4.0;  // solid fraction 0.45 in 3-D, 0.50 in 2-D
+    auto solid = [&](int i, int j, int k) {
+      const double u = i % pitch + 0.5 - pitch / 2.0, v = j % pitch + 0.5 - pitch / 2.0,
+                   w = dim == 3 ? k % pitch + 0.5 - pitch / 2.0 : 0.0;
+      return u * u + v * v + w * w < radius * radius;
+    };
+    const ParticleSet cell = latticeColumn(dim, {2 * pitch, 2 * pitch, 2 * pitch}, kDx, dim - 1, solid, {}, 0);
+    const poresph::TensorResult t = poresph::solveTensor(cell);
+    EXPECT_TRUE(t.lattice_path);
+    for (int b = 0; b < dim; ++b)
+      for (int a = 0; a < dim; ++a)
+        EXPECT_NEAR(t.d_p[b][a], a == b ? t.d_p[0][0] : 0.0, 1e-8) << dim << "-D " << b << a;
+    EXPECT_GT(t.principal_tau[0], 1.2);
+    std::array<int, 3> n{2 * pitch, 2 * pitch, 2 * pitch};
+    n[std::size_t(dim - 1)] = 8 * pitch;
+    const ParticleSet column = latticeColumn(dim, n, kDx, dim - 1, solid);
+    const double tau = poresph::solveSteady(column, steadyWith(false, {true, dim == 3, false})).tau;
+    // The ends (a fluid face against the reservoir) fade as 1 / length: 8 cells leave about 1 %.
+    EXPECT_NEAR(tau, t.open_sided_tau[std::size_t(dim - 1)], 0.015 * tau) << dim << "-D";
+  }
 }
 
 }  // namespace

@@ -12,7 +12,8 @@
 ///   tau = d_p^-1 (of d_p's symmetric part), principal values and axes by eigen-decomposition.
 /// Boundary particles, if any, are ignored. A set whose geometry is not periodic along some axis
 /// (ParticleSet::periodic) is wrapped anyway, with a seam: `seamed` says so.
-/// An axis without a percolating path has a zero principal d_p: its tau is +infinity.
+/// A direction without a percolating path has a zero principal d_p: its tau is +infinity (any
+/// principal d_p below 1e-6, i.e. tau above 10^6, is taken as such).
 ///
 /// \code
 ///   poresph::TensorResult t = poresph::solveTensor(particles, {});

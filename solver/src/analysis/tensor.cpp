@@ -101,8 +101,9 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
 
   const Eigen::MatrixXd sym = 0.5 * (dp + dp.transpose());
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(sym);
-  // A principal d_p below the CG's resolution is a direction without a percolating path.
-  const double floor = 1e-9 * std::max(eig.eigenvalues().cwiseAbs().maxCoeff(), 1e-300);
+  // d_p is relative to free solution, so a percolating direction has d_p of order 1 / tau; below
+  // 1e-6 (tau above 10^6) it is what the singular system's shift leaves where no path exists.
+  constexpr double floor = 1e-6;
   Eigen::VectorXd inv(dim);
   for (int k = 0; k < dim; ++k) inv[k] = eig.eigenvalues()[k] > floor ? 1.0 / eig.eigenvalues()[k] : kInf;
   // Ascending tau = descending d_p: Eigen sorts eigenvalues ascending.
