@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <vector>
 
 #include "lattice_column.hpp"
@@ -290,6 +291,80 @@ TEST(Tensor, CubicArraysAreIsotropicAndTheirPeriodicColumnReadsTheDiagonal) {
     const double tau = poresph::solveSteady(column, steadyWith(false, {true, dim == 3, false})).tau;
     // The ends (a fluid face against the reservoir) fade as 1 / length: 8 cells leave about 1 %.
     EXPECT_NEAR(tau, t.open_sided_tau[std::size_t(dim - 1)], 0.015 * tau) << dim << "-D";
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Walls on the cell faces of simple cubic spheres are mirror planes of the medium: with mirror
+// images the walled column must read exactly what the periodic one reads (the periodic solution is
+// symmetric about those planes), on every path; plain walls read 4.6 % more (issue 14: 1.514
+// against 1.447 from an independent solve).
+TEST(Mirror, WallsOnSymmetryPlanesReadAsPeriodicFaces) {
+  const int pitch = 10;
+  auto solid = [&](int i, int j, int k) {
+    const double u = i % pitch + 0.5 - pitch / 2.0, v = j % pitch + 0.5 - pitch / 2.0, w = k % pitch + 0.5 - pitch / 2.0;
+    return u * u + v * v + w * w < 4.75 * 4.75;
+  };
+  const ParticleSet column = latticeColumn(3, {2 * pitch, 2 * pitch, 8 * pitch}, kDx, 2, solid);
+  for (bool general : {false, true}) {
+    poresph::SteadySettings s = steadyWith(general, {true, true, false});
+    const double periodic = poresph::solveSteady(column, s).tau;
+    s.wrap = {false, false, false};
+    const double walls = poresph::solveSteady(column, s).tau;
+    s.mirror = {true, true, false};
+    const poresph::SteadyResult m = poresph::solveSteady(column, s);
+    EXPECT_EQ(m.lattice_path, !general);
+    EXPECT_NEAR(m.tau, periodic, 1e-8 * periodic) << "general " << general;
+    EXPECT_NEAR(periodic, 1.4471, 1e-4);
+    EXPECT_NEAR(walls, 1.514, 2e-3);
+  }
+}
+
+TEST(Mirror, TransientMirrorEqualsPeriodicOnASymmetricMedium) {
+  // Mirror-symmetric in x and y about the box's faces: a pattern that is even about the centre
+  // planes of a periodic cell and is cut there.
+  auto solid = [](int i, int j, int k) {
+    const int u = std::min(i, 11 - i), v = std::min(j, 9 - j);
+    return ((u * 7 + v * 3 + k * 5) % 11) < 4;
+  };
+  for (int dim : {3, 2}) {
+    const ParticleSet p = latticeColumn(dim, {12, 10, 14}, kDx, dim - 1, solid);
+    for (poresph::Integrator scheme : {poresph::Integrator::Heun, poresph::Integrator::BDF2}) {
+      for (bool single : {false, true}) {
+        if (single && scheme != poresph::Integrator::Heun) continue;
+        poresph::TransientSettings s;
+        s.integrator = scheme;
+        s.single_precision = single;
+        s.cg_tolerance = 1e-12;
+        s.output_tv = {0.1};
+        s.snapshot_tv = {0.1};
+        s.mirror = {true, dim == 3, false};
+        const poresph::TransientResult m = poresph::runTransient(p, s);
+        // The periodic cell of the mirrored medium is twice as wide: build it and compare.
+        const ParticleSet doubled = latticeColumn(dim, {24, dim == 3 ? 20 : 10, 14}, kDx, dim - 1,
+                                                  [&](int i, int j, int k) {
+                                                    return solid(i < 12 ? i : 23 - i, j < 10 ? j : 19 - j, k);
+                                                  });
+        s.mirror = {false, false, false};
+        s.wrap = {true, dim == 3, false};
+        s.single_precision = false;
+        const poresph::TransientResult w = poresph::runTransient(doubled, s);
+        // Match particles by position.
+        std::map<std::array<long, 3>, double> at;
+        for (std::size_t i = 0; i < doubled.size(); ++i)
+          at[{std::lround(doubled.position[i][0] / kDx * 2), std::lround(doubled.position[i][1] / kDx * 2),
+              std::lround(doubled.position[i][2] / kDx * 2)}] = w.snapshots[0][i];
+        double worst = 0.0;
+        for (std::size_t i = 0; i < p.size(); ++i)
+          worst = std::max(worst, std::abs(m.snapshots[0][i] - at.at({std::lround(p.position[i][0] / kDx * 2),
+                                                                       std::lround(p.position[i][1] / kDx * 2),
+                                                                       std::lround(p.position[i][2] / kDx * 2)})));
+        EXPECT_LT(worst, single ? 1e-5 : 1e-9) << dim << "-D scheme " << int(scheme) << " float " << single;
+      }
+    }
   }
 }
 

@@ -55,7 +55,15 @@ struct DiscretisationSettings {
   /// gradient axis has its boundary layers); a set without boundary particles may wrap every axis
   /// (the tensor's cell). Every particle must lie in the box along a wrapped axis.
   std::array<bool, 3> wrap{false, false, false};
+  /// Lateral axes whose faces are mirror planes: a particle near a face also interacts with the
+  /// mirror images of its neighbours across it, so a no-flux wall that is a symmetry plane of the
+  /// medium has the kernel support of the medium's interior (without them the wall drops the
+  /// support beyond it, which reads as extra resistance). Not with wrap on the same axis, nor on
+  /// the gradient axis; every particle must lie in the box along a mirrored axis.
+  std::array<bool, 3> mirror{false, false, false};
   bool wrapsAny() const { return wrap[0] || wrap[1] || wrap[2]; }
+  /// Some axis is wrapped or mirrored: the operator reaches across a face.
+  bool imagesAny() const { return wrapsAny() || mirror[0] || mirror[1] || mirror[2]; }
 };
 
 class Discretisation {

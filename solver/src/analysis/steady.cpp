@@ -60,8 +60,10 @@ FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
 /// C = (N - k) / (N + 1) on plane k, so only the last fluid plane (C = 1 / (N + 1)) feeds the
 /// first outlet plane, through every lattice offset that reaches it:
 ///   flow = V / (N + 1) sum_offsets w(offset) prod_lateral (n_a - |d_a|)
-/// (n_a along a wrapped lateral axis, where every site has all its neighbours).
-double openColumnFlowLinear(const ParticleSet& p, double D_e, double h, const std::array<bool, 3>& wrap) {
+/// (n_a along a wrapped or mirrored lateral axis, where every site has all its neighbours or
+/// their images).
+double openColumnFlowLinear(const ParticleSet& p, double D_e, double h, const std::array<bool, 3>& wrap,
+                            const std::array<bool, 3>& mirror) {
   const CubicSpline kernel(p.dim, h);
   const double lim = kernel.support() * (1.0 - kSupportTolerance), D = D_e;
   const double v = std::pow(p.dx, p.dim);
@@ -73,7 +75,10 @@ double openColumnFlowLinear(const ParticleSet& p, double D_e, double h, const st
     if (o.d[p.axis] != 1) continue;  // the offsets one plane downstream
     double pairs = 1.0;
     for (int a = 0; a < p.dim; ++a)
-      if (a != p.axis) pairs *= double(wrap[std::size_t(a)] ? n[a] : std::max(0L, n[a] - std::abs(o.d[a])));
+      if (a != p.axis) {
+        const bool images = wrap[std::size_t(a)] || mirror[std::size_t(a)];
+        pairs *= double(images ? n[a] : std::max(0L, n[a] - std::abs(o.d[a])));
+      }
     const double r = std::sqrt(double(o.r2)) * p.dx;
     if (r < lim) flow += v * v * pairDiffusivity(D, D) * kernel.F(r) * pairs;
   }
@@ -147,7 +152,7 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
     // At h <= dx only neighbouring planes interact and every particle's neighbourhood is symmetric
     // along the axis, so the solid-free column's steady state is exactly linear between the held
     // planes at -dx/2 (C = 1) and L + dx/2 (C = 0): no solve needed.
-    r.flux_open = openColumnFlowLinear(p, s.D_e, d.h(), s.wrap) / area;
+    r.flux_open = openColumnFlowLinear(p, s.D_e, d.h(), s.wrap, s.mirror) / area;
   } else {
     const ParticleSet open = openColumn(p, s.h_factor);
     SteadySettings os = s;

@@ -29,6 +29,7 @@ void requireSameDiscretisation(const DiscretisationSettings& built, const Discre
   if (built.exclude_closed != asked.exclude_closed)
     differ("exclude_closed", built.exclude_closed ? "true" : "false", asked.exclude_closed ? "true" : "false");
   if (built.wrap != asked.wrap) differ("wrap", axesText(built.wrap), axesText(asked.wrap));
+  if (built.mirror != asked.mirror) differ("mirror", axesText(built.mirror), axesText(asked.mirror));
 }
 
 std::string axesText(const std::array<bool, 3>& axes) {
@@ -38,10 +39,18 @@ std::string axesText(const std::array<bool, 3>& axes) {
   return t.empty() ? "none" : t;
 }
 
-void requireWrappable(const ParticleSet& p, const std::array<bool, 3>& wrap) {
+void requireWrappable(const ParticleSet& p, const std::array<bool, 3>& wrap, const std::array<bool, 3>& mirror) {
   for (int a = 0; a < 3; ++a) {
-    if (!wrap[std::size_t(a)]) continue;
     const std::string axis(1, "xyz"[a]);
+    if (mirror[std::size_t(a)]) {
+      if (wrap[std::size_t(a)]) fail("axis " + axis + " cannot be both wrapped and mirrored");
+      if (a >= p.dim) fail("cannot mirror axis " + axis + " of a " + std::to_string(p.dim) + "-D particle set");
+      if (a == p.axis) fail("cannot mirror the gradient axis " + axis + ": its ends are the boundary layers");
+      for (std::size_t i = 0; i < p.size(); ++i)
+        if (!(p.position[i][a] >= p.lo[a] && p.position[i][a] <= p.hi[a]))
+          fail("particle " + std::to_string(i) + " lies outside the box along the mirrored axis " + axis);
+    }
+    if (!wrap[std::size_t(a)]) continue;
     if (a >= p.dim) fail("cannot wrap axis " + axis + " of a " + std::to_string(p.dim) + "-D particle set");
     for (std::size_t i = 0; i < p.size(); ++i) {
       if (a == p.axis && p.kind[i] != Kind::Fluid)

@@ -18,9 +18,9 @@ void requireSameDiscretisation(const DiscretisationSettings& built, const Discre
 /// Throws unless D_e and h_factor are physically meaningful: 1e-16 <= D_e <= 1e-3 m^2/s (solids to
 /// gases) and 0 < h_factor <= 4 (a kernel reaching 8 dx already has thousands of neighbours).
 void requireMeaningful(const DiscretisationSettings& s);
-/// Throws unless every wrapped axis exists, holds every particle inside the box, and (the gradient
-/// axis) carries no boundary particles.
-void requireWrappable(const ParticleSet& particles, const std::array<bool, 3>& wrap);
+/// Throws unless every wrapped or mirrored axis exists and holds every particle inside the box, no
+/// axis is both, the gradient axis is not mirrored and is wrapped only without boundary particles.
+void requireWrappable(const ParticleSet& particles, const std::array<bool, 3>& wrap, const std::array<bool, 3>& mirror);
 /// "xz", or "none": the axes as messages and reports name them.
 std::string axesText(const std::array<bool, 3>& axes);
 /// A number as error messages show it (shortest stream form).

@@ -31,9 +31,9 @@ struct DisjointSets {
 
 namespace detail {
 
-Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const std::array<bool, 3>& wrap) {
+Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const Wrap& wrap) {
   const std::size_t n = particles.size();
-  detail::CellList cells(particles.position, particles.dim, 2.0 * h, wrapOf(particles, wrap));
+  detail::CellList cells(particles.position, particles.dim, 2.0 * h, wrap);
   DisjointSets sets(n);
   for (std::size_t i = 0; i < n; ++i)
     cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double) {

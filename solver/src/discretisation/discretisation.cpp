@@ -21,17 +21,17 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
   detail::requirePositive(s.h_factor, "h_factor");
   if (s.h_factor > 8.0)  // the solvers accept up to 4 (requireMeaningful); the flood fill up to 8
     throw std::invalid_argument("h_factor = " + detail::num(s.h_factor) + " must be at most 8");
-  detail::requireWrappable(p, s.wrap);
+  detail::requireWrappable(p, s.wrap, s.mirror);
   threads_ = detail::threadsFor(p.size(), detail::resolveThreads(s.threads));
   if (!s.general_path)
-    if (auto grid = detail::detectLattice(p, h(), s.D_e, s.wrap))
+    if (auto grid = detail::detectLattice(p, h(), s.D_e, s.wrap, s.mirror))
       lattice_ = std::make_unique<detail::LatticeGrid>(std::move(*grid));
   if (!lattice_)  // the cell list's minimum image sees one image of each neighbour
     for (int a = 0; a < p.dim; ++a)
       if (s.wrap[std::size_t(a)] && p.hi[a] - p.lo[a] < 4.0 * h())
         throw std::invalid_argument(std::string("the period along the wrapped axis ") + "xyz"[a] + " (" +
                                     detail::num(p.hi[a] - p.lo[a]) + " m) is shorter than twice the kernel's reach 2h");
-  connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_) : detail::unionFindConnectivity(p, h(), s.wrap);
+  connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_) : detail::unionFindConnectivity(p, h(), detail::wrapOf(p, s.wrap, s.mirror));
   unknowns_.assign(p.size(), false);
   for (std::size_t i = 0; i < p.size(); ++i)
     unknowns_[i] = s.exclude_closed ? bool(connectivity_.open[i]) : p.kind[i] == Kind::Fluid;
@@ -46,7 +46,7 @@ const detail::Operator& Discretisation::op() const {
       op_ = std::make_unique<detail::LatticeOperator>(*particles_, *lattice_, unknowns_, threads_);
     else
       op_ = std::make_unique<detail::GeneralOperator>(*particles_, unknowns_, settings_.D_e, h(), threads_,
-                                                      detail::wrapOf(*particles_, settings_.wrap));
+                                                      detail::wrapOf(*particles_, settings_.wrap, settings_.mirror));
   }
   return *op_;
 }

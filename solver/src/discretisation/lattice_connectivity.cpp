@@ -34,7 +34,7 @@ Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
       }
     for (std::size_t q = 0; q < queue.size(); ++q)
       for (long off : offsets) {
-        const long s = g.wrapsAny() ? g.image(queue[q] + off) : queue[q] + off;
+        const long s = g.imagesAny() ? g.image(queue[q] + off) : queue[q] + off;
         std::uint8_t& t = state[std::size_t(s)];
         if ((t & kPresent) && !(t & mark)) {
           t |= mark;

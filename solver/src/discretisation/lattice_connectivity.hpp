@@ -9,6 +9,7 @@
 //
 //   const Connectivity c = latticeConnectivity(particles, *detectLattice(particles, h, D_e));
 #include "discretisation/lattice_detect.hpp"
+#include "discretisation/neighbours.hpp"
 #include "poresph/connectivity.hpp"
 
 namespace poresph::detail {
@@ -16,6 +17,7 @@ namespace poresph::detail {
 Connectivity latticeConnectivity(const ParticleSet& particles, const LatticeGrid& grid);
 
 /// Any particle set: union-find over the pairs with 0 < r < 2h from a cell list (connectivity.cpp).
-Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const std::array<bool, 3>& wrap = {false, false, false});
+/// wrap: the periodic and mirrored axes (neighbours.hpp).
+Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const Wrap& wrap = {});
 
 }  // namespace poresph::detail

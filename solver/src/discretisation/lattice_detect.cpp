@@ -10,7 +10,8 @@
 
 namespace poresph::detail {
 
-std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double D_e, const std::array<bool, 3>& wrap) {
+std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double D_e, const std::array<bool, 3>& wrap,
+                                         const std::array<bool, 3>& mirror) {
   const double dx = p.dx;
   if (p.size() == 0 || h > dx * (1.0 + 1e-12)) return std::nullopt;  // the stencil would reach beyond the 3^d cube
   const double v0 = p.volume[0], d0 = p.diffusivity[0];
@@ -32,8 +33,9 @@ std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double 
   }
   LatticeGrid g;
   g.wrap = wrap;
+  g.mirror = mirror;
   for (int a = 0; a < p.dim; ++a) {
-    if (wrap[std::size_t(a)]) {  // the box is the period: sites 0 .. N-1 of the column
+    if (wrap[std::size_t(a)] || mirror[std::size_t(a)]) {  // the box is the column: its sites 0 .. N-1
       const long n = std::lround((p.hi[a] - p.lo[a]) / dx);
       if (lo[a] < 0 || hi[a] >= n) return std::nullopt;  // not the column's own lattice
       lo[a] = 0;

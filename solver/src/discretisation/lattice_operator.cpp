@@ -98,7 +98,7 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
       if (diag_[s] < 0.0) continue;
-      const bool face = g.wrapsAny() && g.onWrappedFace(s);
+      const bool face = g.imagesAny() && g.onImageFace(s);
       double d = 0.0;
       for (const auto& [off, w] : nbr_) {
         if (!present[std::size_t(face ? g.image(s + off) : s + off)]) continue;
@@ -117,17 +117,18 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
       if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
       end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
     }
-  // The couplings across wrapped faces, which the sweep (reading zeros in the padding) leaves out.
-  wrap_start_.assign(std::size_t(rows) + 1, 0);
-  if (g.wrapsAny()) {
+  // The couplings across wrapped and mirrored faces, which the sweep (reading zeros in the
+  // padding) leaves out.
+  image_start_.assign(std::size_t(rows) + 1, 0);
+  if (g.imagesAny()) {
     for (long r = 0; r < rows; ++r) {
       for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
         const long s = r * nx + x;
-        if (diag_[s] < 0.0 || !g.onWrappedFace(s)) continue;
+        if (diag_[s] < 0.0 || !g.onImageFace(s)) continue;
         for (const auto& [off, w] : nbr_)
-          if (const long j = g.image(s + off); j != s + off && diag_[j] >= 0.0) wrap_.push_back({s, j, w});
+          if (const long j = g.image(s + off); j != s + off && diag_[j] >= 0.0) images_.push_back({s, j, w});
       }
-      wrap_start_[std::size_t(r) + 1] = wrap_.size();
+      image_start_[std::size_t(r) + 1] = images_.size();
     }
   }
   // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
@@ -150,7 +151,7 @@ Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
     for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
       const long s = r * nx + x;
       if (diag_[s] < 0.0) continue;
-      const bool face = grid_->wrapsAny() && grid_->onWrappedFace(s);
+      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
       double src = 0.0;
       for (const auto& [off, w] : nbr_) {
         const long j = face ? grid_->image(s + off) : s + off;
@@ -181,8 +182,8 @@ void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::V
            x + o + nx - plane, x + o + nx + plane, dg + o, base + o, y + o, k, x0, x1);
     else
       row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
-    for (std::size_t p = wrap_start_[std::size_t(r)]; p < wrap_start_[std::size_t(r) + 1]; ++p)
-      y[wrap_[p].site] -= delta * s * wrap_[p].w * x[wrap_[p].image];
+    for (std::size_t p = image_start_[std::size_t(r)]; p < image_start_[std::size_t(r) + 1]; ++p)
+      y[images_[p].site] -= delta * s * images_[p].w * x[images_[p].image];
   }
   m.sync();
 }

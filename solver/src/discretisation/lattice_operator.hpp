@@ -11,7 +11,7 @@
 // Dense vectors hold 0 on every site that is not dynamic; every operation here keeps it so.
 //
 // The held particles keep the steady problem's values: C = 1 on inlet particles, 0 on the rest.
-// Across a wrapped face (LatticeGrid::image) the sweep reads the padding's zeros; those couplings
+// Across a wrapped or mirrored face (LatticeGrid::image) the sweep reads the padding's zeros; those couplings
 // are kept in a short list per row and added after the row's sweep, so a box without wrapped axes
 // runs the sweep alone.
 //
@@ -64,13 +64,14 @@ class LatticeOperator final : public Operator {
   int threads() const override { return threads_; }
   /// Dense-index offsets of the interacting neighbours and their weights w (nonzero classes only).
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
-  /// Calls fn(j, w) for each coupling of dynamic site s to a dynamic site j across a wrapped face
+  /// Calls fn(j, w) for each coupling of dynamic site s to a dynamic site j across a wrapped or
+  /// mirrored face (j = s for a site's own mirror image)
   /// (those neighbours() does not reach).
   template <class Fn>
-  void forEachWrapCoupling(long s, Fn&& fn) const {
+  void forEachImageCoupling(long s, Fn&& fn) const {
     const std::size_t row = std::size_t(s / dims_[0]);
-    for (std::size_t p = wrap_start_[row]; p < wrap_start_[row + 1]; ++p)
-      if (wrap_[p].site == s) fn(wrap_[p].image, wrap_[p].w);
+    for (std::size_t p = image_start_[row]; p < image_start_[row + 1]; ++p)
+      if (images_[p].site == s) fn(images_[p].image, images_[p].w);
   }
   /// Dense index range [begin, end) holding every dynamic site.
   std::size_t begin() const override { return begin_; }
@@ -90,12 +91,12 @@ class LatticeOperator final : public Operator {
   std::vector<std::array<int, 3>> nbr_d_;  // the lattice offset of each entry of nbr_
   Eigen::VectorXd diag_, b_;
   std::vector<std::int32_t> xb_, xe_;  // per row (y, z): x range of dynamic sites (empty if xe = 0)
-  struct WrapCoupling {
-    long site, image;  // dynamic site, and the dynamic site across the wrapped face it couples to
+  struct ImageCoupling {
+    long site, image;  // dynamic site, and the dynamic site it couples to across a face
     double w;
   };
-  std::vector<WrapCoupling> wrap_;         // by row
-  std::vector<std::size_t> wrap_start_;    // per row, into wrap_; size rows + 1
+  std::vector<ImageCoupling> images_;     // by row
+  std::vector<std::size_t> image_start_;  // per row, into images_; size rows + 1
   std::size_t dynamic_count_ = 0, interactions_ = 0, begin_ = 0, end_ = 0;
   int threads_ = 1;
 };

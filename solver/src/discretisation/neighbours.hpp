@@ -19,20 +19,25 @@
 
 namespace poresph::detail {
 
-/// The axes a neighbour search wraps: period[a] > 0 wraps axis a, whose positions lie in
-/// [lo[a], lo[a] + period[a]].
+/// The faces a neighbour search reaches across: period[a] > 0 wraps axis a, whose positions lie
+/// in [lo[a], lo[a] + period[a]]; mirror[a] reflects the neighbours near the faces lo[a] and
+/// hi[a] into images beyond them (an image of the particle itself is left out: it carries no flux).
 struct Wrap {
   std::array<double, 3> period{0, 0, 0};
-  Vec3 lo{0, 0, 0};
-  bool any() const { return period[0] > 0.0 || period[1] > 0.0 || period[2] > 0.0; }
+  std::array<bool, 3> mirror{false, false, false};
+  Vec3 lo{0, 0, 0}, hi{0, 0, 0};
 };
 
-/// The Wrap of a particle set's box along `axes`.
-inline Wrap wrapOf(const ParticleSet& p, const std::array<bool, 3>& axes) {
+/// The Wrap of a particle set's box: `periodic` axes wrapped, `mirrored` ones reflected.
+inline Wrap wrapOf(const ParticleSet& p, const std::array<bool, 3>& periodic,
+                   const std::array<bool, 3>& mirrored = {false, false, false}) {
   Wrap w;
   w.lo = p.lo;
-  for (int a = 0; a < p.dim; ++a)
-    if (axes[std::size_t(a)]) w.period[std::size_t(a)] = p.hi[a] - p.lo[a];
+  w.hi = p.hi;
+  for (int a = 0; a < p.dim; ++a) {
+    if (periodic[std::size_t(a)]) w.period[std::size_t(a)] = p.hi[a] - p.lo[a];
+    w.mirror[std::size_t(a)] = mirrored[std::size_t(a)];
+  }
   return w;
 }
 
@@ -62,23 +67,39 @@ class CellList {
         hi[a] = std::min(n_[a] - 1, c[a] + 1);
       }
     }
+    // Reflections: per mirrored axis, none (0) and the faces the particle is near (1: lo, 2: hi).
+    std::array<int, 3> faces{1, 1, 1};
+    for (int a = 0; a < dim_; ++a)
+      if (mirror_[a]) faces[a] = 1 + (xi[a] - lo_[a] < reach_) + (hi_[a] - xi[a] < reach_);
     auto wrapped = [&](long k, int a) { return k < 0 ? k + n_[a] : k >= n_[a] ? k - n_[a] : k; };
-    for (long zc = lo[2]; zc <= hi[2]; ++zc)
-      for (long yc = lo[1]; yc <= hi[1]; ++yc) {
-        const std::size_t row = std::size_t((wrapped(zc, 2) * n_[1] + wrapped(yc, 1)) * n_[0]);
-        for (long xc = lo[0]; xc <= hi[0]; ++xc) {
-          const std::size_t cell = row + std::size_t(wrapped(xc, 0));
-          for (std::size_t s = start_[cell]; s < start_[cell + 1]; ++s) {
-            const std::size_t j = order_[s];
-            const Vec3& xj = (*pos_)[j];
-            Vec3 d{xj[0] - xi[0], xj[1] - xi[1], dim_ == 3 ? xj[2] - xi[2] : 0.0};
-            for (int a = 0; a < dim_; ++a)
-              if (period_[a] > 0.0) d[a] -= period_[a] * std::round(d[a] / period_[a]);
-            const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-            if (r2 > 0.0 && r2 < limit2_) f(j, d, std::sqrt(r2));
-          }
+    for (int fz = 0; fz < faces[2]; ++fz)
+      for (int fy = 0; fy < faces[1]; ++fy)
+        for (int fx = 0; fx < faces[0]; ++fx) {
+          const std::array<int, 3> face{fx, fy, fz};
+          const bool image = fx || fy || fz;
+          for (long zc = lo[2]; zc <= hi[2]; ++zc)
+            for (long yc = lo[1]; yc <= hi[1]; ++yc) {
+              const std::size_t row = std::size_t((wrapped(zc, 2) * n_[1] + wrapped(yc, 1)) * n_[0]);
+              for (long xc = lo[0]; xc <= hi[0]; ++xc) {
+                const std::size_t cell = row + std::size_t(wrapped(xc, 0));
+                for (std::size_t s = start_[cell]; s < start_[cell + 1]; ++s) {
+                  const std::size_t j = order_[s];
+                  if (image && j == i) continue;
+                  Vec3 xj = (*pos_)[j];
+                  for (int a = 0; a < dim_; ++a) {
+                    const int k = face[std::size_t(a)] == 1 && !(xi[a] - lo_[a] < reach_) ? 2 : face[std::size_t(a)];
+                    if (k == 1) xj[a] = 2.0 * lo_[a] - xj[a];
+                    if (k == 2) xj[a] = 2.0 * hi_[a] - xj[a];
+                  }
+                  Vec3 d{xj[0] - xi[0], xj[1] - xi[1], dim_ == 3 ? xj[2] - xi[2] : 0.0};
+                  for (int a = 0; a < dim_; ++a)
+                    if (period_[a] > 0.0) d[a] -= period_[a] * std::round(d[a] / period_[a]);
+                  const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                  if (r2 > 0.0 && r2 < limit2_) f(j, d, std::sqrt(r2));
+                }
+              }
+            }
         }
-      }
   }
 
  private:
@@ -91,6 +112,9 @@ class CellList {
   int dim_;
   double limit2_ = 0.0;
   std::array<double, 3> cell_{0, 0, 0}, period_{0, 0, 0};
+  std::array<bool, 3> mirror_{false, false, false};
+  Vec3 lo_{0, 0, 0}, hi_{0, 0, 0};  // the mirror faces
+  double reach_ = 0.0;              // a particle this close to a mirror face has images beyond it
   Vec3 origin_{0, 0, 0};
   std::array<long, 3> n_{1, 1, 1};
   std::vector<std::size_t> start_;  // per cell (x fastest), offsets into order_; size cells + 1
@@ -98,9 +122,10 @@ class CellList {
 };
 
 inline CellList::CellList(const std::vector<Vec3>& position, int dim, double cutoff, const Wrap& wrap)
-    : pos_(&position), dim_(dim), period_(wrap.period) {
+    : pos_(&position), dim_(dim), period_(wrap.period), mirror_(wrap.mirror), lo_(wrap.lo), hi_(wrap.hi) {
   const double lim = cutoff * (1.0 - kSupportTolerance);
   limit2_ = lim * lim;
+  reach_ = lim;  // the image of j is within lim of i only if i is within lim of the face
   Vec3 lo{0, 0, 0}, hi{0, 0, 0};
   if (!position.empty()) lo = hi = position[0];
   for (const Vec3& x : position)

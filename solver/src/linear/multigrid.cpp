@@ -288,7 +288,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       const std::int64_t t = s + off;
       if (dg[long(t)] >= 0.0) fn(unknown[std::size_t(t)], -w);
     }
-    op.forEachWrapCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+    op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
   };
   {
     Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);

@@ -74,8 +74,9 @@ std::unique_ptr<Stepper> makeSparseStepper(const Discretisation& d, const std::v
 std::unique_ptr<Stepper> makeHeunStepper(const Discretisation& d, const std::vector<double>& c,
                                          bool single_precision) {
   if (!d.onLattice()) return makeSparseStepper(d, c);
-  if (!d.settings().wrap[2] || d.particles().dim == 2) return makeLatticeStepper(d, c, single_precision);
-  if (single_precision) throw std::invalid_argument("single-precision Heun is not available with z wrapped");
+  const DiscretisationSettings& s = d.settings();
+  if (!(s.wrap[2] || s.mirror[2]) || d.particles().dim == 2) return makeLatticeStepper(d, c, single_precision);
+  if (single_precision) throw std::invalid_argument("single-precision Heun is not available with z wrapped or mirrored");
   return makeOperatorHeunStepper(d, c);
 }
 

@@ -13,10 +13,11 @@
 // padding; the left neighbour of x = 0 is the previous row's padding. One padding row on each side
 // in y and one padding plane on each side in z. Every array is 64-byte aligned, so the row
 // kernels run on whole aligned vectors.
-// Periodic x or y (the lateral faces of a column along z; the 2-D plane): the padding sites are
-// ghosts holding the opposite face's values, refilled whenever a plane of C or C~ is complete, so
-// the kernels run unchanged. With x wrapped, each row keeps its own left ghost at x = 0 (real
-// sites at 1 .. nx), so that no ghost lives in another row's or ring slot's memory.
+// Periodic or mirrored x or y (the lateral faces of a column along z; the 2-D plane): the padding
+// sites are ghosts holding the opposite face's values (periodic) or their neighbours' (mirror),
+// refilled whenever a plane of C or C~ is complete, so the kernels run unchanged. With ghosts in
+// x, each row keeps its own left ghost at x = 0 (real sites at 1 .. nx), so that no ghost lives
+// in another row's or ring slot's memory.
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -177,21 +178,26 @@ PORESPH_INLINE void updateRow3(const T* __restrict hb, const T* __restrict ht, c
   }
 }
 
-// Ghosts of periodic faces (see the layout above): row ghosts x = 0 and gx - 1 from the opposite
-// real sites, then whole ghost rows 0 and ny - 1 from the opposite real rows.
+// Ghosts of periodic or mirrored faces (see the layout above): row ghosts x = 0 and gx - 1 from
+// the opposite real sites (periodic) or their neighbours (mirror), then whole ghost rows 0 and
+// ny - 1 the same way.
+enum class Face : std::uint8_t { Wall, Periodic, Mirror };
+
 template <class A>
-PORESPH_INLINE void fillRowGhosts(A* row, long gx) {
-  row[0] = row[gx - 2];
-  row[gx - 1] = row[1];
+PORESPH_INLINE void fillRowGhosts(A* row, long gx, Face f) {
+  const bool periodic = f == Face::Periodic;
+  row[0] = row[periodic ? gx - 2 : 1];
+  row[gx - 1] = row[periodic ? 1 : gx - 2];
 }
 
 template <class A>
-PORESPH_INLINE void fillPlaneGhosts(A* plane, long sx, long ny, long gx, bool wx, bool wy) {
-  if (wx)
-    for (long y = 0; y < ny; ++y) fillRowGhosts(plane + sx * y, gx);
-  if (wy) {
-    std::copy_n(plane + sx * (ny - 2), sx, plane);
-    std::copy_n(plane + sx, sx, plane + sx * (ny - 1));
+PORESPH_INLINE void fillPlaneGhosts(A* plane, long sx, long ny, long gx, Face fx, Face fy) {
+  if (fx != Face::Wall)
+    for (long y = 0; y < ny; ++y) fillRowGhosts(plane + sx * y, gx, fx);
+  if (fy != Face::Wall) {
+    const bool periodic = fy == Face::Periodic;
+    std::copy_n(plane + sx * (periodic ? ny - 2 : 1), sx, plane);
+    std::copy_n(plane + sx * (periodic ? 1 : ny - 2), sx, plane + sx * (ny - 1));
   }
 }
 
@@ -212,8 +218,8 @@ struct PlaneStep {
   const T *qb, *qa, *qk, *qc;  // corrector: H of C~ below and above, K, C~, codes -> C in place
   const Code* qdg;
   T* out;
-  long gx;         // periodic faces: the row's sites with their ghosts,
-  bool wx, wy;     // and which faces wrap (C~ and C get their ghosts here)
+  long gx;         // periodic or mirrored faces: the row's sites with their ghosts,
+  Face fx, fy;     // and the faces in x and y (C~ and C get their ghosts here)
 };
 
 // Rows per chunk of the interleaved passes: long enough loops to amortise their set-up, short
@@ -227,14 +233,14 @@ PORESPH_INLINE void predictRows(const PlaneStep<T>& p, long a, long b) {
     std::copy_n(p.c + o, n, p.ct + o);
   else
     updateRow3(p.hb + o, p.hn + o, p.k + o, p.c + o, p.dg + o, p.ct + o, p.w, false, 0, n);
-  if (p.wx)
-    for (long y = a; y < b; ++y) fillRowGhosts(p.ct + p.sx * y, p.gx);
+  if (p.fx != Face::Wall)
+    for (long y = a; y < b; ++y) fillRowGhosts(p.ct + p.sx * y, p.gx, p.fx);
 }
 
 template <class T>
 PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
   const long sx = p.sx, last = p.ny - 1;  // rows [1, last) are computed
-  const bool ends_first = p.ct && p.wy;
+  const bool ends_first = p.ct && p.fy != Face::Wall;
   if (ends_first) {
     // C~'s ghost rows before the interleaved passes read them: its first and last real rows now,
     // so the loop below leaves them out.
@@ -244,8 +250,9 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
       if (p.cn) sumsRows(p.cn, sx, p.hn, p.kn, p.w, last - 1, last);
       predictRows(p, last - 1, last);
     }
-    std::copy_n(p.ct + sx * (last - 1), sx, p.ct);
-    std::copy_n(p.ct + sx, sx, p.ct + sx * last);
+    const bool periodic = p.fy == Face::Periodic;
+    std::copy_n(p.ct + sx * (periodic ? last - 1 : 1), sx, p.ct);
+    std::copy_n(p.ct + sx * (periodic ? 1 : last - 1), sx, p.ct + sx * last);
   }
   for (long a = 1; a < last; a += kChunkRows) {
     // Rows [a, b) of the plane above and the own plane, then the lagging rows [la, lb) of C~'s
@@ -259,7 +266,7 @@ PORESPH_INLINE void planeStepImpl(const PlaneStep<T>& p) {
     if (p.hct) sumsRows(p.ct, sx, p.hct, p.kct, p.w, la, lb);
     if (p.out) updateRow3(p.qb + lo, p.qa + lo, p.qk + lo, p.qc + lo, p.qdg + lo, p.out + lo, p.w, true, 0, ln);
   }
-  if (p.out) fillPlaneGhosts(p.out, sx, p.ny, p.gx, p.wx, p.wy);
+  if (p.out) fillPlaneGhosts(p.out, sx, p.ny, p.gx, p.fx, p.fy);
 }
 
 template <class T>
@@ -310,18 +317,21 @@ class LatticeStepper final : public Stepper {
     const LatticeGrid& grid = *d.lattice();
     const long gx = grid.dims[0], gy = grid.dims[1];
     const bool planar = grid.dims[2] == 1;
-    if (grid.wrap[2] && !planar) throw std::logic_error("LatticeStepper: the stencil wraps x and y only");
-    wrap_ = {grid.wrap[0], grid.wrap[1]};
+    if ((grid.wrap[2] || grid.mirror[2]) && !planar)
+      throw std::logic_error("LatticeStepper: the stencil has periodic or mirrored faces in x and y only");
+    for (std::size_t a = 0; a < 2; ++a)
+      face_[a] = grid.wrap[a] ? Face::Periodic : grid.mirror[a] ? Face::Mirror : Face::Wall;
     gx_ = gx;
-    // At least one padding site per row; two when x wraps (each row's own ghosts).
-    stride_ = (gx - (wrap_[0] ? 0 : 1) + kLanes - 1) / kLanes * kLanes;
+    // At least one padding site per row; two with ghosts in x (each row's own).
+    const long shift = face_[0] == Face::Wall ? 1 : 0;  // real x = 0 is the box's x = 1 without
+    stride_ = (gx - shift + kLanes - 1) / kLanes * kLanes;
     ny_ = gy;
     nz_ = grid.dims[2];
     plane_ = stride_ * ny_;
     const std::size_t cells = std::size_t(plane_ * nz_);
     // The box pads x on both sides; here x = 0 is the first real site and the row's tail pads it.
     site_ = grid.site;
-    for (std::int64_t& s : site_) s = s % gx - (wrap_[0] ? 0 : 1) + stride_ * (s / gx);
+    for (std::int64_t& s : site_) s = s % gx - shift + stride_ * (s / gx);
     c_ = AlignedArray<T>(cells);
     code_ = AlignedArray<Code>(cells);
     std::fill_n(code_.data(), cells, kHeld);
@@ -331,10 +341,10 @@ class LatticeStepper final : public Stepper {
       present[std::size_t(site_[i])] = 1;
       if (d.unknowns()[i]) dynamic_.push_back(i);
     }
-    if (wrap_[0] || wrap_[1])
+    if (ghosts())
       for (long z = 0; z < nz_; ++z) {
-        fillPlaneGhosts(c_.data() + plane_ * z, stride_, ny_, gx_, wrap_[0], wrap_[1]);
-        fillPlaneGhosts(present.data() + plane_ * z, stride_, ny_, gx_, wrap_[0], wrap_[1]);
+        fillPlaneGhosts(c_.data() + plane_ * z, stride_, ny_, gx_, face_[0], face_[1]);
+        fillPlaneGhosts(present.data() + plane_ * z, stride_, ny_, gx_, face_[0], face_[1]);
       }
     const std::vector<StencilOffset> stencil = interactionStencil(planar ? 2 : 3, 1.0);  // h <= dx: the 3^d cube
     for (std::size_t i : dynamic_) {
@@ -397,8 +407,8 @@ class LatticeStepper final : public Stepper {
       } else {
         // A completed half step's ghosts, before the other half step reads them.
         const auto refill = [&](T* a) {
-          if (!wrap_[0] && !wrap_[1]) return;
-          if (id == 0) fillPlaneGhosts(a, stride_, ny_, gx_, wrap_[0], wrap_[1]);
+          if (!ghosts()) return;
+          if (id == 0) fillPlaneGhosts(a, stride_, ny_, gx_, face_[0], face_[1]);
           barrier.wait();
         };
         for (long k = 0; k < steps; ++k) {
@@ -468,7 +478,7 @@ class LatticeStepper final : public Stepper {
         if (needed(z)) {
           PlaneStep<T> p{};
           p.sx = sx_, p.ny = ny_, p.w = w;
-          p.gx = s_.gx_, p.wx = s_.wrap_[0], p.wy = s_.wrap_[1];
+          p.gx = s_.gx_, p.fx = s_.face_[0], p.fy = s_.face_[1];
           p.cn = in(z), p.hn = hc(z), p.kn = kc(z);
           planeStep(p);
         }
@@ -477,7 +487,7 @@ class LatticeStepper final : public Stepper {
       for (long z = zlo; z <= zhi; ++z) {
         PlaneStep<T> p{};
         p.sx = sx_, p.ny = ny_, p.w = w;
-        p.gx = s_.gx_, p.wx = s_.wrap_[0], p.wy = s_.wrap_[1];
+        p.gx = s_.gx_, p.fx = s_.face_[0], p.fy = s_.face_[1];
         if (needed(z + 1)) p.cn = in(z + 1), p.hn = hc(z + 1), p.kn = kc(z + 1);
         if (needed(z)) {
           p.hb = hc(z - 1), p.hn = hc(z + 1), p.k = kc(z), p.c = in(z), p.dg = dg(z), p.ct = ct(z);
@@ -522,7 +532,8 @@ class LatticeStepper final : public Stepper {
 
   long stride_ = 0, ny_ = 0, nz_ = 0, plane_ = 0;  // row stride, rows and planes (padding included)
   long gx_ = 0;                                      // the box's sites per row, padding included
-  std::array<bool, 2> wrap_{false, false};           // x, y periodic (ghosts in the padding)
+  std::array<Face, 2> face_{Face::Wall, Face::Wall};  // x, y: ghosts in the padding unless walls
+  bool ghosts() const { return face_[0] != Face::Wall || face_[1] != Face::Wall; }
   std::vector<std::int64_t> site_;                          // particle -> dense site
   std::vector<std::size_t> dynamic_;
   std::array<double, 3> w_;

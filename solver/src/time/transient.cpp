@@ -30,8 +30,8 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s) {
     m << "beta = " << beta << " must be in (0, 0.15) for a stable explicit step (force it to run >= 0.15)";
     throw std::invalid_argument(m.str());
   }
-  if (s.single_precision && p.dim == 3 && s.wrap[2])
-    throw std::invalid_argument("single-precision Heun is not available with z wrapped");
+  if (s.single_precision && p.dim == 3 && (s.wrap[2] || s.mirror[2]))
+    throw std::invalid_argument("single-precision Heun is not available with z wrapped or mirrored");
   if (s.integrator == Integrator::Heun && (s.dt != 0.0 || s.dt_factor != 0.0))
     throw std::invalid_argument(std::string(s.dt != 0.0 ? "dt" : "dt_factor") +
                                 " is for the implicit integrators; Heun's step is set by beta");
