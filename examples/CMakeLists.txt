@@ -13,7 +13,7 @@ target_link_libraries(laminate_columns PRIVATE poresph::solver CLI11::CLI11)
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.
   enable_testing()
-  foreach(pipeline validation_2d angle_sweep porosity_sweep resolution_study)
+  foreach(pipeline validation_2d angle_sweep anisotropy_sweep porosity_sweep resolution_study)
     add_test(NAME examples.${pipeline}.quick
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${pipeline}.sh --quick --fresh --out ${CMAKE_CURRENT_BINARY_DIR}/quick/${pipeline}
               --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
