@@ -13,9 +13,9 @@ set title "Periodic plate media (n = 0.45): tau vs plate tilt, four readings and
 set xlabel "angle between plate plane and gradient axis A [deg]"
 set ylabel "tau"
 set xrange [-5:95]
-set yrange [0:*]
+set yrange [1:7]
 set xtics 0, 15, 90
-set key top left
+set key top left Left reverse samplen 2 font ",9"
 if (!exists("tau_par_all")) tau_par_all = NaN
 if (!exists("tau_perp_all")) tau_perp_all = NaN
 if (!exists("walls_transient")) walls_transient = 0
