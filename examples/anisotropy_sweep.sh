@@ -13,7 +13,8 @@
 # Writes DIR/runs.csv (one row per solve), DIR/anisotropy_runs.csv (one row per medium: the four
 # readings, the tensor, the measured tilt, the model checks), DIR/anisotropy_stats.csv (per angle,
 # with the transversely isotropic predictions), DIR/anisotropy_ratio.csv (tau_90 / tau_0 per
-# reading), DIR/anisotropy_tables.md and DIR/figures/fig_anisotropy_tau_angle.{png,svg}.
+# reading), DIR/anisotropy_tables.md and DIR/figures/fig_anisotropy_tau_angle.{png,svg},
+# fig_anisotropy_tensor.{png,svg}.
 usage() {
   cat <<EOF
 usage: anisotropy_sweep.sh [--quick] [--out DIR] [--seeds N] [--angles LIST] [--tv LIST]
@@ -188,5 +189,6 @@ MD="$EXAMPLES_DIR/lib/md_table.awk"
 
 gp_num() { [[ $1 =~ ^[-+]?[0-9.]+([eE][-+]?[0-9]+)?$ ]] && echo "$1" || echo NaN; }
 plot fig_anisotropy_tau_angle.gp "$OUT" "$OUT/figures" "tau_par_all=$(gp_num "$PAR_ALL"); tau_perp_all=$(gp_num "$PERP_ALL"); walls_transient=$WALLS_TRANSIENT"
+plot fig_anisotropy_tensor.gp "$OUT" "$OUT/figures"
 check_cases
 finish
