@@ -56,6 +56,10 @@ void installProgress(Options& o) {
   };
 }
 
+const char* lateralName(const DiscretisationSettings& s) {
+  return s.wrapsAny() ? "periodic" : s.imagesAny() ? "mirror (no-flux symmetry planes)" : "walls (no flux)";
+}
+
 bool lateralPeriodic(const ParticleSet& p) {
   bool periodic = true;
   for (int a = 0; a < p.dim; ++a)
@@ -67,7 +71,10 @@ bool lateralPeriodic(const ParticleSet& p) {
 void applyPeriodicity(Options& o, const ParticleSet& p) {
   const bool file_lateral = lateralPeriodic(p);
   const bool periodic = o.lateral.empty() ? file_lateral : o.lateral == "periodic";
-  for (int a = 0; a < p.dim; ++a) o.analysis.transient.wrap[std::size_t(a)] = a != p.axis && periodic;
+  for (int a = 0; a < p.dim; ++a) {
+    o.analysis.transient.wrap[std::size_t(a)] = a != p.axis && periodic;
+    o.analysis.transient.mirror[std::size_t(a)] = a != p.axis && o.lateral == "mirror";
+  }
   o.lateral_seamed = periodic && !file_lateral;
   if (o.analysis.tensor)
     for (int a = 0; a < p.dim; ++a)
@@ -97,7 +104,7 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
               "xyz"[p.axis], p.length() * 1e3, p.dx * 1e3, r.n_particles, r.n_fluid, r.n_boundary);
   std::printf("  porosity %.4f (file), open %.4f; closed fluid particles excluded: %zu\n", m.info.porosity,
               r.porosity_open, r.n_fluid_closed);
-  std::printf("  lateral faces: %s%s\n", o.analysis.transient.wrapsAny() ? "periodic" : "walls (no flux)",
+  std::printf("  lateral faces: %s%s\n", lateralName(o.analysis.transient),
               o.lateral_seamed ? " (the file's geometry is not periodic: wrapped with a seam)" : "");
   if (r.tensor) printTensor(*r.tensor);
   if (!r.connected) {
@@ -131,7 +138,7 @@ int runMedium(Options& o) {
   AnalysisSettings& s = o.analysis;
   applyPeriodicity(o, m.particles);
   // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.
-  s.refuse_closed = m.info.flood_filled && !(o.lateral == "walls" && lateralPeriodic(m.particles));
+  s.refuse_closed = m.info.flood_filled && (s.transient.wrapsAny() || !lateralPeriodic(m.particles));
   validateAnalysis(m.particles, s);
 
   const AnalysisResult r = analyse(m.particles, s);
@@ -208,9 +215,9 @@ int main(int argc, char** argv) {
   app.add_flag("--profile-closed", s.transient.profile_closed,
                "average closed pores (held at C_0) into the profiles, as the paper did");
   app.add_option("--lateral", o.lateral,
-                 "lateral faces: walls (no flux) or periodic (wrapped); default: periodic where the medium file "
-                 "says its geometry is")
-      ->check(CLI::IsMember({"walls", "periodic"}));
+                 "lateral faces: walls (no flux), periodic (wrapped) or mirror (no-flux symmetry planes); default: "
+                 "periodic where the medium file says its geometry is, else walls")
+      ->check(CLI::IsMember({"walls", "periodic", "mirror"}));
   app.add_flag("--tensor", s.tensor,
                "also compute the effective diffusivity tensor (a medium periodic along every axis: mkmedium "
                "--periodic all)");

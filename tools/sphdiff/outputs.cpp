@@ -187,7 +187,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"steady", o.analysis.steady},
                    {"profile_closed", t.profile_closed},
                    {"float_state", t.single_precision},
-                   {"lateral", t.wrapsAny() ? "periodic" : "walls"},
+                   {"lateral", t.wrapsAny() ? "periodic" : t.imagesAny() ? "mirror" : "walls"},
                    {"lateral_seamed", o.lateral_seamed},
                    {"tensor", o.analysis.tensor},
                    {"threads", t.threads},
