@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "lattice_column.hpp"
+#include "poresph/analysis.hpp"
 #include "poresph/kernel.hpp"
 #include "poresph/steady.hpp"
 #include "poresph/tensor.hpp"
@@ -365,6 +366,31 @@ TEST(Mirror, TransientMirrorEqualsPeriodicOnASymmetricMedium) {
         EXPECT_LT(worst, single ? 1e-5 : 1e-9) << dim << "-D scheme " << int(scheme) << " float " << single;
       }
     }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// The free column's transient tau carries the walls' missing kernel support (docs/SPHDIFF.md,
+// --n1-check); mirror faces remove it: 2-D 40 sites wide +0.85 % -> +0.02 %, 3-D 20 wide
+// +3.2 % -> +0.05 % at T_v = 0.2.
+TEST(Mirror, FreeColumnTransientHasNoWallBias) {
+  for (int dim : {2, 3}) {
+    const ParticleSet col = latticeColumn(dim, {dim == 3 ? 20 : 40, dim == 3 ? 20 : 60, 30}, kDx, dim - 1);
+    std::array<double, 2> tau{};
+    for (int m = 0; m < 2; ++m) {
+      poresph::AnalysisSettings s;
+      s.transient.integrator = poresph::Integrator::BDF2;
+      s.transient.output_tv = {0.1, 0.2};
+      s.tau_at = 0.2;
+      s.steady = false;
+      s.transient.mirror = {m == 1, m == 1 && dim == 3, false};
+      tau[std::size_t(m)] = poresph::analyse(col, s).tau;
+    }
+    EXPECT_GT(tau[0] - 1.0, 5e-3) << dim << "-D walls";
+    EXPECT_LT(std::abs(tau[1] - 1.0), 1e-3) << dim << "-D mirror";
   }
 }
 
