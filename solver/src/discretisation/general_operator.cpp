@@ -116,22 +116,43 @@ void GeneralOperator::apply(const Member& m, const Eigen::VectorXd& x, Eigen::Ve
   shiftedProduct(m, K_, v_, x, y, a, s, gamma, delta, base, 16);  // a row costs about 16 products
 }
 
-Eigen::VectorXd GeneralOperator::heldSource(const std::vector<double>& held) const {
+template <class Term>
+Eigen::VectorXd GeneralOperator::neighbourSums(Term&& term) const {
   const ParticleSet& p = *particles_;
   const CubicSpline kernel(p.dim, h_);
-  Eigen::VectorXd b(static_cast<long>(size()));
+  Eigen::VectorXd out(static_cast<long>(size()));
   forRange(0, size(), threads_, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {
       const std::size_t i = sys_.particle[r];
       const double Di = D_e_ * p.diffusivity[i];
-      double rhs = 0.0;
-      cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double dist) {
-        if (!(*dynamic_)[j]) rhs += pairWeight(p, kernel, Di, D_e_, j, dist) * held[j];
+      double sum = 0.0;
+      cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+        sum += term(j, d, pairWeight(p, kernel, Di, D_e_, j, dist));
       });
-      b[long(r)] = rhs;
+      out[long(r)] = sum;
     }
   });
-  return b;
+  return out;
+}
+
+template <class Weight>
+std::array<double, 3> GeneralOperator::pairMoments(Weight&& weight) const {
+  const ParticleSet& p = *particles_;
+  const CubicSpline kernel(p.dim, h_);
+  std::array<double, 3> sum{0, 0, 0};
+  for (std::size_t r = 0; r < size(); ++r) {
+    const std::size_t i = sys_.particle[r];
+    const double Di = D_e_ * p.diffusivity[i];
+    cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+      const double u = weight(r, j, d, p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist));
+      for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += u * d[std::size_t(b)];
+    });
+  }
+  return sum;
+}
+
+Eigen::VectorXd GeneralOperator::heldSource(const std::vector<double>& held) const {
+  return neighbourSums([&](std::size_t j, const Vec3&, double w) { return (*dynamic_)[j] ? 0.0 : w * held[j]; });
 }
 
 double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
@@ -154,55 +175,25 @@ double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
 
 std::array<double, 3> GeneralOperator::pairFlux(const Eigen::VectorXd& x) const {
   const ParticleSet& p = *particles_;
-  const CubicSpline kernel(p.dim, h_);
-  std::array<double, 3> flux{0, 0, 0};
-  for (std::size_t r = 0; r < size(); ++r) {
-    const std::size_t i = sys_.particle[r];
-    const double Di = D_e_ * p.diffusivity[i];
-    cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
-      const bool unknown = (*dynamic_)[j];
-      const double cj = unknown ? x[sys_.unknown[j]] : p.kind[j] == Kind::Inlet ? 1.0 : 0.0;
-      // A pair of unknowns is met from both ends, a pair with a held particle once.
-      const double vw = (unknown ? 0.5 : 1.0) * p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist);
-      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += vw * d[std::size_t(b)] * (cj - x[long(r)]);
-    });
-  }
-  return flux;
+  return pairMoments([&](std::size_t r, std::size_t j, const Vec3&, double vw) {
+    const bool unknown = (*dynamic_)[j];
+    const double cj = unknown ? x[sys_.unknown[j]] : p.kind[j] == Kind::Inlet ? 1.0 : 0.0;
+    // A pair of unknowns is met from both ends, a pair with a held particle once.
+    return (unknown ? 0.5 : 1.0) * vw * (cj - x[long(r)]);
+  });
 }
 
 Eigen::VectorXd GeneralOperator::cellSource(int axis) const {
-  const ParticleSet& p = *particles_;
-  const CubicSpline kernel(p.dim, h_);
-  Eigen::VectorXd f(static_cast<long>(size()));
-  forRange(0, size(), threads_, [&](std::size_t r0, std::size_t r1) {
-    for (std::size_t r = r0; r < r1; ++r) {
-      const std::size_t i = sys_.particle[r];
-      const double Di = D_e_ * p.diffusivity[i];
-      double sum = 0.0;
-      cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
-        if ((*dynamic_)[j]) sum += pairWeight(p, kernel, Di, D_e_, j, dist) * d[std::size_t(axis)];
-      });
-      f[long(r)] = p.volume[i] * sum;
-    }
-  });
-  return f;
+  Eigen::VectorXd f = neighbourSums(
+      [&](std::size_t j, const Vec3& d, double w) { return (*dynamic_)[j] ? w * d[std::size_t(axis)] : 0.0; });
+  return f.cwiseProduct(v_);
 }
 
 std::array<double, 3> GeneralOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
-  const ParticleSet& p = *particles_;
-  const CubicSpline kernel(p.dim, h_);
-  std::array<double, 3> flux{0, 0, 0};
-  for (std::size_t r = 0; r < size(); ++r) {
-    const std::size_t i = sys_.particle[r];
-    const double Di = D_e_ * p.diffusivity[i];
-    cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
-      if (!(*dynamic_)[j]) return;
-      const double vw = p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist);
-      const double dc = d[std::size_t(axis)] + chi[sys_.unknown[j]] - chi[long(r)];
-      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += 0.5 * vw * d[std::size_t(b)] * dc;
-    });
-  }
-  return flux;
+  return pairMoments([&](std::size_t r, std::size_t j, const Vec3& d, double vw) {
+    if (!(*dynamic_)[j]) return 0.0;
+    return 0.5 * vw * (d[std::size_t(axis)] + chi[sys_.unknown[j]] - chi[long(r)]);
+  });
 }
 
 Eigen::VectorXd GeneralOperator::scatter(const std::vector<double>& c) const {

@@ -69,6 +69,13 @@ class GeneralOperator final : public Operator {
   const std::vector<bool>* dynamic_;
   double D_e_, h_;
   int threads_;
+  /// Per unknown i: sum over its neighbours j of term(j, d_ij, w_ij), w the pair weight V_j K F.
+  template <class Term>
+  Eigen::VectorXd neighbourSums(Term&& term) const;
+  /// sum over unknowns i (row r) and their neighbours j of weight(r, j, d_ij, V_i w_ij) d_ij.
+  template <class Weight>
+  std::array<double, 3> pairMoments(Weight&& weight) const;
+
   CellList cells_;
   SphSystem sys_;
   RowMatrix K_;            // -diag(V) A
