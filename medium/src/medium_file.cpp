@@ -7,15 +7,24 @@
 #include <openvdb/points/PointConversion.h>
 #include <openvdb/points/PointCount.h>
 
+#include <tbb/global_control.h>
+
 #include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <mutex>
+#include <new>
 
 namespace poresph {
 namespace {
@@ -31,8 +40,24 @@ void initialiseOpenVdb() {
   std::call_once(once, [] { vdb::initialize(); });
 }
 
+// A damaged file can put anything into a message (a type name of 100 MB, control bytes), so every
+// message is cut to one printable line.
+constexpr std::size_t kMaxWhat = 240;
+
+std::string printable(const std::string& s, std::size_t limit) {
+  std::string out;
+  for (unsigned char c : s) {
+    if (out.size() >= limit) {
+      out += "...";
+      break;
+    }
+    out += (c >= 0x20 && c < 0x7f) ? char(c) : '?';
+  }
+  return out;
+}
+
 [[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw MediumError(path + ": " + what);
+  throw MediumError(printable(path, 4096) + ": " + printable(what, kMaxWhat));
 }
 
 // Lattice site (i, j, k) sits at the centre of voxel (i, j, k): index space is the lattice.
@@ -151,13 +176,23 @@ void checkMask(const SolidMask& mask, const std::string& path) {
   if (mask.solid.size() != mask.sites()) fail(path, "solid mask size does not match lattice_dims");
 }
 
+// The lattice spans the column box (within the half site that rounding allows), so the mask's size
+// rests on three metadata that must agree, not on one damageable field.
+void checkLatticeDims(const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
+  for (int a = 0; a < 3; ++a) {
+    if (dims[a] < 1) fail(path, "lattice_dims must be positive");
+    const double extent = a < p.dim ? (p.hi[a] - p.lo[a]) / p.dx : 1.0;
+    if (!(std::abs(dims[a] - extent) <= 1.0))
+      fail(path, "lattice_dims[" + std::to_string(a) + "] = " + std::to_string(dims[a]) + " disagrees with the column box (" +
+                     std::to_string(extent) + " sites of dx)");
+  }
+}
+
 SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
   SolidMask mask;
   mask.dims = {dims[0], dims[1], dims[2]};
   mask.dx = p.dx;
   mask.origin = p.lo;
-  for (int a = 0; a < 3; ++a)
-    if (mask.dims[a] < 1) fail(path, "lattice_dims must be positive");
   mask.solid.assign(mask.sites(), 0);
   for (auto it = grid.cbeginValueOn(); it; ++it) {
     if (!it.isVoxelValue()) fail(path, "grid 'solid' has tile values; expected voxels only");
@@ -183,7 +218,9 @@ void requireAttributeType(const vp::AttributeSet::Descriptor& d, const std::stri
 
 void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::string& path) {
   const auto leaf0 = grid.tree().cbeginLeaf();
-  if (!leaf0 || vp::pointCount(grid.tree()) == 0) fail(path, "grid 'particles' holds no particles");
+  // Counted without threads: the reader runs in a forked child (readMedium), where no TBB workers exist.
+  const vdb::Index64 count = leaf0 ? vp::pointCount(grid.tree(), vp::NullFilter(), false, false) : 0;
+  if (count == 0) fail(path, "grid 'particles' holds no particles");
   const auto& desc = leaf0->attributeSet().descriptor();
   requireAttributeType(desc, path, "kind", "int32", true);
   requireAttributeType(desc, path, "D", "float", false);
@@ -192,7 +229,7 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
   const bool hasV = desc.find("V") != vp::AttributeSet::INVALID_POS;
   const double defaultVolume = std::pow(p.dx, p.dim);
 
-  p.reserve(vp::pointCount(grid.tree()));
+  p.reserve(count);
   const auto& xform = grid.transform();
   for (auto leaf = grid.tree().cbeginLeaf(); leaf; ++leaf) {
     vp::AttributeHandle<vdb::Vec3f> pos(leaf->constAttributeArray("P"));
@@ -265,15 +302,223 @@ void writeMedium(const std::string& path, const Medium& m) {
   }
 }
 
-static Medium readValidated(const std::string& path) {
-  {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);
-    if (!fs::exists(st)) fail(path, "no such file");
-    if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
-    if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
+namespace {
+
+// --- Reading in a child process -------------------------------------------------------------------
+// OpenVDB's library is built with assert() enabled and trusts the lengths and counts in the file, so
+// some damaged files abort the process, loop for ever or allocate gigabytes before any exception is
+// thrown. readMedium therefore parses in a forked child with bounded memory and CPU time, and the
+// child sends the validated Medium back through a pipe. A child that dies names the damage instead
+// of taking the caller down.
+
+// Memory the child may add to what it inherited: headroom for OpenVDB's own tables and a few
+// times the file itself before the lattice size is known, then what the lattice can need.
+constexpr std::size_t kChildBaseBytes = std::size_t(1) << 30;
+constexpr std::size_t kBytesPerSite = 256;  // mask + decoded grids + Medium, with margin
+
+std::size_t currentAddressSpace() {
+  std::ifstream statm("/proc/self/statm");
+  std::size_t pages = 0;
+  statm >> pages;
+  return pages * std::size_t(::sysconf(_SC_PAGESIZE));
+}
+
+// Soft limit only, so that it can be raised again once the metadata says how big the lattice is.
+void limitAddressSpace(std::size_t extra) {
+  rlimit r{};
+  ::getrlimit(RLIMIT_AS, &r);
+  const std::size_t want = currentAddressSpace() + extra;
+  r.rlim_cur = r.rlim_max == RLIM_INFINITY ? rlim_t(want) : std::min(rlim_t(want), r.rlim_max);
+  ::setrlimit(RLIMIT_AS, &r);
+}
+
+// CPU seconds for a file of `bytes`: far beyond a healthy read (hundreds of MB/s), short enough that
+// a damaged count looping for ever is stopped in seconds.
+rlim_t cpuSecondsFor(std::uintmax_t bytes) { return rlim_t(3 + bytes / (2u << 20)); }
+
+void writeAllTo(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) ::_exit(4);  // the parent is gone; nobody to tell
+    p += w;
+    n -= std::size_t(w);
   }
+}
+
+struct ChildWriter {
+  int fd;
+  template <typename T>
+  void pod(const T& v) { writeAllTo(fd, &v, sizeof v); }
+  void str(const std::string& s) {
+    pod(std::uint64_t(s.size()));
+    writeAllTo(fd, s.data(), s.size());
+  }
+  template <typename T>
+  void vec(const std::vector<T>& v) {
+    pod(std::uint64_t(v.size()));
+    writeAllTo(fd, v.data(), v.size() * sizeof(T));
+  }
+};
+
+class ParentReader {
+ public:
+  ParentReader(int fd, const std::string& path) : fd_(fd), path_(path) {}
+  bool bytes(void* data, std::size_t n) {
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+      const ssize_t r = ::read(fd_, p, n);
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) return false;
+      p += r;
+      n -= std::size_t(r);
+    }
+    return true;
+  }
+  template <typename T>
+  void pod(T& v) { need(bytes(&v, sizeof v)); }
+  void str(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    s.resize(n);
+    need(bytes(s.data(), n));
+  }
+  template <typename T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    v.resize(n);
+    need(bytes(v.data(), n * sizeof(T)));
+  }
+
+ private:
+  void need(bool ok) {
+    if (!ok) fail(path_, "the reader process stopped while sending the medium");
+  }
+  int fd_;
+  const std::string& path_;
+};
+
+// Field by field, in one order for both sides; a field added to Medium must be added here.
+template <typename Io, typename M>
+void transfer(Io& io, M& m) {
+  auto& i = m.info;
+  io.pod(i.schema_version), io.pod(i.porosity), io.pod(i.porosity_open), io.pod(i.closed_pore_fraction);
+  io.pod(i.closed_pore_count), io.pod(i.flood_filled), io.pod(i.seed);
+  io.str(i.generator), io.str(i.generator_version), io.str(i.generator_params);
+  auto& p = m.particles;
+  io.pod(p.dim), io.pod(p.axis), io.pod(p.dx), io.pod(p.lo), io.pod(p.hi), io.pod(p.periodic);
+  io.vec(p.position), io.vec(p.volume), io.vec(p.diffusivity), io.vec(p.kind);
+  auto& s = m.solid;
+  io.pod(s.dims), io.pod(s.dx), io.pod(s.origin), io.vec(s.solid);
+}
+
+Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild);
+
+[[noreturn]] void childMain(const std::string& path, std::uintmax_t fileBytes, int fd) {
+  // What OpenVDB prints on its way down (an assertion text) would break the caller's one-line
+  // message; the child's answer goes through the pipe only.
+  const int null = ::open("/dev/null", O_WRONLY);
+  if (null >= 0) ::dup2(null, STDOUT_FILENO), ::dup2(null, STDERR_FILENO);
+  const rlimit noCore{0, 0};
+  ::setrlimit(RLIMIT_CORE, &noCore);
+  const rlim_t cpu = cpuSecondsFor(fileBytes);
+  const rlimit cpuLimit{cpu, cpu + 1};
+  ::setrlimit(RLIMIT_CPU, &cpuLimit);
+  limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes));
+  // The parent's TBB workers do not exist in the child: everything runs on this thread.
+  tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+  ChildWriter out{fd};
+  std::string error;
+  try {
+    Medium m = readValidated(path, fileBytes, true);
+    out.pod('M');
+    transfer(out, m);
+    ::_exit(0);
+  } catch (const MediumError& e) {
+    error = e.what();
+  } catch (const std::bad_alloc&) {
+    error = path + ": damaged: a length or count in it claims more memory than a file of " + std::to_string(fileBytes) +
+            " bytes can hold";
+  } catch (const std::exception& e) {
+    error = path + ": damaged: " + e.what();
+  }
+  out.pod('E');
+  out.str(printable(error, kMaxWhat + 4096 + 2));
+  ::_exit(0);
+}
+
+std::string signalName(int sig) {
+  switch (sig) {
+    case SIGABRT: return "an OpenVDB assertion aborted the read";
+    case SIGSEGV: case SIGBUS: return "the OpenVDB reader crashed on it (signal " + std::to_string(sig) + ")";
+    case SIGXCPU: case SIGKILL: return "reading it did not finish in the CPU time its size allows (a count out of range?)";
+    default: return "the reader process died of signal " + std::to_string(sig);
+  }
+}
+
+Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) fail(path, std::string("cannot start the reader: ") + std::strerror(errno));
+  std::fflush(nullptr);  // what the parent buffered must not be written twice
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]), ::close(fds[1]);
+    fail(path, std::string("cannot start the reader: ") + std::strerror(errno));
+  }
+  if (pid == 0) {
+    ::close(fds[0]);
+    childMain(path, fileBytes, fds[1]);
+  }
+  ::close(fds[1]);
+  struct Reap {  // the child is reaped on every path out, and killed if it is still running
+    pid_t pid;
+    int fd;
+    int status = 0;
+    bool done = false;
+    int wait() {
+      if (!done) {
+        while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
+        done = true;
+      }
+      return status;
+    }
+    ~Reap() {
+      ::close(fd);
+      if (!done) {
+        ::kill(pid, SIGKILL);
+        wait();
+      }
+    }
+  } reap{pid, fds[0]};
+
+  // The CPU limit stops a busy child; a wall-clock limit also stops one that blocks.
+  const int wallMs = int(std::min<rlim_t>(4 * cpuSecondsFor(fileBytes) + 10, 3600) * 1000);
+  pollfd pfd{fds[0], POLLIN, 0};
+  int ready;
+  while ((ready = ::poll(&pfd, 1, wallMs)) < 0 && errno == EINTR) {}
+  if (ready == 0) fail(path, "damaged: reading it did not finish within " + std::to_string(wallMs / 1000) + " s");
+
+  ParentReader in(fds[0], path);
+  char tag = 0;
+  if (in.bytes(&tag, 1) && tag == 'M') {
+    Medium m;
+    transfer(in, m);
+    reap.wait();
+    return m;
+  }
+  if (tag == 'E') {
+    std::string error;
+    in.str(error);
+    throw MediumError(error);
+  }
+  const int status = reap.wait();
+  if (WIFSIGNALED(status)) fail(path, "damaged: " + signalName(WTERMSIG(status)));
+  fail(path, "the reader process ended without an answer (exit " + std::to_string(WEXITSTATUS(status)) + ")");
+}
+
+Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild) {
   vdb::io::File file(path);
   try {
     file.open(false);
@@ -323,6 +568,10 @@ static Medium readValidated(const std::string& path) {
   }
   if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
 
+  const vdb::Vec3i dims = requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims");
+  checkLatticeDims(dims, p, path);
+  if (inChild) limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * std::size_t(dims[0]) * dims[1] * dims[2]);
+
   if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
   if (!file.hasGrid(kParticleGrid)) fail(path, "grid 'particles' is missing");
   const auto solid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kSolidGrid));
@@ -332,20 +581,24 @@ static Medium readValidated(const std::string& path) {
   file.close();
   if (std::abs(solid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'solid' voxel size disagrees with dx");
 
-  m.solid = readSolid(*solid, requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims"), p, path);
+  m.solid = readSolid(*solid, dims, p, path);
   readParticles(*particles, p, path);
   return m;
 }
 
+}  // namespace
+
 Medium readMedium(const std::string& path) {
   initialiseOpenVdb();
-  try {
-    return readValidated(path);
-  } catch (const MediumError&) {
-    throw;
-  } catch (const std::exception& e) {  // OpenVDB's own exceptions on a damaged file
-    fail(path, e.what());
-  }
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) fail(path, "no such file");
+  if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
+  if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read: " + ec.message());
+  return readInChild(path, bytes);
 }
 
 }  // namespace poresph

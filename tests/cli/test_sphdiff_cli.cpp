@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -314,6 +315,35 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << c.name << ": " << r.err;
     EXPECT_EQ(r.out, "") << c.name;
     EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "sub"}).empty()) << c.name << ": wrote output";
+  }
+}
+
+// Damaged files (the reader's own fuzz test is test_medium_fuzz): sphdiff refuses each with one
+// line and exit 2 within a bounded time, never a signal, and writes nothing.
+TEST(SphdiffCli, DamagedMediumIsRefusedInOneLineWithinSeconds) {
+  const fs::path dir = freshDir("damaged");
+  const fs::path medium = dir / "medium.vdb";
+  poresph::writeMedium(medium.string(), smallMedium());
+  const std::string good = slurp(medium);
+  std::vector<std::string> cases;
+  for (double keep : {0.1, 0.5, 0.9, 0.999}) cases.push_back(good.substr(0, std::size_t(keep * good.size())));
+  for (const char* field : {"generator_params", "lattice_dims", "particles", "kind"}) {
+    std::string bad = good;
+    const std::size_t at = bad.find(field);
+    ASSERT_NE(at, std::string::npos);
+    const std::uint32_t huge = 0x7ffffff0u;
+    std::memcpy(&bad[at - 4], &huge, 4);  // the length field before the name
+    cases.push_back(bad);
+  }
+  for (std::size_t c = 0; c < cases.size(); ++c) {
+    { std::ofstream(medium, std::ios::binary | std::ios::trunc) << cases[c]; }
+    const RunResult r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 --report " + (dir / "r.json").string(),
+                                "timeout -s KILL 30");
+    EXPECT_EQ(r.status, 2) << "case " << c << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << "case " << c << ": " << r.err;
+    EXPECT_LE(r.err.size(), 330u) << "case " << c;
+    EXPECT_NE(r.err.find(medium.string()), std::string::npos) << "case " << c << ": " << r.err;
+    EXPECT_TRUE(otherFiles(dir, {"medium.vdb"}).empty()) << "case " << c << ": wrote output";
   }
 }
 
