@@ -51,6 +51,13 @@ void validate(const PackSettings& s) {
     if (!(v > 0) || !std::isfinite(v)) bad(n, "> 0", v);
   };
   if (s.count <= 0) bad("count", "> 0", s.count);
+  if (s.count > kMaxSpheres) {
+    // docs/DEM.md: ~0.1 us per sphere-step and ~500k steps, i.e. ~0.06 s of CPU per sphere.
+    std::ostringstream os;
+    os << "sphere packing: count = " << s.count << " would need about " << s.count * 0.06 / 3600.0
+       << " h of DEM (about 0.06 s CPU per sphere); accepted range 1 to " << kMaxSpheres;
+    throw std::invalid_argument(os.str());
+  }
   positive("d_min", s.d_min);
   if (!(s.d_max >= s.d_min) || !std::isfinite(s.d_max)) bad("d_max", ">= d_min", s.d_max);
   if (s.distribution != "uniform" && s.distribution != "volume-uniform" && s.distribution != "lognormal")
@@ -91,6 +98,21 @@ void validate(const PackSettings& s) {
   if (!(s.max_overlap_limit > 0 && s.max_overlap_limit <= 0.5))
     bad("max_overlap_limit", "in (0, 0.5]", s.max_overlap_limit);
   positive("max_time", s.max_time);
+}
+
+double closePackingPorosity(const std::vector<double>& radius) {
+  const double n = double(radius.size());
+  double mean = 0, m2 = 0, m3 = 0;
+  for (double r : radius) mean += 2 * r / n;
+  for (double r : radius) {
+    const double e = 2 * r - mean;
+    m2 += e * e / n;
+    m3 += e * e * e / n;
+  }
+  const double delta = std::sqrt(m2) / mean;
+  const double skew = m2 > 0 ? m3 / std::pow(m2, 1.5) : 0.0;
+  const double phi = 0.634 + 0.0658 * delta + 0.0857 * skew * std::pow(delta, 1.5);
+  return 1.0 - std::min(phi, 0.74);  // never denser than the densest sphere packing
 }
 
 double meanSphereVolume(const PackSettings& s) {

@@ -7,8 +7,18 @@
 
 namespace poresph::geom::dem {
 
+// The most spheres packSpheres accepts: at ~0.06 s of CPU per sphere (docs/DEM.md) a million
+// take about 17 h; more is refused before any work instead of running for days.
+inline constexpr int kMaxSpheres = 1000000;
+
 // Throws std::invalid_argument naming the first bad setting.
 void validate(const PackSettings& s);
+
+// Porosity of random close packing of spheres with these diameters (Desmond & Weeks, PRE 90,
+// 022204, 2014: phi_rcp = 0.634 + 0.0658 delta + 0.0857 S delta^1.5, delta and S the polydispersity
+// and skewness of the diameters). Friction lowered to zero under the plate packs no denser, and
+// walls only loosen a bed, so a target below it cannot be reached.
+double closePackingPorosity(const std::vector<double>& radius);
 
 // Expected sphere volume <pi d^3 / 6> of the diameter distribution [m^3].
 double meanSphereVolume(const PackSettings& s);

@@ -298,6 +298,11 @@ PackResult packSpheres(const PackSettings& settings, const std::function<void(co
   dem::validate(settings);
   dem::Cloud cloud = dem::makeCloud(settings);
   if (settings.target_porosity > 0) {
+    const double least = dem::closePackingPorosity(cloud.radius);
+    if (settings.target_porosity < least - settings.porosity_tolerance)
+      throw PackError("sphere packing: target porosity " + fmt(settings.target_porosity) +
+                      " is out of reach: random close packing of these diameters leaves " + fmt(least, 3) +
+                      " and compression packs no closer; ask for a target of at least " + fmt(least, 3));
     // Necessary condition, checked before any simulation: the spheres must hold the column's solid.
     const double need = (1.0 - settings.target_porosity) * settings.box_x * settings.box_y * settings.column_height;
     double solid = 0;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -207,7 +208,27 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --size 4mm,4mm,6mm --periodic ''",
                       "--inline --periodic xy",
                       "--spheres --periodic all",                                // DEM has a floor and a plate
-                      "--plates --bogus"));
+                      "--plates --bogus",
+                      "--spheres --sphere-count 100000000",                      // months of DEM: refused up front
+                      "--spheres --porosity 0.15"));                             // below random close packing
+
+// Hopeless or unreachable sphere columns are refused before the DEM runs, saying what is accepted.
+TEST(MkmediumCli, HopelessSphereColumnsAreRefusedUpFront) {
+  const std::string path = tmp("hopeless_spheres.vdb");
+  struct Case {
+    const char* args;
+    const char* says;
+  };
+  for (const Case& c : {Case{"--spheres --sphere-count 100000000", "accepted range 1 to 1000000"},
+                        Case{"--spheres --porosity 0.15", "ask for a target of at least 0.3"}}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const Result r = mkmedium(std::string(c.args) + " -o " + path);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0) << c.args;
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(path));
+  }
+}
 
 TEST(MkmediumCli, FullyPeriodicSpheresAreRefusedWithTheReason) {
   const std::string path = tmp("periodic_spheres.vdb");
