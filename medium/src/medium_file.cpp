@@ -1,6 +1,7 @@
 // medium.vdb reader and writer. The schema is docs/MEDIUM_FORMAT.md; every rule there is checked
 // in readMedium() so that the solver can trust what it gets.
 #include "poresph/medium_file.hpp"
+#include "poresph/output_file.hpp"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointAttribute.h>
@@ -262,8 +263,18 @@ void writeMedium(const std::string& path, const Medium& m) {
   vdb::GridPtrVec grids{solidGrid(m.solid, transform), particleGrid(m.particles, transform)};
 
   namespace fs = std::filesystem;
-  const fs::path target(path);
+  const OutputTarget out = resolveOutput(path);
+  if (!out.via_temp) {  // /dev/null or a FIFO: written through, as there is no file to read back
+    try {
+      vdb::io::File(out.path).write(grids, fileMetadata(m));
+    } catch (const std::exception& e) {
+      fail(path, std::string("cannot write: ") + e.what());
+    }
+    return;
+  }
+  const fs::path target(out.path);
   const fs::path temp = target.parent_path() / ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()));
+  TempFileGuard guard(temp.string());
   try {
     vdb::io::File file(temp.string());
     file.write(grids, fileMetadata(m));

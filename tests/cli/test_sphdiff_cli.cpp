@@ -270,6 +270,8 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"dtfactor", "--integrator bdf2 --dt-factor -2", "dt_factor", good},
       {"stepspertv", "--integrator cn --steps-per-tv 0", "steps_per_tv", good},
       {"terms", "--terms 0", "terms", good},
+      {"termshuge", "--terms 2e9", "--terms", good},
+      {"hfactorhuge", "--h-factor 1e6", "h_factor", good},
       {"tvrange", "--tv-range 0.2:0.1:0.02", "--tv-range", good},
       {"tvlist", "--tv 0.1,abc", "--tv", good},
       // Typed values that used to become the defaults, or a wrong tau with exit 0.
@@ -316,6 +318,26 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
     EXPECT_EQ(r.out, "") << c.name;
     EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "sub"}).empty()) << c.name << ": wrote output";
   }
+}
+
+// A report path that is a symlink updates the link's target and keeps the link; a device node is
+// written through, not replaced by a renamed temporary.
+TEST(SphdiffCli, ReportThroughSymlinkAndToDevNull) {
+  const fs::path dir = freshDir("report_targets");
+  const fs::path medium = dir / "medium.vdb";
+  poresph::writeMedium(medium.string(), smallMedium());
+  { std::ofstream(dir / "real.json") << "old"; }
+  fs::create_symlink("real.json", dir / "link.json");
+  RunResult r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 --quiet --report " + (dir / "link.json").string() +
+                                 " --csv-prefix " + (dir / "a").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.json"));
+  EXPECT_TRUE(nlohmann::json::parse(slurp(dir / "real.json")).contains("tau"));
+  r = sphdiff(dir, medium.string() + " --tv 0.02,0.05 --quiet --report /dev/null --csv-prefix " + (dir / "b").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/null"));
+  EXPECT_TRUE(otherFiles(dir, {"medium.vdb", "real.json", "link.json", "a_series.csv", "a_profiles.csv", "b_series.csv",
+                               "b_profiles.csv"}).empty());
 }
 
 // Damaged files (the reader's own fuzz test is test_medium_fuzz): sphdiff refuses each with one

@@ -13,6 +13,7 @@
 #include "options.hpp"
 #include "outputs.hpp"
 #include "poresph/medium_file.hpp"
+#include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
 #include "distinct_paths.hpp"
@@ -137,8 +138,10 @@ int runMedium(Options& o) {
   const AnalysisResult r = analyse(m.particles, s);
   const OutputPaths paths = outputPaths(o);
   // A report from an earlier run must not survive beside this run's files if writing them fails.
+  // Only a regular file is removed, through a symlink: the link and a device node stay.
+  const poresph::OutputTarget old_report = poresph::resolveOutput(o.report);
   std::error_code no_report;
-  std::filesystem::remove(o.report, no_report);
+  if (old_report.via_temp) std::filesystem::remove(old_report.path, no_report);
   if (r.connected) {
     writeAtomically(paths.series_csv, seriesCsv(r));
     writeAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "poresph/output_file.hpp"
 #include "poresph/slab_solution.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
@@ -63,7 +64,16 @@ OutputPaths outputPaths(const Options& o) {
 }
 
 void writeAtomically(const std::string& path, const std::string& content) {
-  const std::string tmp = path + ".tmp." + std::to_string(getpid());
+  const poresph::OutputTarget target = poresph::resolveOutput(path);
+  if (!target.via_temp) {  // /dev/null or a FIFO: a rename would replace the node, so write through it
+    std::ofstream out(target.path, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    return;
+  }
+  const std::string tmp = target.path + ".tmp." + std::to_string(getpid());
+  poresph::TempFileGuard guard(tmp);
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     out << content;
@@ -74,7 +84,7 @@ void writeAtomically(const std::string& path, const std::string& content) {
     }
   }
   std::error_code ec;
-  fs::rename(tmp, path, ec);
+  fs::rename(tmp, target.path, ec);
   if (ec) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot write '" + path + "': " + ec.message());

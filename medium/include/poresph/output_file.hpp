@@ -1,0 +1,35 @@
+#pragma once
+/// \file output_file.hpp
+/// What every writer of a result file shares: where a path really writes to, and temporary files
+/// that do not outlive an interrupted run.
+#include <string>
+
+namespace poresph {
+
+/// Where writing `path` lands. A symlink is followed to its target (so that the link stays a link
+/// and the target is updated); `via_temp` is false when the target exists and is not a regular
+/// file (/dev/null, a FIFO), which must be written directly: a rename would replace it.
+struct OutputTarget {
+  std::string path;
+  bool via_temp = true;
+};
+OutputTarget resolveOutput(const std::string& path);
+
+/// Registers `path`, a temporary file being written, for removal if SIGINT, SIGTERM or SIGHUP
+/// arrives before release(): the handler unlinks every registered file and re-raises the signal,
+/// so the process still ends as the signal says. Handlers are installed on first use, only for
+/// signals still at their default action. Up to 16 files at once; more are simply not registered.
+class TempFileGuard {
+ public:
+  explicit TempFileGuard(const std::string& path);
+  ~TempFileGuard() { release(); }
+  TempFileGuard(const TempFileGuard&) = delete;
+  TempFileGuard& operator=(const TempFileGuard&) = delete;
+  /// The file is no longer in flight (renamed or removed).
+  void release();
+
+ private:
+  int slot_ = -1;
+};
+
+}  // namespace poresph
