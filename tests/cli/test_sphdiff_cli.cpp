@@ -295,6 +295,8 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
        }},
       {"reportnotutf8", "--report \"$(printf '{dir}/\\377.json')\"", "UTF-8", good},
       // Periodic faces where they cannot apply.
+      {"steadyonlytv", "--steady-only", "--steady-only runs none", good},
+      {"steadyonlynosteady", "--steady-only --no-steady", "nothing to compute", good},
       {"tensornotperiodic", "--tensor", "--tensor needs a medium periodic along every axis", good},
       {"lateralbad", "--lateral sideways", "--lateral", good},
       {"lateralempty", "--lateral ''", "--lateral", good},
@@ -399,6 +401,26 @@ TEST(SphdiffCli, PeriodicMediumReportsTheTensorAndItsLateralFaces) {
   EXPECT_EQ(jw["settings"]["lateral"], "walls");
   EXPECT_TRUE(jw["tensor"].is_null());
   EXPECT_GT(std::abs(jw["tau_steady"].get<double>() - periodic_ss), 1e-4);
+}
+
+// --steady-only: the steady estimate alone, reported as tau, with no transient and no CSVs.
+TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
+  const fs::path dir = freshDir("steadyonly");
+  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  ASSERT_EQ(sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --integrator bdf2 --report " +
+                             (dir / "full.json").string()).status, 0);
+  const double steady = nlohmann::json::parse(slurp(dir / "full.json"))["tau_steady"];
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --steady-only");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
+  EXPECT_EQ(j["tau"].get<double>(), steady);
+  EXPECT_EQ(j["tau_steady"].get<double>(), steady);
+  EXPECT_EQ(j["estimates"], nlohmann::json::array({"steady"}));
+  EXPECT_TRUE(j["series"].empty());
+  EXPECT_TRUE(j["transient"].is_null());
+  EXPECT_TRUE(j["outputs"]["series_csv"].is_null());
+  EXPECT_FALSE(fs::exists(dir / "report_series.csv"));
+  EXPECT_NE(j["tau_basis"].get<std::string>().find("steady only"), std::string::npos);
 }
 
 TEST(SphdiffCli, PeriodicFacesOnANonPeriodicFileAreReportedAsSeamed) {

@@ -112,11 +112,16 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
     std::printf("  no open path from inlet to outlet: tau is infinite\n  report: %s\ntau = inf\n", o.report.c_str());
     return;
   }
-  std::printf("  transient: %s, %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n",
-              integratorName(r.transient.integrator), r.transient.steps, r.transient.dt, r.transient.beta,
-              r.series.size(), r.transient.wall_seconds);
-  std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2,
-              r.rule.slopes[r.chosen], r.basis.c_str());
+  if (o.analysis.transient_estimate) {
+    std::printf("  transient: %s, %ld steps of dt = %.4g s (beta %.4g), %zu output times, %.1f s\n",
+                integratorName(r.transient.integrator), r.transient.steps, r.transient.dt, r.transient.beta,
+                r.series.size(), r.transient.wall_seconds);
+    std::printf("  chosen T_v = %.4g, R^2 = %.5f, dtau/dTv = %.3g (%s)\n", r.tv_chosen, r.r2,
+                r.rule.slopes[r.chosen], r.basis.c_str());
+  } else {
+    std::printf("  steady state: tau_ss = %.5g, %d CG iterations, %.2f s (%s)\n", r.steady->tau, r.steady->iterations,
+                r.steady->wall_seconds, r.basis.c_str());
+  }
   if (r.steady && r.steady_relative_difference)
     std::printf("  steady state: tau_ss = %.5g, transient - steady = %+.2f %%\n", r.steady->tau,
                 100.0 * *r.steady_relative_difference);
@@ -129,8 +134,11 @@ int runMedium(Options& o) {
   // Everything that can be refused is refused before the run, so bad input writes nothing.
   {
     const OutputPaths paths = outputPaths(o);
-    poresph::cli::NamedPaths out{{o.report, "--report"}, {paths.series_csv, "--csv-prefix"},
-                                 {paths.profiles_csv, "--csv-prefix"}};
+    poresph::cli::NamedPaths out{{o.report, "--report"}};
+    if (o.analysis.transient_estimate) {
+      out.emplace_back(paths.series_csv, "--csv-prefix");
+      out.emplace_back(paths.profiles_csv, "--csv-prefix");
+    }
     for (const std::string& v : paths.snapshots) out.emplace_back(v, "--snapshot-tv");
     poresph::cli::refuseClobbering({{o.medium, "the medium"}}, out);
     for (const auto& [path, what] : out) poresph::cli::checkWritable(path, what);
@@ -149,7 +157,7 @@ int runMedium(Options& o) {
   const poresph::OutputTarget old_report = poresph::resolveOutput(o.report);
   std::error_code no_report;
   if (old_report.via_temp) std::filesystem::remove(old_report.path, no_report);
-  if (r.connected) {
+  if (r.connected && s.transient_estimate) {
     writeAtomically(paths.series_csv, seriesCsv(r));
     writeAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
     for (std::size_t k = 0; k < paths.snapshots.size(); ++k)
@@ -213,8 +221,9 @@ int main(int argc, char** argv) {
   app.add_option("--rule-min-r2", s.rule.min_r2, "tau rule: R^2 above this")->capture_default_str();
   app.add_option("--rule-window", s.rule.window, "tau rule: consecutive output times that must satisfy it")
       ->capture_default_str();
-  bool no_steady = false;
+  bool no_steady = false, steady_only = false;
   app.add_flag("--no-steady", no_steady, "skip the steady-state estimate");
+  app.add_flag("--steady-only", steady_only, "only the steady-state estimate, no transient (it is then the reported tau)");
   app.add_flag("--profile-closed", s.transient.profile_closed,
                "average closed pores (held at C_0) into the profiles, as the paper did");
   app.add_option("--lateral", o.lateral,
@@ -244,6 +253,15 @@ int main(int argc, char** argv) {
   try {
     poresph::cli::refuseSilentDefaults(app, {"--beta", "--dt", "--dt-factor", "--tau-at"});
     s.steady = !no_steady;
+    s.transient_estimate = !steady_only;
+    if (steady_only && no_steady) throw std::invalid_argument("--steady-only and --no-steady leave nothing to compute");
+    if (steady_only)
+      for (const char* flag : {"--beta", "--force-beta", "--integrator", "--dt", "--dt-factor",
+                               "--steps-per-tv", "--cg-tolerance", "--tv", "--tv-range", "--terms", "--slab-faces",
+                               "--free-diffusivity", "--tau-at", "--rule-max-slope", "--rule-min-r2", "--rule-window",
+                               "--profile-closed", "--float-state", "--snapshot-tv", "--csv-prefix"})
+        if (app.count(flag) > 0)
+          throw std::invalid_argument(std::string(flag) + " is for the transient; --steady-only runs none");
     s.slab_faces = slab_faces == "column" ? poresph::SlabFaces::ColumnFaces : poresph::SlabFaces::HeldPlanes;
     s.free_diffusivity =
         free_diffusivity == "nominal" ? poresph::FreeDiffusivity::Nominal : poresph::FreeDiffusivity::Operator;

@@ -146,6 +146,7 @@ std::string axesName(const std::array<bool, 3>& axes) {
 json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, const OutputPaths& paths) {
   const TransientSettings& t = o.analysis.transient;
   const ParticleSet& p = m.particles;
+  const bool fitted = r.connected && o.analysis.transient_estimate;  // a transient ran and was fitted
   json j;
   j["report_schema_version"] = 1;
   j["poresph_version"] = kVersion;
@@ -181,7 +182,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                  {"seed", m.info.seed}};
   j["settings"] = {{"D_e", t.D_e},
                    {"h_factor", t.h_factor},
-                   {"beta", r.connected ? r.transient.beta : (t.beta == 0.0 ? defaultBeta(p.dim) : t.beta)},
+                   {"beta", fitted ? r.transient.beta : (t.beta == 0.0 ? defaultBeta(p.dim) : t.beta)},
                    {"force_beta", t.force_beta},
                    {"integrator", integratorName(t.integrator)},
                    {"dt", t.dt != 0.0 ? json(t.dt) : json(nullptr)},
@@ -195,6 +196,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"free_diffusivity", o.analysis.free_diffusivity == FreeDiffusivity::Nominal ? "nominal" : "operator"},
                    {"tau_at", o.analysis.tau_at != 0.0 ? json(o.analysis.tau_at) : json(nullptr)},
                    {"steady", o.analysis.steady},
+                   {"steady_only", !o.analysis.transient_estimate},
                    {"profile_closed", t.profile_closed},
                    {"float_state", t.single_precision},
                    {"lateral", t.wrapsAny() ? "periodic" : t.imagesAny() ? "mirror" : "walls"},
@@ -213,15 +215,20 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                {"free_diffusivity_ratio", r.slab.diffusivity}};
   j["connected"] = r.connected;
   j["tau"] = num(r.tau);
-  j["r2"] = r.connected ? num(r.r2) : json(nullptr);
-  j["tv_chosen"] = r.connected ? num(r.tv_chosen) : json(nullptr);
+  json estimates = json::array();
+  if (o.analysis.transient_estimate) estimates.push_back("transient");
+  if (o.analysis.steady) estimates.push_back("steady");
+  if (o.analysis.tensor) estimates.push_back("tensor");
+  j["estimates"] = estimates;
+  j["r2"] = fitted ? num(r.r2) : json(nullptr);
+  j["tv_chosen"] = fitted ? num(r.tv_chosen) : json(nullptr);
   j["tau_basis"] = r.basis;
   j["tau_rule"] = {{"met", r.rule.met},
                    {"basis", r.rule.basis},
-                   {"tv", r.connected ? num(r.rule.tv) : json(nullptr)},
-                   {"tau", r.connected ? num(r.rule.tau) : json(nullptr)},
-                   {"r2", r.connected ? num(r.rule.r2) : json(nullptr)},
-                   {"dtau_dtv", r.connected ? num(r.rule.slope) : json(nullptr)}};
+                   {"tv", fitted ? num(r.rule.tv) : json(nullptr)},
+                   {"tau", fitted ? num(r.rule.tau) : json(nullptr)},
+                   {"r2", fitted ? num(r.rule.r2) : json(nullptr)},
+                   {"dtau_dtv", fitted ? num(r.rule.slope) : json(nullptr)}};
   j["tau_steady"] = r.steady ? num(r.steady->tau) : json(nullptr);
   j["steady_relative_difference"] = r.steady_relative_difference ? num(*r.steady_relative_difference) : json(nullptr);
   if (r.steady)
@@ -260,7 +267,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                       {"d_eff_total", tp.d_eff_total}});
   }
   j["series"] = series;
-  if (r.connected)
+  if (fitted)
     j["transient"] = {{"dt", r.transient.dt},
                       {"beta", r.transient.beta},
                       {"integrator", integratorName(r.transient.integrator)},
@@ -274,9 +281,9 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                       {"wall_seconds", r.transient.wall_seconds}};
   else
     j["transient"] = nullptr;
-  j["outputs"] = {{"series_csv", r.connected ? json(paths.series_csv) : json(nullptr)},
-                  {"profiles_csv", r.connected ? json(paths.profiles_csv) : json(nullptr)},
-                  {"snapshots", r.connected ? json(paths.snapshots) : json::array()}};
+  j["outputs"] = {{"series_csv", fitted ? json(paths.series_csv) : json(nullptr)},
+                  {"profiles_csv", fitted ? json(paths.profiles_csv) : json(nullptr)},
+                  {"snapshots", fitted ? json(paths.snapshots) : json::array()}};
   j["tensor"] = r.tensor ? tensorJson(*r.tensor) : json(nullptr);
   j["wall_seconds"] = r.wall_seconds;
   return j;

@@ -62,6 +62,9 @@ struct AnalysisSettings {
   /// > 0: report tau at this output time instead of the rule's choice (the paper's porosity
   /// sweep takes T_v = 0.2); it must be one of transient.output_tv. The rule is still evaluated.
   double tau_at = 0.0;
+  /// Run the transient and fit it. false: the steady estimate alone (steady must be set), which
+  /// then is the reported tau (basis "steady only: ..."); series is empty and no rule is applied.
+  bool transient_estimate = true;
   bool steady = true;           ///< also run solveSteady
   double steady_tolerance = 1e-10;
   /// Also compute the effective diffusivity tensor (solveTensor, with steady_tolerance) of the

@@ -20,6 +20,16 @@ using detail::num;
 
 [[noreturn]] void fail(const std::string& m) { throw std::invalid_argument(m); }
 
+// The steady solve, on the transient's discretisation when that leaves closed pores out too (the
+// steady problem always does), else on its own.
+SteadyResult steadyOn(const Discretisation& disc, const ParticleSet& p, const AnalysisSettings& s) {
+  SteadySettings ss;
+  static_cast<DiscretisationSettings&>(ss) = s.transient;
+  ss.tolerance = s.steady_tolerance;
+  ss.exclude_closed = true;
+  return s.transient.exclude_closed ? solveSteady(disc, ss) : solveSteady(p, ss);
+}
+
 }  // namespace
 
 std::vector<double> tvRange(double start, double stop, double step) {
@@ -74,6 +84,7 @@ void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
   validateFitSettings(s.fit);
   slabFrame(p, s.slab_faces, s.free_diffusivity, t.h_factor);
   validateTauRuleSettings(s.rule);
+  if (!s.transient_estimate && !s.steady) fail("no estimate asked for: neither the transient nor the steady one");
   if (s.steady) {
     detail::requirePositive(s.steady_tolerance, "steady_tolerance");
     if (s.steady_tolerance >= 1.0) fail("steady_tolerance = " + num(s.steady_tolerance) + " must be below 1");
@@ -123,6 +134,16 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   }
 
   r.slab = slabFrame(p, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
+  if (!s.transient_estimate) {
+    r.steady = steadyOn(disc, p, s);
+    r.tau = r.steady->tau;
+    r.basis = r.rule.basis = "steady only: the steady-state tau (no transient run)";
+    r.d_p = s.transient.D_e / r.tau;
+    r.d_eff_total = r.porosity_open * r.d_p;
+    r.formation_factor = s.transient.D_e / r.d_eff_total;
+    r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return r;
+  }
   r.transient = runTransient(disc, s.transient);
   std::vector<TauSample> samples;
   for (const Profile& prof : r.transient.profiles) {
@@ -150,12 +171,7 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   r.formation_factor = s.transient.D_e / r.d_eff_total;
 
   if (s.steady) {
-    SteadySettings ss;
-    static_cast<DiscretisationSettings&>(ss) = s.transient;
-    ss.tolerance = s.steady_tolerance;
-    // The steady problem always leaves closed pores out; share the transient's operator when it does too.
-    ss.exclude_closed = true;
-    r.steady = ss.exclude_closed == s.transient.exclude_closed ? solveSteady(disc, ss) : solveSteady(p, ss);
+    r.steady = steadyOn(disc, p, s);
     if (r.steady->connected && std::isfinite(r.steady->tau) && r.steady->tau > 0.0)
       r.steady_relative_difference = (r.tau - r.steady->tau) / r.steady->tau;
   }
