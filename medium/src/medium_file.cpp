@@ -452,8 +452,8 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   } catch (const std::bad_alloc&) {
     error = path + ": damaged: a length or count in it claims more memory than a file of " + std::to_string(fileBytes) +
             " bytes can hold";
-  } catch (const std::exception& e) {
-    error = path + ": damaged: " + e.what();
+  } catch (const std::exception& e) {  // OpenVDB's own: its text may hold whatever the file held
+    error = path + ": damaged: " + printable(e.what(), kMaxWhat);
   }
   out.pod('E');
   out.str(printable(error, kMaxWhat + 4096 + 2));

@@ -1,6 +1,8 @@
 // Random damage of a valid medium: readMedium either reads it or refuses it with one bounded line;
 // it never aborts, crashes, hangs or leaves a file behind. Each case runs in a child process so that
-// a crash is reported as the case that caused it instead of ending the suite.
+// a crash is reported as the case that caused it instead of ending the suite. The damage is seeded,
+// but the file it damages is not the same bytes from run to run (OpenVDB writes a fresh UUID), so
+// each run tries a slightly different set of cases.
 #include "poresph/medium_file.hpp"
 
 #include <gtest/gtest.h>
