@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -310,4 +311,117 @@ TEST(MkmediumCli, PeriodicCircleCrossingAFaceReappearsOnTheOppositeFace) {
   EXPECT_TRUE(l.solid[l.index(15, 84, 0)]);  // inside the circle at y = 7.5 mm
   EXPECT_FALSE(l.solid[l.index(15, 0, 0)]);  // lateral: clipped at y = L
   EXPECT_TRUE(a.solid[a.index(15, 0, 0)]);   // all: wrapped
+}
+
+namespace {
+
+// A NumPy .npy file of the given dtype and shape; `value(x, y, z)` writes each sample's bytes.
+void writeNpy(const std::string& path, const std::string& descr, bool fortran, const std::array<int, 3>& n,
+              const std::function<std::string(int, int, int)>& value) {
+  std::string header = "{'descr': '" + descr + "', 'fortran_order': " + (fortran ? "True" : "False") + ", 'shape': (" +
+                       std::to_string(n[0]) + ", " + std::to_string(n[1]) + ", " + std::to_string(n[2]) + "), }";
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::ofstream f(path, std::ios::binary);
+  f << "\x93NUMPY" << char(1) << char(0) << char(header.size() & 0xff) << char(header.size() >> 8) << header;
+  // Memory order: C has the last index fastest, Fortran the first.
+  const std::array<int, 3> outer = fortran ? std::array<int, 3>{n[2], n[1], n[0]} : n;
+  for (int a = 0; a < outer[0]; ++a)
+    for (int b = 0; b < outer[1]; ++b)
+      for (int c = 0; c < outer[2]; ++c) f << (fortran ? value(c, b, a) : value(a, b, c));
+}
+
+std::string u8(int v) { return std::string(1, char(v)); }
+std::string u16be(int v) { return std::string{char(v >> 8), char(v & 0xff)}; }
+std::string f32(float v) { return std::string(reinterpret_cast<const char*>(&v), 4); }
+
+}  // namespace
+
+// A generated medium's pore mask written as images in every supported form reads back as the same
+// medium: the same solid mask and the same particles.
+TEST(MkmediumCli, ImageOfAGeneratedMediumGivesTheSameMedium) {
+  const std::string ref = tmp("image_ref.vdb");
+  ASSERT_EQ(mkmedium(kSmallPlates + "--seed 3 -q -o " + ref).status, 0);
+  const poresph::Medium m = poresph::readMedium(ref);
+  const auto& d = m.solid.dims;
+  auto pore = [&](int x, int y, int z) { return m.solid.solid[m.solid.index(x, y, z)] == 0; };
+  const std::string dx = " --dx 0.2mm -q -o ";
+  struct Case {
+    std::string name, args;
+    std::function<void(const std::string&)> make;
+  };
+  const std::vector<Case> cases = {
+      {"c_u8.npy", "--pore-value 1", [&](const std::string& p) {
+         writeNpy(p, "|u1", false, d, [&](int x, int y, int z) { return u8(pore(x, y, z)); });
+       }},
+      {"f_bool.npy", "", [&](const std::string& p) {
+         writeNpy(p, "|b1", true, d, [&](int x, int y, int z) { return u8(pore(x, y, z)); });
+       }},
+      {"c_f4.npy", "--threshold 0.5 --pore-below", [&](const std::string& p) {
+         writeNpy(p, "<f4", false, d, [&](int x, int y, int z) { return f32(pore(x, y, z) ? 0.2f : 0.8f); });
+       }},
+      // Image axis 0 is the column's z: --axis x makes it the gradient axis again.
+      {"zfirst.npy", "--pore-value 0 --axis x", [&](const std::string& p) {
+         writeNpy(p, "|u1", false, {d[2], d[0], d[1]}, [&](int a, int b, int c) { return u8(!pore(b, c, a)); });
+       }},
+      {"be_u16.raw", "--raw-dims " + std::to_string(d[0]) + "," + std::to_string(d[1]) + "," + std::to_string(d[2]) +
+                         " --raw-type u16 --raw-endian big --pore-value 7",
+       [&](const std::string& p) {
+         std::ofstream f(p, std::ios::binary);
+         for (int z = 0; z < d[2]; ++z)
+           for (int y = 0; y < d[1]; ++y)
+             for (int x = 0; x < d[0]; ++x) f << u16be(pore(x, y, z) ? 7 : 300);
+       }},
+  };
+  for (const Case& c : cases) {
+    const std::string image = tmp(c.name), out = tmp("from_" + c.name + ".vdb");
+    c.make(image);
+    const Result r = mkmedium("--image " + image + " " + c.args + dx + out);
+    ASSERT_EQ(r.status, 0) << c.name << ": " << r.err;
+    const poresph::Medium back = poresph::readMedium(out);
+    EXPECT_EQ(back.solid.dims, m.solid.dims) << c.name;
+    EXPECT_EQ(back.solid.solid, m.solid.solid) << c.name;
+    EXPECT_EQ(sorted(back.particles), sorted(m.particles)) << c.name;
+    EXPECT_NE(back.info.generator_params.find("\"image\""), std::string::npos) << c.name;
+  }
+  // A crop keeps the block it names.
+  const std::string image = tmp("c_u8.npy"), out = tmp("cropped.vdb");
+  ASSERT_EQ(mkmedium("--image " + image + " --pore-value 1 --crop 2:12,0:20,5:25" + dx + out).status, 0);
+  const poresph::Medium c = poresph::readMedium(out);
+  ASSERT_EQ(c.solid.dims, (std::array<int, 3>{10, 20, 20}));
+  for (int z = 0; z < 20; ++z)
+    for (int y = 0; y < 20; ++y)
+      for (int x = 0; x < 10; ++x)
+        ASSERT_EQ(c.solid.solid[c.solid.index(x, y, z)], m.solid.solid[m.solid.index(x + 2, y, z + 5)]);
+}
+
+TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
+  const std::string good = tmp("bad_good.npy");
+  writeNpy(good, "|u1", false, {6, 6, 8}, [](int x, int, int) { return u8(x % 2); });
+  const std::string tif = tmp("bad.tif");
+  std::ofstream(tif) << "II*";
+  const std::string short_raw = tmp("bad_short.raw");
+  std::ofstream(short_raw) << "abc";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--image " + good + " --pore-value 1", "--dx"},
+      {"--image " + good + " --dx 0.1mm", "--pore-value or --threshold"},
+      {"--image " + tif + " --dx 0.1mm --pore-value 1", "TIFF"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --size 1mm,1mm,1mm", "--size"},
+      {"--image " + good + " --dx 0.1mm --threshold 1", "--pore-below or --pore-above"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --crop 0:3,0:3", "crop"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --crop 0:9,0:3,0:3", "crop"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --axis w", "--axis"},
+      {"--image " + short_raw + " --raw-dims 4,4,4 --dx 0.1mm --pore-value 1", "bytes"},
+      {"--image " + short_raw + " --raw-dims 4,4,4 --raw-type u12 --dx 0.1mm --pore-value 1", "--raw-type"},
+      {"--plates --pore-value 1", "--pore-value"},
+  };
+  for (const auto& [args, expect] : cases) {
+    const std::string out = tmp("bad_image_out.vdb");
+    fs::remove(out);
+    const Result r = mkmedium(args + " -o " + out);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_FALSE(fs::exists(out)) << args;
+  }
 }

@@ -57,7 +57,7 @@ void refuseHopelessLattice(const Options& o) {
 
 /// Fills in the mode's defaults and checks the shared options.
 void complete(Options& o) {
-  if (o.mode != Mode::Inline) o.dim = 3;
+  if (o.mode != Mode::Inline && o.mode != Mode::Image) o.dim = 3;
   if (o.dim != 2 && o.dim != 3) throw std::invalid_argument("dim: must be 2 or 3");
   if (o.dx == 0.0) o.dx = o.dim == 2 ? 0.1e-3 : 0.2e-3;
   if (!(o.dx > 0.0)) throw std::invalid_argument("dx: must be a positive length");
@@ -215,13 +215,71 @@ void inlineArray(Options& o, Built& b) {
   b.summary = t.str();
 }
 
+/// Reads --image (cropped) and sets the medium's dimension and column size from it.
+poresph::geom::PoreImage readImage(Options& o) {
+  const ImageOptions& io = o.image;
+  if (o.dx == 0.0) throw std::invalid_argument("dx: --image needs --dx (a .npy or raw file carries no voxel size)");
+  poresph::geom::PoreImage im = io.format == "npy" ? poresph::geom::readNpy(io.path, io.rule)
+                                                   : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type,
+                                                                            io.big_endian, io.rule);
+  if (io.crop) {
+    if (io.crop_axes != im.dim)
+      throw std::invalid_argument("crop: give " + std::to_string(im.dim) + " ranges for this " + std::to_string(im.dim) +
+                                  "-D image, not " + std::to_string(io.crop_axes));
+    std::array<long, 3> lo{0, 0, 0}, hi = im.dims;
+    for (std::size_t a = 0; a < std::size_t(im.dim); ++a) lo[a] = (*io.crop)[a][0], hi[a] = (*io.crop)[a][1];
+    im = poresph::geom::crop(im, lo, hi);
+  }
+  o.dim = im.dim;
+  const int axis = io.axis < 0 ? im.dim - 1 : io.axis;
+  if (axis >= im.dim) throw std::invalid_argument(std::string("axis: the image is 2-D and has no axis ") + "xyz"[axis]);
+  // The column's lattice is the image's, permuted so that the gradient axis is the last.
+  o.size.clear();
+  for (int a = 0; a < im.dim; ++a)
+    if (a != axis) o.size.push_back(double(im.dims[std::size_t(a)]) * o.dx);
+  o.size.push_back(double(im.dims[std::size_t(axis)]) * o.dx);
+  return im;
+}
+
+void imageColumn(const Options& o, const poresph::geom::PoreImage& im, Built& b) {
+  const ImageOptions& io = o.image;
+  const int axis = io.axis < 0 ? im.dim - 1 : io.axis;
+  b.mask = poresph::geom::columnMask(im, o.dx, axis);
+  json rule = io.rule.value       ? json{{"pore_value", *io.rule.value}}
+              : io.rule.threshold ? json{{"threshold", *io.rule.threshold}, {"pore", io.rule.below ? "below" : "above"}}
+                                  : json{{"pore", "true (boolean image)"}};
+  json crop = nullptr;
+  if (io.crop) {
+    crop = json::array();
+    for (int a = 0; a < im.dim; ++a) crop.push_back({(*io.crop)[std::size_t(a)][0], (*io.crop)[std::size_t(a)][1]});
+  }
+  b.params["image"] = {{"path", io.path},
+                       {"format", io.format},
+                       {"raw_dims", io.format == "raw" ? json(io.raw_dims) : json(nullptr)},
+                       {"raw_type", io.format == "raw" ? json(io.raw_type_name) : json(nullptr)},
+                       {"raw_endian", io.format == "raw" ? json(io.big_endian ? "big" : "little") : json(nullptr)},
+                       {"rule", rule},
+                       {"gradient_axis_of_image", std::string(1, "xyz"[axis])},
+                       {"crop", crop},
+                       {"voxels", {im.dims[0], im.dims[1], im.dims[2]}},
+                       {"porosity_voxel", g::porosity(b.mask)}};
+  std::ostringstream t;
+  t << "image " << io.path << " (" << io.format << ", " << im.dims[0] << " x " << im.dims[1];
+  if (im.dim == 3) t << " x " << im.dims[2];
+  t << " voxels, gradient along its " << "xyz"[axis] << " axis)";
+  b.summary = t.str();
+}
+
 }  // namespace
 
 Built buildColumn(Options& o) {
+  std::optional<poresph::geom::PoreImage> im;
+  if (o.mode == Mode::Image) im = readImage(o);  // the image sets the dimension and the column size
   complete(o);
   Built b;
   if (o.mode == Mode::Plates) plates(o, b);
   else if (o.mode == Mode::Spheres) spheres(o, b);
+  else if (o.mode == Mode::Image) imageColumn(o, *im, b);
   else inlineArray(o, b);
 
   std::vector<double> actual;
@@ -239,7 +297,7 @@ Built buildColumn(Options& o) {
     w << " mm";
     b.warnings.push_back(w.str());
   }
-  const char* names[] = {"spheres", "plates", "inline"};
+  const char* names[] = {"spheres", "plates", "inline", "image"};
   b.params["mode"] = names[int(o.mode)];
   b.params["seed"] = o.seed;
   b.params["dim"] = o.dim;

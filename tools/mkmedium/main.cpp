@@ -69,11 +69,95 @@ std::string thousands(std::size_t n) {
   return s;
 }
 
+// Splits "a,b,c" (at most three parts).
+std::vector<std::string> splitList(const std::string& text, char sep) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t at; (at = text.find(sep, start)) != std::string::npos; start = at + 1) parts.push_back(text.substr(start, at - start));
+  parts.push_back(text.substr(start));
+  return parts;
+}
+
+long parseCount(const std::string& text, const std::string& flag) {
+  std::size_t used = 0;
+  long v = -1;
+  try {
+    v = std::stol(text, &used);
+  } catch (const std::exception&) {
+  }
+  if (used != text.size() || text.empty() || v < 0) throw BadInput(flag + ": '" + text + "' is not a whole number >= 0");
+  return v;
+}
+
+void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const std::string& image,
+                       const std::string& raw_dims, const std::string& raw_type, const std::string& raw_endian,
+                       const std::string& axis, const std::string& crop, double pore_value, double threshold,
+                       bool pore_below, bool pore_above) {
+  for (const char* flag : {"--size", "--porosity", "--periodic", "--seed"})
+    if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": does not apply to --image (the image defines the medium)");
+  if (image.empty()) throw BadInput("--image: give the image file");
+  io.path = image;
+  const std::string ext = fs::path(image).extension().string();
+  if (ext == ".tif" || ext == ".tiff")
+    throw BadInput("--image: TIFF is not read by this version; save the array as .npy (numpy.save) or raw");
+  io.format = !raw_dims.empty() ? "raw" : ext == ".npy" ? "npy" : "";
+  if (io.format.empty()) throw BadInput("--image: '" + image + "' is neither .npy nor a raw volume (give --raw-dims)");
+  if (io.format == "npy")
+    for (const char* flag : {"--raw-type", "--raw-endian"})
+      if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": applies to raw images (--raw-dims) only");
+  if (io.format == "raw") {
+    const auto parts = splitList(raw_dims, ',');
+    if (parts.size() != 2 && parts.size() != 3) throw BadInput("--raw-dims: give X,Y or X,Y,Z voxels");
+    for (std::size_t a = 0; a < parts.size(); ++a) {
+      io.raw_dims[a] = parseCount(parts[a], "--raw-dims");
+      if (io.raw_dims[a] < 1) throw BadInput("--raw-dims: every axis needs at least one voxel");
+    }
+    const std::pair<const char*, poresph::geom::RawType> types[] = {
+        {"u8", poresph::geom::RawType::U8},   {"u16", poresph::geom::RawType::U16}, {"i16", poresph::geom::RawType::I16},
+        {"u32", poresph::geom::RawType::U32}, {"i32", poresph::geom::RawType::I32}, {"f32", poresph::geom::RawType::F32},
+        {"f64", poresph::geom::RawType::F64}};
+    bool known = false;
+    for (const auto& [name, t] : types)
+      if (raw_type == name) io.raw_type = t, known = true;
+    if (!known) throw BadInput("--raw-type: '" + raw_type + "' is not one of u8, u16, i16, u32, i32, f32, f64");
+    io.raw_type_name = raw_type;
+    if (raw_endian != "little" && raw_endian != "big") throw BadInput("--raw-endian: must be little or big");
+    io.big_endian = raw_endian == "big";
+  }
+  const bool by_value = app.count("--pore-value") > 0, by_threshold = app.count("--threshold") > 0;
+  if (by_value && by_threshold) throw BadInput("--pore-value and --threshold: give one of them");
+  if (by_threshold && pore_below == pore_above)
+    throw BadInput("--threshold: say which side is pore with --pore-below or --pore-above");
+  if (!by_threshold && (pore_below || pore_above)) throw BadInput("--pore-below/--pore-above: need --threshold");
+  if (by_value) io.rule.value = pore_value;
+  if (by_threshold) io.rule.threshold = threshold, io.rule.below = pore_below;
+  if (!axis.empty()) {
+    if (axis != "x" && axis != "y" && axis != "z") throw BadInput("--axis: must be x, y or z");
+    io.axis = axis[0] - 'x';
+  }
+  if (!crop.empty()) {
+    const auto parts = splitList(crop, ',');
+    if (parts.size() != 2 && parts.size() != 3) throw BadInput("--crop: give X0:X1,Y0:Y1[,Z0:Z1]");
+    std::array<std::array<long, 2>, 3> c{};
+    for (std::size_t a = 0; a < 3; ++a) c[a] = {0, 1};
+    for (std::size_t a = 0; a < parts.size(); ++a) {
+      const auto r = splitList(parts[a], ':');
+      if (r.size() != 2) throw BadInput("--crop: '" + parts[a] + "' is not START:END");
+      c[a] = {parseCount(r[0], "--crop"), parseCount(r[1], "--crop")};
+    }
+    io.crop = c;
+    io.crop_axes = int(parts.size());
+  }
+}
+
 int run(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   CLI::App app{"mkmedium: make a porous medium for sphdiff (poresph " + std::string(poresph::kVersion) + ")"};
   Options o;
   bool spheres = false, plates = false, inline_ = false;
+  std::string image, raw_dims, raw_type = "u8", raw_endian = "little", axis, crop;
+  double pore_value = 0.0, threshold = 0.0;
+  bool pore_below = false, pore_above = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
               pthk = "0.4mm:0.8mm", diameter = "1mm:2.5mm", column_z0 = "0", radius = "", pitch = "3mm",
               centres = "dilated", periodic = "none";
@@ -81,6 +165,7 @@ int run(int argc, char** argv) {
   app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
   app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
   app.add_flag("--inline", inline_, "in-line array: circles on a square (2-D) or spheres on a cubic (3-D) lattice");
+  app.add_option("--image", image, "a segmented or grey image: FILE.npy (NumPy) or a headerless raw volume (--raw-dims)");
   app.add_option("-o,--output", o.output, "output medium file (medium.vdb)")->required();
   app.add_option("--seed", o.seed, "random seed (recorded in the file)")->capture_default_str();
   app.add_option("--dx", dx, "lattice spacing (default 0.2mm in 3-D, 0.1mm in 2-D)");
@@ -120,6 +205,17 @@ int run(int argc, char** argv) {
       app.add_option("--radius", radius, "body radius (default 1mm)"),
       app.add_option("--pitch", pitch, "centre-to-centre distance (default 3mm)")};
 
+  std::vector<CLI::Option*> image_opts = {
+      app.add_option("--pore-value", pore_value, "image: voxels of this value are pore (label images)"),
+      app.add_option("--threshold", threshold, "image: grey value separating pore from solid (with --pore-below or --pore-above)"),
+      app.add_flag("--pore-below", pore_below, "image: values below --threshold are pore"),
+      app.add_flag("--pore-above", pore_above, "image: values above --threshold are pore"),
+      app.add_option("--axis", axis, "image: the gradient axis x, y or z (default: the image's last axis)"),
+      app.add_option("--crop", crop, "image: keep voxels X0:X1,Y0:Y1[,Z0:Z1] (end exclusive)"),
+      app.add_option("--raw-dims", raw_dims, "raw image: voxels X,Y[,Z] (x fastest in the file)"),
+      app.add_option("--raw-type", raw_type, "raw image: u8, u16, i16, u32, i32, f32 or f64"),
+      app.add_option("--raw-endian", raw_endian, "raw image: little or big")};
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -129,9 +225,10 @@ int run(int argc, char** argv) {
   }
   poresph::cli::refuseSilentDefaults(app, {"--dx"});
 
-  if (int(spheres) + int(plates) + int(inline_) != 1)
-    throw BadInput("mode: give exactly one of --spheres, --plates, --inline");
-  o.mode = spheres ? Mode::Spheres : plates ? Mode::Plates : Mode::Inline;
+  const bool from_image = app.count("--image") > 0;
+  if (int(spheres) + int(plates) + int(inline_) + int(from_image) != 1)
+    throw BadInput("mode: give exactly one of --spheres, --plates, --inline, --image");
+  o.mode = spheres ? Mode::Spheres : plates ? Mode::Plates : inline_ ? Mode::Inline : Mode::Image;
   auto only = [&](const std::vector<CLI::Option*>& opts, Mode m, const char* flag) {
     for (auto* opt : opts)
       if (opt->count() && o.mode != m) throw BadInput(opt->get_name() + ": applies to " + flag + " only");
@@ -139,6 +236,9 @@ int run(int argc, char** argv) {
   only(plate_opts, Mode::Plates, "--plates");
   only(sphere_opts, Mode::Spheres, "--spheres");
   only(inline_opts, Mode::Inline, "--inline");
+  only(image_opts, Mode::Image, "--image");
+  if (o.mode == Mode::Image) parseImageOptions(app, o.image, image, raw_dims, raw_type, raw_endian, axis, crop,
+                                               pore_value, threshold, pore_below, pore_above);
 
   if (periodic == "none") o.periodic = mkmedium::Periodic::None;
   else if (periodic == "lateral") o.periodic = mkmedium::Periodic::Lateral;

@@ -9,13 +9,28 @@
 #include <nlohmann/json.hpp>
 
 #include "poresph/geom/flood_fill.hpp"
+#include "poresph/geom/image_reader.hpp"
 #include "poresph/geom/plate_medium.hpp"
 #include "poresph/geom/sphere_pack.hpp"
 #include "poresph/medium_file.hpp"
 
 namespace mkmedium {
 
-enum class Mode { Spheres, Plates, Inline };
+enum class Mode { Spheres, Plates, Inline, Image };
+
+/// --image: the file, how to read it and which voxels are pore.
+struct ImageOptions {
+  std::string path;
+  std::string format;                      ///< "npy" or "raw"
+  std::array<long, 3> raw_dims{0, 0, 1};   ///< raw only
+  poresph::geom::RawType raw_type = poresph::geom::RawType::U8;
+  std::string raw_type_name = "u8";
+  bool big_endian = false;
+  poresph::geom::PoreRule rule;
+  int axis = -1;                           ///< gradient axis of the image; -1: its last axis
+  std::optional<std::array<std::array<long, 2>, 3>> crop;
+  int crop_axes = 0;                       ///< ranges given in --crop (must match the image's dimension)
+};
 
 /// --periodic: which faces the shapes wrap across. Lateral: every axis but the gradient axis.
 enum class Periodic { None, Lateral, All };
@@ -36,6 +51,7 @@ struct Options {
   std::optional<double> radius;          ///< inline
   double pitch = 3e-3;                   ///< inline
   Periodic periodic = Periodic::None;
+  ImageOptions image;                    ///< --image
   std::array<bool, 3> periodic_axes{false, false, false};  ///< from `periodic` and dim, set by buildColumn
 };
 

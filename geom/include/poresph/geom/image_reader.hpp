@@ -1,0 +1,57 @@
+#pragma once
+/// \file image_reader.hpp
+/// Segmented or grey images in: a NumPy `.npy` array or a headerless raw volume read into the
+/// pore mask of a column (mkmedium --image).
+///
+/// Axis convention: array index [i, j, k] (NumPy's order) is voxel x = i, y = j, z = k, whatever
+/// the memory order (C or Fortran, both read). A raw volume has x fastest, then y, then z (the
+/// order of most CT software). A 2-D array is a 2-D medium (x, y).
+///
+/// \code
+///   poresph::geom::PoreRule rule;  rule.value = 0;        // label 0 is pore
+///   poresph::geom::PoreImage im = poresph::geom::readNpy("sample.npy", rule);
+///   poresph::SolidMask mask = poresph::geom::columnMask(im, 1e-5, 2);  // gradient along z
+/// \endcode
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "poresph/medium_file.hpp"
+
+namespace poresph::geom {
+
+/// Which voxels are pore: value == *value (label images), or value below / above *threshold
+/// (grey images; `below` chooses). Neither set: only a boolean array is accepted (true = pore).
+struct PoreRule {
+  std::optional<double> value;
+  std::optional<double> threshold;
+  bool below = true;
+};
+
+/// A pore mask, x fastest: pore[x + nx (y + ny z)] = 1 on pore voxels.
+struct PoreImage {
+  int dim = 3;
+  std::array<long, 3> dims{1, 1, 1};
+  std::vector<std::uint8_t> pore;
+};
+
+enum class RawType { U8, U16, I16, U32, I32, F32, F64 };
+
+/// Reads `path` (std::invalid_argument naming the file and the fault: not .npy, an unsupported
+/// dtype, a size that does not match its header, no rule for a non-boolean array, ...).
+PoreImage readNpy(const std::string& path, const PoreRule& rule);
+/// A headerless volume of dims (dims[2] = 1: 2-D) samples of `type`, x fastest.
+PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawType type, bool big_endian,
+                  const PoreRule& rule);
+
+/// Keeps voxels [lo[a], hi[a]) of each axis (std::invalid_argument when outside the image or empty).
+PoreImage crop(const PoreImage& image, const std::array<long, 3>& lo, const std::array<long, 3>& hi);
+
+/// The column's solid mask at spacing dx with the gradient along `axis`: the image's axes are
+/// permuted so that `axis` becomes the last one (mkmedium's gradient axis), the others keeping
+/// their order.
+SolidMask columnMask(const PoreImage& image, double dx, int axis);
+
+}  // namespace poresph::geom
