@@ -8,6 +8,8 @@
 #include <climits>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <stdexcept>
 #include <mutex>
 
 namespace poresph {
@@ -85,6 +87,34 @@ void TempFileGuard::release() {
   std::lock_guard<std::mutex> lock(g_claim);
   g_used[slot_].store(false, std::memory_order_release);
   slot_ = -1;
+}
+
+void writeFileAtomically(const std::string& path, const std::string& content) {
+  const OutputTarget target = resolveOutput(path);
+  if (!target.via_temp) {  // /dev/null or a FIFO: a rename would replace the node, so write through it
+    std::ofstream out(target.path, std::ios::binary);
+    out << content;
+    out.close();
+    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    return;
+  }
+  const std::string tmp = target.path + ".tmp." + std::to_string(getpid());
+  TempFileGuard guard(tmp);
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    out << content;
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("cannot write '" + path + "'");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, target.path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
+  }
 }
 
 }  // namespace poresph

@@ -425,3 +425,33 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
     EXPECT_FALSE(fs::exists(out)) << args;
   }
 }
+
+// --export-image writes the pore mask that --image reads back as the same medium (both formats),
+// with the NumPy header another tool needs.
+TEST(MkmediumCli, ExportedImageReadsBackAsTheSameMedium) {
+  const std::string ref = tmp("export_ref.vdb"), npy = tmp("export.npy"), raw = tmp("export.raw");
+  ASSERT_EQ(mkmedium(kSmallPlates + "--angle 45 --seed 5 -q -o " + ref + " --export-image " + npy).status, 0);
+  ASSERT_EQ(mkmedium(kSmallPlates + "--angle 45 --seed 5 -q -o " + ref + " --export-image " + raw).status, 0);
+  const poresph::Medium m = poresph::readMedium(ref);
+  const std::string bytes = slurp(npy);
+  ASSERT_GT(bytes.size(), 128u);
+  EXPECT_EQ(bytes.substr(0, 6), "\x93NUMPY");
+  const std::string shape = "'shape': (" + std::to_string(m.solid.dims[0]) + ", " + std::to_string(m.solid.dims[1]) +
+                            ", " + std::to_string(m.solid.dims[2]) + ")";
+  EXPECT_NE(bytes.find(shape), std::string::npos) << bytes.substr(0, 128);
+  EXPECT_NE(bytes.find("'descr': '|u1'"), std::string::npos);
+  EXPECT_EQ(slurp(raw).size(), m.solid.solid.size());
+  const std::string dims = std::to_string(m.solid.dims[0]) + "," + std::to_string(m.solid.dims[1]) + "," +
+                           std::to_string(m.solid.dims[2]);
+  for (const std::string& args : {"--image " + npy + " --pore-value 1", "--image " + raw + " --raw-dims " + dims + " --pore-value 1"}) {
+    const std::string out = tmp("export_back.vdb");
+    ASSERT_EQ(mkmedium(args + " --dx 0.2mm -q -o " + out).status, 0) << args;
+    const poresph::Medium back = poresph::readMedium(out);
+    EXPECT_EQ(back.solid.solid, m.solid.solid) << args;
+    EXPECT_EQ(sorted(back.particles), sorted(m.particles)) << args;
+  }
+  const Result bad = mkmedium(kSmallPlates + "-q -o " + tmp("export_bad.vdb") + " --export-image " + tmp("x.png"));
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--export-image"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(tmp("export_bad.vdb")));
+}

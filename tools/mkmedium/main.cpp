@@ -14,6 +14,7 @@
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/mesh_export.hpp"
 #include "poresph/geom/preview.hpp"
+#include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
 #include "distinct_paths.hpp"
@@ -181,6 +182,8 @@ int run(int argc, char** argv) {
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
   app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
   app.add_option("--preview", o.preview, "also write three orthogonal mid-slices as PNG");
+  app.add_option("--export-image", o.export_image,
+                 "also write the pore mask (1 = pore, index [x, y, z]) as F.npy (NumPy) or F.raw (u8, x fastest)");
   app.add_flag("-q,--quiet", o.quiet, "no progress or summary (warnings still go to stderr)");
 
   std::vector<CLI::Option*> plate_opts = {
@@ -269,11 +272,20 @@ int run(int argc, char** argv) {
     poresph::cli::NamedPaths out{{o.output, "--output"}};
     if (!o.stl.empty()) out.emplace_back(o.stl, "--stl");
     if (!o.preview.empty()) out.emplace_back(o.preview, "--preview");
-    poresph::cli::refuseClobbering({}, out);
+    if (!o.export_image.empty()) out.emplace_back(o.export_image, "--export-image");
+    poresph::cli::refuseClobbering(o.mode == Mode::Image ? poresph::cli::NamedPaths{{o.image.path, "--image"}}
+                                                         : poresph::cli::NamedPaths{},
+                                   out);
   }
   poresph::cli::checkWritable(o.output, "--output");
   if (!o.stl.empty()) poresph::cli::checkWritable(o.stl, "--stl");
   if (!o.preview.empty()) poresph::cli::checkWritable(o.preview, "--preview");
+  if (!o.export_image.empty()) {
+    const std::string ext = fs::path(o.export_image).extension().string();
+    if (ext != ".npy" && ext != ".raw")
+      throw BadInput("--export-image: '" + o.export_image + "' must end in .npy or .raw");
+    poresph::cli::checkWritable(o.export_image, "--export-image");
+  }
   const std::string csv = fs::path(o.output).replace_extension(".spheres.csv").string();
 
   mkmedium::Built b = mkmedium::buildColumn(o);
@@ -305,6 +317,12 @@ int run(int argc, char** argv) {
   if (!o.stl.empty()) {
     g::writeSolidStl(o.stl, b.mask, o.stl_ascii);
     extras += ", " + o.stl;
+  }
+  if (!o.export_image.empty()) {
+    poresph::writeFileAtomically(o.export_image, fs::path(o.export_image).extension() == ".npy"
+                                                     ? g::poreMaskNpy(b.mask, o.dim)
+                                                     : g::poreMaskRaw(b.mask));
+    extras += ", " + o.export_image;
   }
   if (!o.preview.empty()) {
     const g::RgbImage img = g::renderMidSlices(b.mask, &fill, 3);

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "poresph/geom/flood_fill.hpp"
-#include "poresph/geom/image_reader.hpp"
+#include "poresph/geom/image_io.hpp"
 #include "poresph/geom/plate_medium.hpp"
 #include "poresph/geom/sphere_pack.hpp"
 #include "poresph/medium_file.hpp"
@@ -37,7 +37,7 @@ enum class Periodic { None, Lateral, All };
 
 struct Options {
   Mode mode = Mode::Plates;
-  std::string output, stl, preview;
+  std::string output, stl, preview, export_image;
   bool stl_ascii = false, keep_closed = false, quiet = false;
   std::uint64_t seed = 1;
   int dim = 2;                           ///< inline only (--dim); the other modes are 3-D

@@ -2,11 +2,11 @@
 // does the deflate and the chunk CRCs. Written to a temporary and renamed.
 #include <zlib.h>
 
-#include <cstdio>
-#include <fstream>
 #include <stdexcept>
+#include <string>
 
 #include "options.hpp"
+#include "poresph/output_file.hpp"
 
 namespace mkmedium {
 namespace {
@@ -15,17 +15,17 @@ void put32(std::vector<unsigned char>& v, std::uint32_t x) {
   for (int s = 24; s >= 0; s -= 8) v.push_back(static_cast<unsigned char>(x >> s));
 }
 
-void chunk(std::ofstream& out, const char type[4], const std::vector<unsigned char>& data) {
+void chunk(std::string& out, const char type[4], const std::vector<unsigned char>& data) {
   std::vector<unsigned char> head;
   put32(head, std::uint32_t(data.size()));
-  out.write(reinterpret_cast<const char*>(head.data()), 4);
+  out.append(reinterpret_cast<const char*>(head.data()), 4);
   uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(type), 4);
   if (!data.empty()) crc = crc32(crc, data.data(), uInt(data.size()));
-  out.write(type, 4);
-  out.write(reinterpret_cast<const char*>(data.data()), std::streamsize(data.size()));
+  out.append(type, 4);
+  out.append(reinterpret_cast<const char*>(data.data()), data.size());
   std::vector<unsigned char> tail;
   put32(tail, std::uint32_t(crc));
-  out.write(reinterpret_cast<const char*>(tail.data()), 4);
+  out.append(reinterpret_cast<const char*>(tail.data()), 4);
 }
 
 }  // namespace
@@ -51,24 +51,11 @@ void writePng(const std::string& path, int width, int height, const std::vector<
   put32(ihdr, std::uint32_t(height));
   ihdr.insert(ihdr.end(), {8, 2, 0, 0, 0});  // 8 bits, RGB, deflate, adaptive filtering, no interlace
 
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error("preview: cannot write " + path);
-    out.write("\x89PNG\r\n\x1a\n", 8);
-    chunk(out, "IHDR", ihdr);
-    chunk(out, "IDAT", packed);
-    chunk(out, "IEND", {});
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("preview: writing " + path + " failed");
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("preview: cannot rename temporary to " + path);
-  }
+  std::string png("\x89PNG\r\n\x1a\n", 8);
+  chunk(png, "IHDR", ihdr);
+  chunk(png, "IDAT", packed);
+  chunk(png, "IEND", {});
+  poresph::writeFileAtomically(path, png);
 }
 
 }  // namespace mkmedium

@@ -158,12 +158,12 @@ int runMedium(Options& o) {
   std::error_code no_report;
   if (old_report.via_temp) std::filesystem::remove(old_report.path, no_report);
   if (r.connected && s.transient_estimate) {
-    writeAtomically(paths.series_csv, seriesCsv(r));
-    writeAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
+    poresph::writeFileAtomically(paths.series_csv, seriesCsv(r));
+    poresph::writeFileAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
     for (std::size_t k = 0; k < paths.snapshots.size(); ++k)
-      writeAtomically(paths.snapshots[k], snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
+      poresph::writeFileAtomically(paths.snapshots[k], snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
   }
-  writeAtomically(o.report, buildReport(o, m, r, paths).dump(2) + "\n");
+  poresph::writeFileAtomically(o.report, buildReport(o, m, r, paths).dump(2) + "\n");
   printSummary(o, m, r);
   if (!r.connected) {
     std::fprintf(stderr, "sphdiff: %s: no open path from inlet to outlet, tau is infinite (report: %s)\n",

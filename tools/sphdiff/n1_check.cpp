@@ -11,6 +11,7 @@
 #include "distinct_paths.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
+#include "poresph/output_file.hpp"
 #include "poresph/analysis.hpp"
 #include "poresph/mask_particles.hpp"
 #include "poresph/slab_solution.hpp"
@@ -62,8 +63,8 @@ int runN1Check(const Options& o) {
                   tp.fit.tau, tp.fit.r2);
   }
   if (!o.prefix.empty()) {
-    writeAtomically(o.prefix + "_series.csv", seriesCsv(r));
-    writeAtomically(o.prefix + "_profiles.csv", profilesCsv(r, terms));
+    poresph::writeFileAtomically(o.prefix + "_series.csv", seriesCsv(r));
+    poresph::writeFileAtomically(o.prefix + "_profiles.csv", profilesCsv(r, terms));
   }
   if (!o.quiet)
     std::printf("check (|tau - 1| <= %.1f %% at every T_v >= %.2f): %s\n", 100 * kTolerance, kCheckFromTv,

@@ -63,34 +63,6 @@ OutputPaths outputPaths(const Options& o) {
   return p;
 }
 
-void writeAtomically(const std::string& path, const std::string& content) {
-  const poresph::OutputTarget target = poresph::resolveOutput(path);
-  if (!target.via_temp) {  // /dev/null or a FIFO: a rename would replace the node, so write through it
-    std::ofstream out(target.path, std::ios::binary);
-    out << content;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
-    return;
-  }
-  const std::string tmp = target.path + ".tmp." + std::to_string(getpid());
-  poresph::TempFileGuard guard(tmp);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << content;
-    out.close();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("cannot write '" + path + "'");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, target.path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write '" + path + "': " + ec.message());
-  }
-}
-
 const char* integratorName(Integrator integrator) {
   return integrator == Integrator::BDF2 ? "bdf2" : integrator == Integrator::CrankNicolson ? "cn" : "heun";
 }

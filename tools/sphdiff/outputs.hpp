@@ -1,7 +1,7 @@
 #pragma once
 // sphdiff's output files: the JSON report, the CSVs of tau(T_v), R^2(T_v) and of the profiles
 // beside the fitted curve, and legacy-VTK point files of the concentration at snapshot times.
-// Every file is written to a temporary in the same directory and renamed (writeAtomically).
+// Every file is written to a temporary in the same directory and renamed (poresph::writeFileAtomically).
 #include <string>
 #include <vector>
 
@@ -20,8 +20,6 @@ struct OutputPaths {
 };
 OutputPaths outputPaths(const Options& o);
 
-/// Writes `content` to `path` through `path.tmp.<pid>` and a rename; throws std::runtime_error.
-void writeAtomically(const std::string& path, const std::string& content);
 
 /// "heun", "bdf2" or "cn": the --integrator spelling, also used in the report.
 const char* integratorName(Integrator integrator);

@@ -15,6 +15,10 @@ struct OutputTarget {
 };
 OutputTarget resolveOutput(const std::string& path);
 
+/// Writes `content` to `path` through `path`'s target's `.tmp.<pid>` and a rename (directly into a
+/// device node or FIFO), so a failure never leaves a partial file; throws std::runtime_error.
+void writeFileAtomically(const std::string& path, const std::string& content);
+
 /// Registers `path`, a temporary file being written, for removal if SIGINT, SIGTERM or SIGHUP
 /// arrives before release(): the handler unlinks every registered file and re-raises the signal,
 /// so the process still ends as the signal says. Handlers are installed on first use, only for

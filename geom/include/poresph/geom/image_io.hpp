@@ -1,7 +1,8 @@
 #pragma once
-/// \file image_reader.hpp
-/// Segmented or grey images in: a NumPy `.npy` array or a headerless raw volume read into the
-/// pore mask of a column (mkmedium --image).
+/// \file image_io.hpp
+/// Images in and out. In: a NumPy `.npy` array or a headerless raw volume read into the pore mask
+/// of a column (mkmedium --image). Out: a column's pore mask as the same formats (mkmedium
+/// --export-image), 1 = pore, so that other tools can measure the same voxels.
 ///
 /// Axis convention: array index [i, j, k] (NumPy's order) is voxel x = i, y = j, z = k, whatever
 /// the memory order (C or Fortran, both read). A raw volume has x fastest, then y, then z (the
@@ -53,5 +54,11 @@ PoreImage crop(const PoreImage& image, const std::array<long, 3>& lo, const std:
 /// permuted so that `axis` becomes the last one (mkmedium's gradient axis), the others keeping
 /// their order.
 SolidMask columnMask(const PoreImage& image, double dx, int axis);
+
+/// The bytes of a .npy file of `mask`'s pore voxels: dtype u1, 1 = pore (closed pores included),
+/// shape (nx, ny[, nz]) indexed [x, y, z], stored in Fortran order (x fastest, as the mask is).
+std::string poreMaskNpy(const SolidMask& mask, int dim);
+/// The same samples headerless (u8, x fastest, then y, then z): a raw volume of mask.dims.
+std::string poreMaskRaw(const SolidMask& mask);
 
 }  // namespace poresph::geom

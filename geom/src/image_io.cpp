@@ -1,6 +1,6 @@
-// .npy and raw readers (the NumPy format: numpy.org/doc/stable/reference/generated/numpy.lib.format.html)
-// and the column mask built from an image.
-#include "poresph/geom/image_reader.hpp"
+// .npy and raw readers and writers (the NumPy format:
+// numpy.org/doc/stable/reference/generated/numpy.lib.format.html) and the column mask built from an image.
+#include "poresph/geom/image_io.hpp"
 
 #include <algorithm>
 #include <cstring>
@@ -187,6 +187,25 @@ SolidMask columnMask(const PoreImage& im, double dx, int axis) {
         m.solid[m.index(int(c[std::size_t(order[0])]), int(c[std::size_t(order[1])]), int(c[std::size_t(order[2])]))] = !pore;
       }
   return m;
+}
+
+std::string poreMaskRaw(const SolidMask& mask) {
+  std::string bytes(mask.solid.size(), '\0');
+  for (std::size_t i = 0; i < mask.solid.size(); ++i) bytes[i] = char(mask.solid[i] ? 0 : 1);
+  return bytes;
+}
+
+std::string poreMaskNpy(const SolidMask& mask, int dim) {
+  std::string shape = std::to_string(mask.dims[0]) + ", " + std::to_string(mask.dims[1]);
+  shape += dim == 3 ? ", " + std::to_string(mask.dims[2]) : ",";
+  std::string header = "{'descr': '|u1', 'fortran_order': True, 'shape': (" + shape + "), }";
+  // Version 1.0: magic, version, a 2-byte length, and the header padded so the data starts on 64 bytes.
+  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+  header += '\n';
+  std::string out = std::string("\x93NUMPY\x01\x00", 8);
+  out += char(header.size() & 0xff);
+  out += char(header.size() >> 8);
+  return out + header + poreMaskRaw(mask);
 }
 
 }  // namespace poresph::geom
