@@ -8,6 +8,8 @@
 #include <regex>
 #include <stdexcept>
 
+#include "poresph/npy.hpp"
+
 namespace poresph::geom {
 
 namespace {
@@ -196,16 +198,9 @@ std::string poreMaskRaw(const SolidMask& mask) {
 }
 
 std::string poreMaskNpy(const SolidMask& mask, int dim) {
-  std::string shape = std::to_string(mask.dims[0]) + ", " + std::to_string(mask.dims[1]);
-  shape += dim == 3 ? ", " + std::to_string(mask.dims[2]) : ",";
-  std::string header = "{'descr': '|u1', 'fortran_order': True, 'shape': (" + shape + "), }";
-  // Version 1.0: magic, version, a 2-byte length, and the header padded so the data starts on 64 bytes.
-  while ((10 + header.size() + 1) % 64 != 0) header += ' ';
-  header += '\n';
-  std::string out = std::string("\x93NUMPY\x01\x00", 8);
-  out += char(header.size() & 0xff);
-  out += char(header.size() >> 8);
-  return out + header + poreMaskRaw(mask);
+  std::vector<long> shape{mask.dims[0], mask.dims[1]};
+  if (dim == 3) shape.push_back(mask.dims[2]);
+  return npyHeader("|u1", shape, true) + poreMaskRaw(mask);
 }
 
 }  // namespace poresph::geom

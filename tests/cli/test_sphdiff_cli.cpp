@@ -296,6 +296,8 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
       {"reportnotutf8", "--report \"$(printf '{dir}/\\377.json')\"", "UTF-8", good},
       // Periodic faces where they cannot apply.
       {"steadyonlytv", "--steady-only", "--steady-only runs none", good},
+      {"snapshotformat", "--snapshot-format npy", "--snapshot-format applies with --snapshot-tv", good},
+      {"snapshotformatbad", "--snapshot-tv 0.02 --snapshot-format png", "--snapshot-format", good},
       {"steadyonlynosteady", "--steady-only --no-steady", "nothing to compute", good},
       {"tensornotperiodic", "--tensor", "--tensor needs a medium periodic along every axis", good},
       {"lateralbad", "--lateral sideways", "--lateral", good},
@@ -421,6 +423,33 @@ TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   EXPECT_TRUE(j["outputs"]["series_csv"].is_null());
   EXPECT_FALSE(fs::exists(dir / "report_series.csv"));
   EXPECT_NE(j["tau_basis"].get<std::string>().find("steady only"), std::string::npos);
+}
+
+// --snapshot-format npy: the concentration on the column's lattice, NaN on the solid disc.
+TEST(SphdiffCli, SnapshotAsNpyHoldsTheLatticeField) {
+  const fs::path dir = freshDir("snapnpy");
+  const poresph::Medium m = smallMedium();
+  poresph::writeMedium((dir / "medium.vdb").string(), m);
+  const RunResult r = sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --snapshot-tv 0.1 --snapshot-format npy");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string bytes = slurp(dir / "report_C_tv0.1.npy");
+  ASSERT_GT(bytes.size(), 10u);
+  ASSERT_EQ(bytes.substr(0, 6), "\x93NUMPY");
+  const std::size_t header = 10 + std::size_t(std::uint8_t(bytes[8])) + 256 * std::size_t(std::uint8_t(bytes[9]));
+  EXPECT_NE(bytes.find("'shape': (20, 40)"), std::string::npos) << bytes.substr(0, header);
+  EXPECT_NE(bytes.find("'descr': '<f8'"), std::string::npos);
+  ASSERT_EQ(bytes.size() - header, 20u * 40u * 8u);
+  std::size_t nan = 0, solid = 0, positive = 0;
+  for (std::size_t k = 0; k < 800; ++k) {
+    double c = 0.0;
+    std::memcpy(&c, bytes.data() + header + 8 * k, 8);
+    if (std::isnan(c)) ++nan;
+    else EXPECT_TRUE(c >= 0.0 && c <= 1.0) << c;
+    if (!std::isnan(c) && c > 0.0) ++positive;
+  }
+  for (auto v : m.solid.solid) solid += v;
+  EXPECT_EQ(nan, solid);
+  EXPECT_EQ(positive, 800u - solid);
 }
 
 TEST(SphdiffCli, PeriodicFacesOnANonPeriodicFileAreReportedAsSeamed) {

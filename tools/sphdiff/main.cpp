@@ -146,6 +146,7 @@ int runMedium(Options& o) {
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
   applyPeriodicity(o, m.particles);
+  if (o.snapshot_format == "npy" && !s.transient.snapshot_tv.empty()) requireLatticeFluid(m.particles);
   // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.
   s.refuse_closed = m.info.flood_filled && (s.transient.wrapsAny() || !lateralPeriodic(m.particles));
   validateAnalysis(m.particles, s);
@@ -161,7 +162,9 @@ int runMedium(Options& o) {
     poresph::writeFileAtomically(paths.series_csv, seriesCsv(r));
     poresph::writeFileAtomically(paths.profiles_csv, profilesCsv(r, s.fit.terms));
     for (std::size_t k = 0; k < paths.snapshots.size(); ++k)
-      poresph::writeFileAtomically(paths.snapshots[k], snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
+      poresph::writeFileAtomically(paths.snapshots[k], o.snapshot_format == "npy"
+                                                           ? snapshotNpy(m.particles, r, k)
+                                                           : snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
   }
   poresph::writeFileAtomically(o.report, buildReport(o, m, r, paths).dump(2) + "\n");
   printSummary(o, m, r);
@@ -239,6 +242,10 @@ int main(int argc, char** argv) {
   app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");
   app.add_option("--csv-prefix", o.prefix, "path prefix of the CSV/VTK files (default: the report path without .json)");
   app.add_option("--snapshot-tv", snapshot_list, "T_v list at which to write particle C as legacy VTK");
+  app.add_option("--snapshot-format", o.snapshot_format,
+                 "vtk (every particle, legacy VTK) or npy (the lattice field, NaN off the fluid, [x, y, z])")
+      ->check(CLI::IsMember({"vtk", "npy"}))
+      ->capture_default_str();
   app.add_flag("--quiet", o.quiet, "no progress; print only the final tau line");
   app.add_flag("--n1-check", o.n1_check, "run the paper's n = 1 control column built in code instead of a medium");
   app.add_option("--dim", o.n1_dim, "dimension of the --n1-check column (2 or 3)")->capture_default_str();
@@ -259,7 +266,7 @@ int main(int argc, char** argv) {
       for (const char* flag : {"--beta", "--force-beta", "--integrator", "--dt", "--dt-factor",
                                "--steps-per-tv", "--cg-tolerance", "--tv", "--tv-range", "--terms", "--slab-faces",
                                "--free-diffusivity", "--tau-at", "--rule-max-slope", "--rule-min-r2", "--rule-window",
-                               "--profile-closed", "--float-state", "--snapshot-tv", "--csv-prefix"})
+                               "--profile-closed", "--float-state", "--snapshot-tv", "--snapshot-format", "--csv-prefix"})
         if (app.count(flag) > 0)
           throw std::invalid_argument(std::string(flag) + " is for the transient; --steady-only runs none");
     s.slab_faces = slab_faces == "column" ? poresph::SlabFaces::ColumnFaces : poresph::SlabFaces::HeldPlanes;
@@ -275,6 +282,8 @@ int main(int argc, char** argv) {
     s.transient.output_tv = !tv_list.empty()    ? parseList(tv_list, "--tv")
                             : !tv_range.empty() ? parseRange(tv_range, "--tv-range")
                                                 : poresph::tvRange(0.02, 0.6, 0.02);
+    if (app.count("--snapshot-format") > 0 && snapshot_list.empty())
+      throw std::invalid_argument("--snapshot-format applies with --snapshot-tv");
     if (!snapshot_list.empty())
       s.transient.snapshot_tv = mergeSnapshots(s.transient.output_tv, parseList(snapshot_list, "--snapshot-tv"));
     if (tau_at != 0.0) s.tau_at = mergeSnapshots(s.transient.output_tv, {tau_at}).front();

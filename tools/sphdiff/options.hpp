@@ -19,6 +19,7 @@ struct Options {
   bool n1_check = false;
   int n1_dim = 2;
   std::string command_line;
+  std::string snapshot_format = "vtk";  ///< --snapshot-format: vtk (particles) or npy (the lattice field)
   std::string lateral;          ///< --lateral as typed: "walls", "periodic" or "" (what the file says)
   bool lateral_seamed = false;  ///< lateral faces wrapped though the file's geometry is not periodic there
 };

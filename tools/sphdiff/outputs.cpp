@@ -8,9 +8,11 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "poresph/npy.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/slab_solution.hpp"
 #include "poresph/version.hpp"
@@ -59,7 +61,8 @@ OutputPaths outputPaths(const Options& o) {
   OutputPaths p;
   p.series_csv = o.prefix + "_series.csv";
   p.profiles_csv = o.prefix + "_profiles.csv";
-  for (double tv : o.analysis.transient.snapshot_tv) p.snapshots.push_back(o.prefix + "_C_tv" + tvTag(tv) + ".vtk");
+  for (double tv : o.analysis.transient.snapshot_tv)
+    p.snapshots.push_back(o.prefix + "_C_tv" + tvTag(tv) + "." + o.snapshot_format);
   return p;
 }
 
@@ -163,6 +166,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"cg_tolerance", t.cg_tolerance},
                    {"output_tv", t.output_tv},
                    {"snapshot_tv", t.snapshot_tv},
+                   {"snapshot_format", o.snapshot_format},
                    {"terms", o.analysis.fit.terms},
                    {"slab_faces", o.analysis.slab_faces == SlabFaces::ColumnFaces ? "column" : "held"},
                    {"free_diffusivity", o.analysis.free_diffusivity == FreeDiffusivity::Nominal ? "nominal" : "operator"},
@@ -306,6 +310,49 @@ std::string snapshotVtk(const ParticleSet& p, const AnalysisResult& r, std::size
   s << "SCALARS D double 1\nLOOKUP_TABLE default\n";
   for (double d : p.diffusivity) s << g(d) << '\n';
   return s.str();
+}
+
+namespace {
+// The column's lattice: sites per axis, and the site of a position (false when off the lattice).
+std::array<long, 3> latticeDims(const ParticleSet& p) {
+  std::array<long, 3> n{1, 1, 1};
+  for (int a = 0; a < p.dim; ++a) n[std::size_t(a)] = std::lround((p.hi[a] - p.lo[a]) / p.dx);
+  return n;
+}
+
+bool siteOf(const ParticleSet& p, const Vec3& x, const std::array<long, 3>& n, std::size_t& site) {
+  std::array<long, 3> k{0, 0, 0};
+  for (int a = 0; a < p.dim; ++a) {
+    const double u = (x[a] - p.lo[a]) / p.dx - 0.5;
+    k[std::size_t(a)] = std::lround(u);
+    if (std::abs(u - double(k[std::size_t(a)])) > 1e-6 || k[std::size_t(a)] < 0 || k[std::size_t(a)] >= n[std::size_t(a)])
+      return false;
+  }
+  site = std::size_t(k[0] + n[0] * (k[1] + n[1] * k[2]));
+  return true;
+}
+}  // namespace
+
+void requireLatticeFluid(const ParticleSet& p) {
+  const std::array<long, 3> n = latticeDims(p);
+  std::size_t site = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Fluid && !siteOf(p, p.position[i], n, site))
+      throw std::invalid_argument("--snapshot-format npy: fluid particle " + std::to_string(i) +
+                                  " is not on a site of the column's dx lattice (use vtk)");
+}
+
+std::string snapshotNpy(const ParticleSet& p, const AnalysisResult& r, std::size_t snapshot) {
+  const std::vector<double>& c = r.transient.snapshots.at(snapshot);
+  const std::array<long, 3> n = latticeDims(p);
+  std::vector<double> field(std::size_t(n[0] * n[1] * n[2]), std::numeric_limits<double>::quiet_NaN());
+  std::size_t site = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == Kind::Fluid && siteOf(p, p.position[i], n, site)) field[site] = c[i];
+  std::vector<long> shape{n[0], n[1]};
+  if (p.dim == 3) shape.push_back(n[2]);
+  return npyHeader("<f8", shape, true) +
+         std::string(reinterpret_cast<const char*>(field.data()), field.size() * sizeof(double));
 }
 
 }  // namespace poresph::sphdiff

@@ -28,5 +28,11 @@ nlohmann::json buildReport(const Options& o, const Medium& m, const AnalysisResu
 std::string seriesCsv(const AnalysisResult& r);
 std::string profilesCsv(const AnalysisResult& r, int terms);
 std::string snapshotVtk(const ParticleSet& p, const AnalysisResult& r, std::size_t snapshot, double tv);
+/// The snapshot as a .npy float64 array over the column's lattice sites, shape (nx, ny[, nz])
+/// indexed [x, y, z] (Fortran order), C/C_0 on fluid sites and NaN where no fluid particle sits.
+std::string snapshotNpy(const ParticleSet& p, const AnalysisResult& r, std::size_t snapshot);
+/// Throws std::invalid_argument unless every fluid particle sits on a site of the column's lattice
+/// (what snapshotNpy needs).
+void requireLatticeFluid(const ParticleSet& p);
 
 }  // namespace poresph::sphdiff
