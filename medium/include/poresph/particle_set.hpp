@@ -41,6 +41,17 @@ struct ParticleSet {
   std::vector<Kind> kind;
 
   std::size_t size() const { return position.size(); }
+  /// A set with this one's frame (dim, axis, dx, box, periodic axes) and no particles.
+  ParticleSet frame() const {
+    ParticleSet f;
+    f.dim = dim;
+    f.axis = axis;
+    f.dx = dx;
+    f.lo = lo;
+    f.hi = hi;
+    f.periodic = periodic;
+    return f;
+  }
   double length() const { return hi[axis] - lo[axis]; }
   /// Column volume (area in 2-D): the denominator of porosity.
   double columnVolume() const {

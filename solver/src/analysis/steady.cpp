@@ -88,12 +88,7 @@ double openColumnFlowLinear(const ParticleSet& p, double D_e, double h, const st
 /// The same box and dx with no solid: fluid on every lattice site, free diffusivity, and as many
 /// boundary layers as the kernel reaches (at least METHOD.md's three) beyond each end.
 ParticleSet openColumn(const ParticleSet& p, double h_factor) {
-  ParticleSet o;
-  o.dim = p.dim;
-  o.axis = p.axis;
-  o.dx = p.dx;
-  o.lo = p.lo;
-  o.hi = p.hi;
+  ParticleSet o = p.frame();
   std::array<long, 3> n{1, 1, 1};
   for (int a = 0; a < p.dim; ++a) n[a] = std::max(1L, std::lround((p.hi[a] - p.lo[a]) / p.dx));
   const long layers = std::max(3L, long(std::ceil(2.0 * h_factor)));

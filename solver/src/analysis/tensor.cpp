@@ -24,13 +24,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 /// The fluid particles alone: the cell.
 ParticleSet fluidCell(const ParticleSet& p) {
-  ParticleSet c;
-  c.dim = p.dim;
-  c.axis = p.axis;
-  c.dx = p.dx;
-  c.lo = p.lo;
-  c.hi = p.hi;
-  c.periodic = p.periodic;
+  ParticleSet c = p.frame();
   for (std::size_t i = 0; i < p.size(); ++i)
     if (p.kind[i] == Kind::Fluid) c.add(p.position[i], p.volume[i], p.diffusivity[i], Kind::Fluid);
   return c;
