@@ -13,11 +13,19 @@ target_link_libraries(laminate_columns PRIVATE poresph::solver CLI11::CLI11)
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.
   enable_testing()
-  foreach(pipeline validation_2d angle_sweep anisotropy_sweep porosity_sweep resolution_study)
+  foreach(pipeline validation_2d angle_sweep anisotropy_sweep porosity_sweep resolution_study converge)
     add_test(NAME examples.${pipeline}.quick
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${pipeline}.sh --quick --fresh --out ${CMAKE_CURRENT_BINARY_DIR}/quick/${pipeline}
               --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
+  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GB) is refused before anything is
+  # written, with the estimate.
+  add_test(NAME examples.converge.refuses_oversized
+    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5 --out ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused
+            --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
+            --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45)
+  set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120
+    PASS_REGULAR_EXPRESSION "converge: refused: finest level dx = 0.0125 mm: .* need about [0-9.]+ GB")
 endif()
