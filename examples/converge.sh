@@ -110,9 +110,24 @@ trap 'rm -rf -- "$PROBE_DIR"' EXIT
 if ! "$PROBE_MKMEDIUM" "${GEN[@]}" --dx "${DX_MM}mm" -o "$PROBE_DIR/medium.vdb" >"$PROBE_DIR/log" 2>&1; then
   die "mkmedium refused the coarsest level: $(grep -v '^\s*$' "$PROBE_DIR/log" | tail -1)"
 fi
-read -r PROBE_SITES PROBE_DIM PROBE_NOPEN < <(sed -n 's/.*Lattice \([0-9 x]*\) sites at dx.*open porosity \([0-9.]*\).*/\1 \2/p' "$PROBE_DIR/log" |
-  awk '{ s = 1; d = 0; for (i = 1; i < NF; i++) if ($i != "x") { s *= $i; d++ } print s, d, $NF }') || true
-[[ -n ${PROBE_NOPEN:-} ]] || die "could not read the lattice and open porosity from mkmedium's summary ($PROBE_DIR/log)"
+read -r PROBE_SITES PROBE_DIM PROBE_NOPEN PROBE_COLUMN < <(sed -n 's/.*Lattice \([0-9 x]*\) sites at dx.*open porosity \([0-9.]*\).*/\1 \2/p' "$PROBE_DIR/log" |
+  awk -v dx="$DX_MM" '{ s = 1; d = 0; col = ""
+    for (i = 1; i < NF; i++) if ($i != "x") { s *= $i; d++; col = col (d > 1 ? "," : "") sprintf("%.10gmm", $i * dx) }
+    print s, d, $NF, col }') || true
+[[ -n ${PROBE_COLUMN:-} ]] || die "could not read the lattice and open porosity from mkmedium's summary ($PROBE_DIR/log)"
+# Every level gets the coarsest lattice's column (N_a dx, not the request): N_a = round(L_a / dx)
+# at each dx separately would change the column length between levels (17.5 mm is 88 sites at
+# 0.2 mm, 17.6 mm, but 350 at 0.05 mm), and with it the medium.
+drop_option() {
+  local name=$1 out=() skip=0 a
+  shift
+  for a in "$@"; do
+    if ((skip)); then skip=0; continue; fi
+    if [[ $a == "$name" ]]; then skip=1; elif [[ $a != "$name"=* ]]; then out+=("$a"); fi
+  done
+  echo "${out[*]}"
+}
+read -ra LADDER_GEN <<<"$(drop_option --size "${GEN[@]}") --size $PROBE_COLUMN"
 # Peak bytes per open particle (docs/SPHDIFF.md): a run needs the largest path it takes, here the
 # BDF2 transient (372; steady 305, tensor 368). With --jobs above 1 the levels run side by side
 # (finest first), so the estimate sums the JOBS finest levels; mkmedium's 24 bytes a site is
@@ -129,32 +144,25 @@ echo "$PIPELINE: $ESTIMATE" >&2
 parse_common "${PRE[@]}"
 echo "generator: ${GEN[*]}; seed $SEED; dx $DX_MM mm, $LEVELS levels (ratio 2); lateral $LATERAL; tensor $( ((TENSOR)) && echo yes || echo no)" >>"$OUT/provenance.txt"
 echo "memory estimate: $ESTIMATE" >>"$OUT/provenance.txt"
+echo "column: $PROBE_COLUMN at every level (the coarsest lattice's); ladder generator args: ${LADDER_GEN[*]}" >>"$OUT/provenance.txt"
 
 SPH_ARGS="--integrator bdf2 --tv 0.001 --lateral $LATERAL"
 ((!TENSOR)) || SPH_ARGS+=" --tensor"
 case_id() { echo "level$1_dx$(level_dx "$1")"; }
-# The plates' --count replaces their target porosity at the finer levels (mkmedium takes one).
-without_porosity() {
-  local out=() skip=0 a
-  for a in "$@"; do
-    if ((skip)); then skip=0; continue; fi
-    case "$a" in --porosity) skip=1 ;; --porosity=*) ;; *) out+=("$a") ;; esac
-  done
-  echo "${out[*]}"
-}
 
 # Finest level first in each phase, so that the longest case starts first.
 if [[ $GENERATOR == plates ]] && ((!HAS_COUNT)); then
-  add_case "$(case_id 0)" "0,$DX_MM" "${GEN[*]} --dx ${DX_MM}mm" "$SPH_ARGS"
+  add_case "$(case_id 0)" "0,$DX_MM" "${LADDER_GEN[*]} --dx ${DX_MM}mm" "$SPH_ARGS"
   run_cases || true
   COUNT=$(plate_count "$OUT/cases/$(case_id 0)") || die "the coarsest level drew no plates to re-draw"
   echo "plates: $COUNT drawn at the coarsest level, re-drawn with --count $COUNT at every finer one" >>"$OUT/provenance.txt"
+  # --count replaces the target porosity at the finer levels (mkmedium takes one or the other).
   for ((k = LEVELS - 1; k >= 1; k--)); do
-    add_case "$(case_id $k)" "$k,$(level_dx $k)" "$(without_porosity "${GEN[@]}") --count $COUNT --dx $(level_dx $k)mm" "$SPH_ARGS"
+    add_case "$(case_id $k)" "$k,$(level_dx $k)" "$(drop_option --porosity "${LADDER_GEN[@]}") --count $COUNT --dx $(level_dx $k)mm" "$SPH_ARGS"
   done
 else
   for ((k = LEVELS - 1; k >= 0; k--)); do
-    add_case "$(case_id $k)" "$k,$(level_dx $k)" "${GEN[*]} --dx $(level_dx $k)mm" "$SPH_ARGS"
+    add_case "$(case_id $k)" "$k,$(level_dx $k)" "${LADDER_GEN[*]} --dx $(level_dx $k)mm" "$SPH_ARGS"
   done
 fi
 run_cases || true
@@ -204,6 +212,7 @@ json_num() { [[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]] && 
   echo "  \"mkmedium\": {\"path\": $(json_str "$MKMEDIUM"), \"version\": $(json_str "$MKMEDIUM_VERSION")},"
   echo "  \"sphdiff\": {\"path\": $(json_str "$SPHDIFF"), \"version\": $(json_str "$SPHDIFF_VERSION")},"
   echo "  \"generator_args\": $(json_str "${GEN[*]}"), \"generator\": \"$GENERATOR\", \"seed\": $(json_num "$SEED"),"
+  echo "  \"column\": \"$PROBE_COLUMN\", \"ladder_generator_args\": $(json_str "${LADDER_GEN[*]}"),"
   echo "  \"dx_mm\": $DX_MM, \"levels\": $LEVELS, \"ratio\": 2, \"lateral\": \"$LATERAL\", \"tensor\": $( ((TENSOR)) && echo true || echo false),"
   echo "  \"plate_count\": $( [[ -n ${COUNT:-} ]] && echo "$COUNT" || echo null),"
   echo "  \"memory_estimate\": $(json_str "$ESTIMATE"),"
