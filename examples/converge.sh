@@ -12,7 +12,7 @@ usage() {
 usage: converge.sh [--quick] [--out DIR] [--dx 0.2mm] [--levels 3] [--lateral walls|periodic|mirror]
        [common options] -- <mkmedium generator args: --plates ... | --inline ... | --spheres ...>
 Level k is solved at dx / 2^k (k = 0 .. levels-1, levels 2 to 5). Each level: mkmedium <args>
---dx D, then sphdiff --integrator bdf2 --tv 0.001 --lateral L (the transient only to T_v = 0.001:
+--size <the coarsest lattice's column> --dx D, then sphdiff --integrator bdf2 --tv 0.001 --lateral L (the transient only to T_v = 0.001:
 only tau_steady is used), plus --tensor when the args include --periodic all.
 --dx: the coarsest spacing, in mm or um (default 0.2mm).
 --lateral: default periodic when the args include --periodic lateral|all, else walls.
@@ -57,6 +57,8 @@ for ((i = 0; i < ${#PRE[@]}; i++)); do
     --mkmedium) PROBE_MKMEDIUM=${PRE[i + 1]-}; i=$((i + 1)) ;;
     --jobs) JOBS_PRE=${PRE[i + 1]-}; i=$((i + 1)) ;;
     --out|--threads|--mk-timeout|--sphdiff|--report-field|--powerfit) i=$((i + 1)) ;;
+    --fresh|--keep-media) ;;
+    *) echo "$PIPELINE: unknown option '${PRE[i]}' (mkmedium's arguments go after '--'; see --help)" >&2; exit 2 ;;
   esac
 done
 die() { echo "$PIPELINE: $*" >&2; exit 2; }
@@ -68,6 +70,7 @@ fi
 [[ $DX =~ ^([0-9]+\.?[0-9]*|\.[0-9]+)(mm|um)$ ]] || die "--dx takes a length in mm or um (e.g. 0.2mm), got '$DX'"
 DX_MM=$(awk -v v="${BASH_REMATCH[1]}" -v u="${BASH_REMATCH[2]}" 'BEGIN { printf "%.10g", u == "um" ? v / 1000 : v }')
 awk -v d="$DX_MM" 'BEGIN { exit !(d > 0) }' || die "--dx must be positive, got '$DX'"
+[[ -z $JOBS_PRE || $JOBS_PRE =~ ^[1-9][0-9]*$ ]] || die "--jobs takes a positive integer, got '$JOBS_PRE'"
 [[ -z $LATERAL || $LATERAL =~ ^(walls|periodic|mirror)$ ]] || die "--lateral takes walls, periodic or mirror, got '$LATERAL'"
 ((${#GEN[@]})) || die "missing generator arguments after '--' (e.g. -- --plates --angle 45 --seed 1)"
 
@@ -171,13 +174,14 @@ check_cases || die "a level failed; nothing to extrapolate"
 # One row per level, coarsest first; every number from the level's report.json.
 DIM=$("$REPORT_FIELD" "$OUT/cases/$(case_id 0)/report.json" medium.generator_params.dim)
 G=$((DIM - 1))  # the gradient axis (z in 3-D, y in 2-D)
+GG=$( ((DIM == 3)) && echo zz || echo yy)
 TENSOR_COLS=()
 if ((TENSOR)); then
   for ((a = 0; a < DIM; a++)); do TENSOR_COLS+=("tensor.principal_tau.$a"); done
   TENSOR_COLS+=("tensor.open_sided_tau.$G" "tensor.confined_tau.$G")
 fi
 QUANTS=(tau_steady)
-((TENSOR)) && for ((a = 1; a <= DIM; a++)); do QUANTS+=("principal_tau_$a"); done && QUANTS+=(open_sided_tau_g confined_tau_g)
+((TENSOR)) && for ((a = 1; a <= DIM; a++)); do QUANTS+=("principal_tau_$a"); done && QUANTS+=("open_sided_tau_$GG" "confined_tau_$GG")
 {
   printf 'level,dx_mm,sites,n_open,porosity_open,tau_steady,steady_iterations,steady_wall_s,sphdiff_wall_s,mkmedium_s'
   for q in "${QUANTS[@]:1}"; do printf ',%s' "$q"; done
@@ -261,7 +265,7 @@ plot converge.gp "$OUT" "$OUT/figures" \
   echo
   for q in "${QUANTS[@]}"; do echo "- $q: $(rich "$q" note)."; done
   echo "- GCI: Roache's grid convergence index on the finest level, Fs |t3 - t2| / (2^p - 1) (Fs = 1.25 with an observed order, 3 with an assumed one); t3, t2: the finest two levels."
-  ((TENSOR)) && echo "- Tensor (sphdiff --tensor): principal_tau_1.. ascending; open_sided_tau_g and confined_tau_g on the gradient axis."
+  ((TENSOR)) && echo "- Tensor (sphdiff --tensor): principal_tau_1.. ascending at each level (near-equal values may swap axes between levels); open_sided_tau_$GG and confined_tau_$GG along the gradient axis."
   echo "- Figure: $OUT/figures/converge.png (.svg); record: $OUT/converge.json, $OUT/provenance.txt."
 } | tee "$OUT/converge.md"
 finish
