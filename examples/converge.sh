@@ -83,7 +83,7 @@ PERIODIC=none
 HAS_COUNT=0
 for ((i = 0; i < ${#GEN[@]}; i++)); do
   a=${GEN[i]}
-  [[ $a != *[[:space:]\|]* ]] || die "generator argument '$a' contains a space or '|'"
+  [[ $a != *[[:space:]\|\']* ]] || die "generator argument '$a' contains a space, a quote or '|'"
   case "$a" in
     --plates|--inline|--spheres)
       [[ -z $GENERATOR ]] || die "generator arguments name two generators ($GENERATOR and ${a#--})"
@@ -247,7 +247,7 @@ json_num() { [[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]] && 
 
 # tau against dx: the levels, t0 + c dx^p through the finest point, t0 +- GCI at dx = 0.
 plot converge.gp "$OUT" "$OUT/figures" \
-  "t0=$(rich tau_steady t0); gci=$(rich tau_steady gci); p=$(rich tau_steady p); c=$(rich tau_steady c); label='$GENERATOR, seed $SEED, lateral $LATERAL'"
+  "t0=$(rich tau_steady t0); gci=$(rich tau_steady gci); p=$(rich tau_steady p); c=$(rich tau_steady c); label='${GEN[*]}; lateral $LATERAL'"
 
 # The summary (stdout and DIR/converge.md).
 {
