@@ -20,12 +20,12 @@ if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
-  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GB) is refused before anything is
+  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GiB) is refused before anything is
   # written, with the estimate.
   add_test(NAME examples.converge.refuses_oversized
     COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5 --out ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused
             --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
             --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45)
   set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "converge: refused: finest level dx = 0.0125 mm: .* need about [0-9.]+ GB")
+    PASS_REGULAR_EXPRESSION "converge: refused: finest level dx = 0.0125 mm: .* need about [0-9.]+ GiB")
 endif()

@@ -141,7 +141,7 @@ read -r NEED_GB HAVE_GB FINE_SITES FINE_OPEN FITS < <(awk -v s="$PROBE_SITES" -v
     fine = s * 2 ^ (d * (L - 1)); need = 0
     for (k = L - 1; k >= 0 && k > L - 1 - jobs; k--) { sk = s * 2 ^ (d * k); b = 372 * n * sk; if (24 * sk > b) b = 24 * sk; need += b }
     printf "%.3g %.3g %.0f %.0f %d\n", need / 2^30, avail / 2^30, fine, fine * n, need < avail }') || true
-ESTIMATE="finest level dx = $(level_dx $((LEVELS - 1))) mm: $FINE_SITES sites, about $FINE_OPEN open particles (open porosity $PROBE_NOPEN at the coarsest level); $LEVELS levels, up to ${JOBS_PRE:-$(nproc)} at once, need about $NEED_GB GB (372 bytes per open particle), MemAvailable $HAVE_GB GB"
+ESTIMATE="finest level dx = $(level_dx $((LEVELS - 1))) mm: $FINE_SITES sites, about $FINE_OPEN open particles (open porosity $PROBE_NOPEN at the coarsest level); $LEVELS levels, up to ${JOBS_PRE:-$(nproc)} at once, need about $NEED_GB GiB (372 bytes per open particle), MemAvailable $HAVE_GB GiB"
 ((FITS)) || die "refused: $ESTIMATE"
 echo "$PIPELINE: $ESTIMATE" >&2
 

@@ -12,6 +12,6 @@ shopt -s nullglob
 for dir in "$study"/*/figures; do
   run=$(basename "$(dirname "$dir")")  # e.g. angle_sweep: the prefix of its figures in docs
   for f in "$dir"/*.png; do cp "$f" "$docs/${run}_$(basename "$f")"; done
-  for f in "$dir"/fig*.svg "$dir"/resolution*.svg; do cp "$f" "$docs/${run}_$(basename "$f")"; done
+  for f in "$dir"/fig*.svg "$dir"/resolution*.svg "$dir"/converge*.svg; do cp "$f" "$docs/${run}_$(basename "$f")"; done
 done
 du -ch "$docs" | tail -1
