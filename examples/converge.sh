@@ -62,7 +62,9 @@ for ((i = 0; i < ${#PRE[@]}; i++)); do
     *) echo "$PIPELINE: unknown option '${PRE[i]}' (mkmedium's arguments go after '--'; see --help)" >&2; exit 2 ;;
   esac
 done
+# Bad input: exit 2, before anything is written. A run that failed after starting: exit 1.
 die() { echo "$PIPELINE: $*" >&2; exit 2; }
+fail() { echo "$PIPELINE: $*" >&2; exit 1; }
 if ((QUICK)); then
   ((${#GEN[@]} == 0)) || die "--quick takes no generator arguments (it runs its own 2-D circle array)"
   GEN=(--inline --dim 2 --size 6mm,6mm)
@@ -158,7 +160,7 @@ case_id() { echo "level$1_dx$(level_dx "$1")"; }
 if [[ $GENERATOR == plates ]] && ((!HAS_COUNT)); then
   add_case "$(case_id 0)" "0,$DX_MM" "${LADDER_GEN[*]} --dx ${DX_MM}mm" "$SPH_ARGS"
   run_cases || true
-  COUNT=$(plate_count "$OUT/cases/$(case_id 0)") || die "the coarsest level drew no plates to re-draw"
+  COUNT=$(plate_count "$OUT/cases/$(case_id 0)") || fail "the coarsest level drew no plates to re-draw"
   echo "plates: $COUNT drawn at the coarsest level, re-drawn with --count $COUNT at every finer one" >>"$OUT/provenance.txt"
   # --count replaces the target porosity at the finer levels (mkmedium takes one or the other).
   for ((k = LEVELS - 1; k >= 1; k--)); do
@@ -170,7 +172,7 @@ else
   done
 fi
 run_cases || true
-check_cases || die "a level failed; nothing to extrapolate"
+check_cases || fail "a level failed; nothing to extrapolate"
 
 # One row per level, coarsest first; every number from the level's report.json.
 DIM=$("$REPORT_FIELD" "$OUT/cases/$(case_id 0)/report.json" medium.generator_params.dim)
@@ -204,7 +206,7 @@ mkdir -p "$OUT/richardson"
 rich() { sed -n "s/^$2=//p" "$OUT/richardson/$1.txt"; }
 for q in "${QUANTS[@]}"; do
   awk -F, -v q="$q" 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == q) c = i; next } { print $2, $c }' "$OUT/converge.csv" |
-    awk -f "$EXAMPLES_DIR/lib/richardson.awk" >"$OUT/richardson/$q.txt" || die "Richardson for $q: $(cat "$OUT/richardson/$q.txt")"
+    awk -f "$EXAMPLES_DIR/lib/richardson.awk" >"$OUT/richardson/$q.txt" || fail "Richardson for $q: $(cat "$OUT/richardson/$q.txt")"
 done
 
 # The record: the ladder, the extrapolations, the tools and every command line.
