@@ -20,12 +20,23 @@ if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
-  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GiB) is refused before anything is
-  # written, with the estimate.
+  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GiB) is refused with the estimate,
+  # exit 2, and its output directory is never created.
   add_test(NAME examples.converge.refuses_oversized
-    COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5 --out ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused
+    COMMAND sh -c [=[out=$1; script=$2; shift 2; rm -rf "$out"; msg=$("$script" --out "$out" "$@" 2>&1); rc=$?; echo "$msg"
+                 [ "$rc" -eq 2 ] && [ ! -e "$out" ] && echo "$msg" | grep -q "refused: finest level dx = 0.0125 mm: .* need about [0-9.]* GiB"]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5
             --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
             --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45)
-  set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "converge: refused: finest level dx = 0.0125 mm: .* need about [0-9.]+ GiB")
+  set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120)
+  # Bad options: one line on stderr, exit 2, nothing written (checked before the probe runs mkmedium).
+  add_test(NAME examples.converge.bad_options
+    COMMAND sh -c [=[out=$1; script=$2; rm -rf "$out"
+                 for args in "--levels 1 -- --plates" "--levels 6 -- --plates" "--dx abc -- --plates" "--dx 0.2 -- --plates" \
+                             "" "--" "-- --angle 45" "-- --plates --dx 0.1mm" "--lateral sides -- --plates" "--plates"; do
+                   err=$("$script" --out "$out" $args 2>&1 >/dev/null); rc=$?
+                   [ "$rc" -eq 2 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && [ ! -e "$out" ] || { echo "converge.sh $args: rc $rc: $err"; exit 1; }
+                 done]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_bad ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh)
+  set_tests_properties(examples.converge.bad_options PROPERTIES LABELS examples TIMEOUT 60)
 endif()
