@@ -13,11 +13,30 @@ target_link_libraries(laminate_columns PRIVATE poresph::solver CLI11::CLI11)
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.
   enable_testing()
-  foreach(pipeline validation_2d angle_sweep anisotropy_sweep porosity_sweep resolution_study)
+  foreach(pipeline validation_2d angle_sweep anisotropy_sweep porosity_sweep resolution_study converge)
     add_test(NAME examples.${pipeline}.quick
       COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/${pipeline}.sh --quick --fresh --out ${CMAKE_CURRENT_BINARY_DIR}/quick/${pipeline}
               --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
+  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GiB) is refused with the estimate,
+  # exit 2, and its output directory is never created.
+  add_test(NAME examples.converge.refuses_oversized
+    COMMAND sh -c [=[out=$1; script=$2; shift 2; rm -rf "$out"; msg=$("$script" --out "$out" "$@" 2>&1); rc=$?; echo "$msg"
+                 [ "$rc" -eq 2 ] && [ ! -e "$out" ] && echo "$msg" | grep -q "refused: finest level dx = 0.0125 mm: .* need about [0-9.]* GiB"]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5
+            --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
+            --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45)
+  set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120)
+  # Bad options: one line on stderr, exit 2, nothing written (checked before the probe runs mkmedium).
+  add_test(NAME examples.converge.bad_options
+    COMMAND sh -c [=[out=$1; script=$2; rm -rf "$out"
+                 for args in "--levels 1 -- --plates" "--levels 6 -- --plates" "--dx abc -- --plates" "--dx 0.2 -- --plates" \
+                             "" "--" "-- --angle 45" "-- --plates --dx 0.1mm" "--lateral sides -- --plates" "--plates"; do
+                   err=$("$script" --out "$out" $args 2>&1 >/dev/null); rc=$?
+                   [ "$rc" -eq 2 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && [ ! -e "$out" ] || { echo "converge.sh $args: rc $rc: $err"; exit 1; }
+                 done]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_bad ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh)
+  set_tests_properties(examples.converge.bad_options PROPERTIES LABELS examples TIMEOUT 60)
 endif()
