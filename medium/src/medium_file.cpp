@@ -8,7 +8,7 @@
 #include <openvdb/points/PointConversion.h>
 #include <openvdb/points/PointCount.h>
 
-#include <tbb/global_control.h>
+#include <tbb/task_arena.h>
 
 #include <fcntl.h>
 #include <poll.h>
@@ -438,12 +438,14 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   const rlimit cpuLimit{cpu, cpu + 1};
   ::setrlimit(RLIMIT_CPU, &cpuLimit);
   limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes));
-  // The parent's TBB workers do not exist in the child: everything runs on this thread.
-  tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+  // The parent's TBB workers do not exist in the child, but TBB's state says they do: an OpenVDB
+  // parallel_for in the default arena would wait for them for ever (seen once in about 20 reads
+  // when the parent had used TBB). An arena of one slot runs every task on this thread.
   ChildWriter out{fd};
   std::string error;
   try {
-    Medium m = readValidated(path, fileBytes, true);
+    tbb::task_arena alone(1, 1);
+    Medium m = alone.execute([&] { return readValidated(path, fileBytes, true); });
     out.pod('M');
     transfer(out, m);
     ::_exit(0);
