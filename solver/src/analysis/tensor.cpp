@@ -109,24 +109,19 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
     for (int c = 0; c < dim; ++c) t.principal_axes[std::size_t(k)][std::size_t(c)] = axis[c];
     t.axis_angle_deg[std::size_t(k)] = std::acos(std::min(1.0, std::abs(axis[cell.axis]))) * 180.0 / M_PI;
   }
-  const bool singular = (inv.array() == kInf).any();
   for (int b = 0; b < dim; ++b) {
     t.open_sided_tau[std::size_t(b)] = dp(b, b) > floor ? 1.0 / dp(b, b) : kInf;
     for (int a = 0; a < dim; ++a) {
+      // tau = sum_k v_k v_k^T / d_k: finite only where no non-percolating direction contributes.
       double v = 0.0;
-      if (singular) {
-        // Finite only where no non-percolating direction contributes.
-        for (int k = 0; k < dim; ++k) {
-          const double c = eig.eigenvectors()(b, k) * eig.eigenvectors()(a, k);
-          if (inv[k] < kInf) {
-            v += inv[k] * c;
-          } else if (std::abs(c) > 1e-12) {
-            v = std::copysign(kInf, c);
-            break;
-          }
+      for (int k = 0; k < dim; ++k) {
+        const double c = eig.eigenvectors()(b, k) * eig.eigenvectors()(a, k);
+        if (inv[k] < kInf) {
+          v += inv[k] * c;
+        } else if (std::abs(c) > 1e-12) {
+          v = std::copysign(kInf, c);
+          break;
         }
-      } else {
-        for (int k = 0; k < dim; ++k) v += inv[k] * eig.eigenvectors()(b, k) * eig.eigenvectors()(a, k);
       }
       t.tau[std::size_t(b)][std::size_t(a)] = v;
     }

@@ -205,26 +205,34 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
   return grid_->volume * flow;
 }
 
+template <class Weight>
+std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
+  const double dx = particles_->dx;
+  std::array<double, 3> sum{0, 0, 0};
+  for (long s = long(begin_); s < long(end_); ++s) {
+    if (diag_[s] < 0.0) continue;
+    const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
+      const double u = weight(s, j, k);
+      for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+    }
+  }
+  for (double& v : sum) v *= grid_->volume;
+  return sum;
+}
+
 std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const {
   const ParticleSet& p = *particles_;
   std::vector<std::uint8_t> held(sites(), 0);  // 1: a held particle at 0, 2: an inlet one at 1
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
-  const double dx = p.dx;
-  std::array<double, 3> flux{0, 0, 0};
-  for (long s = long(begin_); s < long(end_); ++s) {
-    if (diag_[s] < 0.0) continue;
-    for (std::size_t k = 0; k < nbr_.size(); ++k) {
-      const long j = grid_->image(s + nbr_[k].first);
-      const bool unknown = diag_[j] >= 0.0;
-      if (!unknown && held[std::size_t(j)] == 0) continue;  // no particle there
-      const double cj = unknown ? x[j] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
-      const double dc = (unknown ? 0.5 : 1.0) * (cj - x[s]);  // a pair of unknowns is met from both ends
-      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * dc;
-    }
-  }
-  for (double& v : flux) v *= grid_->volume;
-  return flux;
+  return pairMoments([&](long s, long j, std::size_t) {
+    const bool unknown = diag_[j] >= 0.0;
+    if (!unknown && held[std::size_t(j)] == 0) return 0.0;  // no particle there
+    const double cj = unknown ? x[j] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
+    return (unknown ? 0.5 : 1.0) * (cj - x[s]);  // a pair of unknowns is met from both ends
+  });
 }
 
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
@@ -233,9 +241,12 @@ Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
   forRange(begin_, end_, threads_, [&](std::size_t s0, std::size_t s1) {
     for (long s = long(s0); s < long(s1); ++s) {
       if (diag_[s] < 0.0) continue;
+      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
       double sum = 0.0;
-      for (std::size_t k = 0; k < nbr_.size(); ++k)
-        if (diag_[grid_->image(s + nbr_[k].first)] >= 0.0) sum += nbr_[k].second * nbr_d_[k][std::size_t(axis)];
+      for (std::size_t k = 0; k < nbr_.size(); ++k) {
+        const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
+        if (diag_[j] >= 0.0) sum += nbr_[k].second * nbr_d_[k][std::size_t(axis)];
+      }
       f[s] = dx * sum;
     }
   });
@@ -244,18 +255,10 @@ Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
 
 std::array<double, 3> LatticeOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
   const double dx = particles_->dx;
-  std::array<double, 3> flux{0, 0, 0};
-  for (long s = long(begin_); s < long(end_); ++s) {
-    if (diag_[s] < 0.0) continue;
-    for (std::size_t k = 0; k < nbr_.size(); ++k) {
-      const long j = grid_->image(s + nbr_[k].first);
-      if (diag_[j] < 0.0) continue;
-      const double dc = nbr_d_[k][std::size_t(axis)] * dx + chi[j] - chi[s];
-      for (int b = 0; b < 3; ++b) flux[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * dc;
-    }
-  }
-  for (double& v : flux) v *= 0.5 * grid_->volume;
-  return flux;
+  return pairMoments([&](long s, long j, std::size_t k) {
+    if (diag_[j] < 0.0) return 0.0;
+    return 0.5 * (nbr_d_[k][std::size_t(axis)] * dx + chi[j] - chi[s]);
+  });
 }
 
 Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {

@@ -78,6 +78,10 @@ class LatticeOperator final : public Operator {
   std::size_t end() const override { return end_; }
 
  private:
+  /// sum over dynamic sites s and their neighbours j (offset k) of weight(s, j, k) w_k d_k V:
+  /// the lattice form of the general operator's pair moments.
+  template <class Weight>
+  std::array<double, 3> pairMoments(Weight&& weight) const;
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
