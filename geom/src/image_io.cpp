@@ -3,6 +3,7 @@
 #include "poresph/geom/image_io.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <regex>
@@ -18,11 +19,7 @@ namespace {
   throw std::invalid_argument(path + ": " + what);
 }
 
-struct Sample {
-  char kind = 'f';  // b (bool), u, i, f
-  int bytes = 4;
-  bool big_endian = false;
-};
+using Sample = SampleType;
 
 // One sample as a double, from its bytes in the file's byte order.
 double decode(const unsigned char* p, const Sample& s) {
@@ -47,6 +44,7 @@ double decode(const unsigned char* p, const Sample& s) {
 }
 
 bool isPore(double v, const Sample& s, const PoreRule& r, const std::string& path) {
+  if (std::isnan(v)) fail(path, "holds NaN samples, neither pore nor solid");
   if (r.value) return v == *r.value;
   if (r.threshold) return r.below ? v < *r.threshold : v > *r.threshold;
   if (s.kind != 'b') fail(path, "a non-boolean image needs --pore-value or --threshold to say which voxels are pore");
@@ -63,8 +61,33 @@ std::vector<unsigned char> slurp(const std::string& path) {
 // fastest in memory, else the last.
 PoreImage decodeAll(const std::vector<unsigned char>& bytes, std::size_t offset, const std::vector<long>& shape,
                     const Sample& s, bool fortran, const PoreRule& rule, const std::string& path) {
+  double count = 1.0;
+  for (long n : shape) count *= double(std::max(n, 0L));
+  const double need = count * s.bytes;
+  if (bytes.size() < offset || double(bytes.size() - offset) != need)
+    fail(path, "holds " + std::to_string(bytes.size() - std::min(bytes.size(), offset)) + " bytes of samples, its shape needs " +
+                   std::to_string(std::size_t(need)));
+  std::vector<long> strides(shape.size());
+  long stride = s.bytes;
+  for (std::size_t k = 0; k < shape.size(); ++k) {
+    const std::size_t a = fortran ? k : shape.size() - 1 - k;
+    strides[a] = stride;
+    stride *= shape[a];
+  }
+  return poreImage(bytes.data() + offset, s, shape, strides, rule, path);
+}
+
+}  // namespace
+
+PoreImage poreImage(const void* samples, const SampleType& s, const std::vector<long>& shape,
+                    const std::vector<long>& strides, const PoreRule& rule, const std::string& path) {
   if (shape.size() != 2 && shape.size() != 3)
     fail(path, "the image has " + std::to_string(shape.size()) + " dimensions; 2 or 3 are read");
+  if (strides.size() != shape.size()) fail(path, "the strides do not match the shape");
+  const bool known = (s.kind == 'b' && s.bytes == 1) ||
+                     ((s.kind == 'u' || s.kind == 'i') && (s.bytes == 1 || s.bytes == 2 || s.bytes == 4 || s.bytes == 8)) ||
+                     (s.kind == 'f' && (s.bytes == 4 || s.bytes == 8));
+  if (!known) fail(path, std::string("samples of kind '") + s.kind + "' and " + std::to_string(s.bytes) + " bytes are not read");
   PoreImage im;
   im.dim = int(shape.size());
   double count = 1.0;
@@ -74,23 +97,16 @@ PoreImage decodeAll(const std::vector<unsigned char>& bytes, std::size_t offset,
     count *= double(shape[a]);
   }
   if (count > 4e9) fail(path, "the image has more than 4 x 10^9 voxels");
-  const std::size_t n = std::size_t(count), need = n * std::size_t(s.bytes);
-  if (bytes.size() < offset || bytes.size() - offset != need)
-    fail(path, "holds " + std::to_string(bytes.size() - std::min(bytes.size(), offset)) + " bytes of samples, its shape needs " +
-                   std::to_string(need));
   const long nx = im.dims[0], ny = im.dims[1], nz = im.dims[2];
-  im.pore.resize(n);
+  const long sx = strides[0], sy = strides[1], sz = im.dim == 3 ? strides[2] : 0;
+  const auto* base = static_cast<const unsigned char*>(samples);
+  im.pore.resize(std::size_t(count));
   for (long z = 0; z < nz; ++z)
     for (long y = 0; y < ny; ++y)
-      for (long x = 0; x < nx; ++x) {
-        const std::size_t ours = std::size_t(x + nx * (y + ny * z));
-        const std::size_t file = fortran ? ours : im.dim == 3 ? std::size_t((x * ny + y) * nz + z) : std::size_t(x * ny + y);
-        im.pore[ours] = isPore(decode(&bytes[offset + file * std::size_t(s.bytes)], s), s, rule, path);
-      }
+      for (long x = 0; x < nx; ++x)
+        im.pore[std::size_t(x + nx * (y + ny * z))] = isPore(decode(base + x * sx + y * sy + z * sz, s), s, rule, path);
   return im;
 }
-
-}  // namespace
 
 PoreImage readNpy(const std::string& path, const PoreRule& rule) {
   const std::vector<unsigned char> bytes = slurp(path);

@@ -40,6 +40,28 @@ struct PoreImage {
 
 enum class RawType { U8, U16, I16, U32, I32, F32, F64 };
 
+/// How one sample is stored: kind 'b' (bool), 'u', 'i' (integers) or 'f' (IEEE float), its size
+/// in bytes (bool 1; integers 1, 2, 4, 8; floats 4, 8) and its byte order.
+struct SampleType {
+  char kind = 'f';
+  int bytes = 4;
+  bool big_endian = false;
+};
+
+/// The pore image of samples in memory, as NumPy's buffer protocol describes them: `shape` (2 or
+/// 3 axes, index [x, y, z]) and `strides` in bytes per axis (any order, C, Fortran or a view), so
+/// no copy of the samples is made. Throws std::invalid_argument starting with `what` (the file or
+/// argument name): a bad shape or sample type, a NaN sample, no rule for a non-boolean array.
+///
+/// \code
+///   std::vector<float> grey(nx * ny * nz);   // C order [x][y][z]
+///   poresph::geom::PoreRule rule;  rule.threshold = 0.5;  rule.below = true;
+///   auto im = poresph::geom::poreImage(grey.data(), {'f', 4}, {nx, ny, nz},
+///                                      {long(4 * ny * nz), long(4 * nz), 4}, rule, "grey");
+/// \endcode
+PoreImage poreImage(const void* samples, const SampleType& type, const std::vector<long>& shape,
+                    const std::vector<long>& strides, const PoreRule& rule, const std::string& what);
+
 /// Reads `path` (std::invalid_argument naming the file and the fault: not .npy, an unsupported
 /// dtype, a size that does not match its header, no rule for a non-boolean array, ...).
 PoreImage readNpy(const std::string& path, const PoreRule& rule);
