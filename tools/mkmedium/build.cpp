@@ -9,8 +9,10 @@
 #include <string>
 
 #include "options.hpp"
+#include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/inline_array.hpp"
 #include "poresph/geom/voxelise.hpp"
+#include "poresph/version.hpp"
 
 namespace mkmedium {
 namespace {
@@ -215,13 +217,18 @@ void inlineArray(Options& o, Built& b) {
   b.summary = t.str();
 }
 
-/// Reads --image (cropped) and sets the medium's dimension and column size from it.
-poresph::geom::PoreImage readImage(Options& o) {
+/// Reads --image, unless the caller gave the image itself.
+poresph::geom::PoreImage readImage(const Options& o, std::optional<poresph::geom::PoreImage>& given) {
   const ImageOptions& io = o.image;
   if (o.dx == 0.0) throw std::invalid_argument("dx: --image needs --dx (a .npy or raw file carries no voxel size)");
-  poresph::geom::PoreImage im = io.format == "npy" ? poresph::geom::readNpy(io.path, io.rule)
-                                                   : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type,
-                                                                            io.big_endian, io.rule);
+  if (given) return std::move(*given);
+  return io.format == "npy" ? poresph::geom::readNpy(io.path, io.rule)
+                            : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type, io.big_endian, io.rule);
+}
+
+/// Crops the image and sets the medium's dimension and column size from it.
+poresph::geom::PoreImage adoptImage(Options& o, poresph::geom::PoreImage im) {
+  const ImageOptions& io = o.image;
   if (io.crop) {
     if (io.crop_axes != im.dim)
       throw std::invalid_argument("crop: give " + std::to_string(im.dim) + " ranges for this " + std::to_string(im.dim) +
@@ -272,9 +279,9 @@ void imageColumn(const Options& o, const poresph::geom::PoreImage& im, Built& b)
 
 }  // namespace
 
-Built buildColumn(Options& o) {
+Built buildColumn(Options& o, std::optional<poresph::geom::PoreImage> image) {
   std::optional<poresph::geom::PoreImage> im;
-  if (o.mode == Mode::Image) im = readImage(o);  // the image sets the dimension and the column size
+  if (o.mode == Mode::Image) im = adoptImage(o, readImage(o, image));  // the image sets the dimension and column size
   complete(o);
   Built b;
   if (o.mode == Mode::Plates) plates(o, b);
@@ -317,6 +324,30 @@ Built buildColumn(Options& o) {
     if (o.periodic_axes[a]) along += std::string(along.empty() ? "" : ", ") + "xyz"[a];
   if (!along.empty()) b.summary += "; periodic along " + along;
   return b;
+}
+
+}  // namespace mkmedium
+
+namespace mkmedium {
+
+ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::string& generator) {
+  ColumnMedium c;
+  c.fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
+  if (c.fill.pore_sites == 0) throw std::invalid_argument("porosity: the voxelised column has no pore space at all");
+  if (c.fill.open_sites == 0 && !o.keep_closed)
+    throw std::invalid_argument(
+        "porosity: no pore space is connected to either end face (use --keep-closed to write it anyway)");
+  g::EmitSettings es;
+  es.dim = o.dim;
+  es.axis = o.dim - 1;
+  es.keep_closed = o.keep_closed;
+  es.periodic = o.periodic_axes;
+  c.medium = g::makeMedium(b.mask, c.fill, es);
+  c.medium.info.generator = generator;
+  c.medium.info.generator_version = poresph::kVersion;
+  c.medium.info.generator_params = b.params.dump();
+  c.medium.info.seed = o.seed;
+  return c;
 }
 
 }  // namespace mkmedium

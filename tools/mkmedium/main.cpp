@@ -291,22 +291,10 @@ int run(int argc, char** argv) {
   mkmedium::Built b = mkmedium::buildColumn(o);
   for (const auto& w : b.warnings) std::cerr << "mkmedium: " << w << '\n';
 
-  const g::FloodFill fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
-  if (fill.pore_sites == 0) throw BadInput("porosity: the voxelised column has no pore space at all");
-  if (fill.open_sites == 0 && !o.keep_closed)
-    throw BadInput("porosity: no pore space is connected to either end face (use --keep-closed to write it anyway)");
+  const mkmedium::ColumnMedium column = mkmedium::makeColumnMedium(o, b, "mkmedium");
+  const g::FloodFill& fill = column.fill;
+  const poresph::Medium& m = column.medium;
   if (!fill.spans) std::cerr << "mkmedium: warning: no pore path joins inlet and outlet (tau is infinite)\n";
-
-  g::EmitSettings es;
-  es.dim = o.dim;
-  es.axis = o.dim - 1;
-  es.keep_closed = o.keep_closed;
-  es.periodic = o.periodic_axes;
-  poresph::Medium m = g::makeMedium(b.mask, fill, es);
-  m.info.generator = "mkmedium";
-  m.info.generator_version = poresph::kVersion;
-  m.info.generator_params = b.params.dump();
-  m.info.seed = o.seed;
   poresph::writeMedium(o.output, m);
 
   std::string extras;

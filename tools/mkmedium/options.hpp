@@ -64,9 +64,26 @@ struct Built {
   std::optional<poresph::geom::PackResult> pack;  ///< --spheres: for the CSV beside the output
 };
 
-/// Builds the column of `o` (o is completed with the mode's defaults first). Throws
+/// Builds the column of `o` (o is completed with the mode's defaults first). Mode::Image reads
+/// o.image.path unless `image` is given (the Python module's arrays). Throws
 /// std::invalid_argument or poresph::geom::PackError on bad or unreachable settings.
-Built buildColumn(Options& o);
+Built buildColumn(Options& o, std::optional<poresph::geom::PoreImage> image = std::nullopt);
+
+/// The column's medium: flood fill (closed pores removed unless o.keep_closed), particles with
+/// three boundary layers, provenance (`generator`, version, b.params, o.seed).
+struct ColumnMedium {
+  poresph::Medium medium;
+  poresph::geom::FloodFill fill;
+};
+/// Throws std::invalid_argument when the column has no pore space, or none open and closed
+/// pores are not kept. A column whose pore space does not span is returned (fill.spans false).
+///
+/// \code
+///   mkmedium::Built b = mkmedium::buildColumn(o);
+///   mkmedium::ColumnMedium c = mkmedium::makeColumnMedium(o, b, "mkmedium");
+///   poresph::writeMedium(o.output, c.medium);
+/// \endcode
+ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::string& generator);
 
 /// Writes an 8-bit RGB PNG through a temporary file; throws std::runtime_error.
 void writePng(const std::string& path, int width, int height, const std::vector<std::uint8_t>& rgb);
