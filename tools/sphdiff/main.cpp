@@ -15,6 +15,7 @@
 #include "poresph/medium_file.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
+#include "prepare_analysis.hpp"
 #include "runtime_tuning.hpp"
 #include "distinct_paths.hpp"
 #include "typed_values.hpp"
@@ -59,30 +60,6 @@ void installProgress(Options& o) {
 
 const char* lateralName(const DiscretisationSettings& s) {
   return s.wrapsAny() ? "periodic" : s.imagesAny() ? "mirror (no-flux symmetry planes)" : "walls (no flux)";
-}
-
-bool lateralPeriodic(const ParticleSet& p) {
-  bool periodic = true;
-  for (int a = 0; a < p.dim; ++a)
-    if (a != p.axis) periodic = periodic && p.periodic[std::size_t(a)];
-  return periodic;
-}
-
-// --lateral and --tensor against what the file says of its geometry.
-void applyPeriodicity(Options& o, const ParticleSet& p) {
-  const bool file_lateral = lateralPeriodic(p);
-  const bool periodic = o.lateral.empty() ? file_lateral : o.lateral == "periodic";
-  for (int a = 0; a < p.dim; ++a) {
-    o.analysis.transient.wrap[std::size_t(a)] = a != p.axis && periodic;
-    o.analysis.transient.mirror[std::size_t(a)] = a != p.axis && o.lateral == "mirror";
-  }
-  o.lateral_seamed = periodic && !file_lateral;
-  if (o.analysis.tensor)
-    for (int a = 0; a < p.dim; ++a)
-      if (!p.periodic[std::size_t(a)])
-        throw std::invalid_argument(std::string("--tensor needs a medium periodic along every axis (mkmedium "
-                                                "--periodic all); ") +
-                                    o.medium + " is not periodic along " + "xyz"[a]);
 }
 
 void printTensor(const TensorResult& t) {
@@ -145,11 +122,8 @@ int runMedium(Options& o) {
   }
   const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
-  applyPeriodicity(o, m.particles);
+  prepareAnalysis(o, m);
   if (o.snapshot_format == "npy" && !s.transient.snapshot_tv.empty()) requireLatticeFluid(m.particles);
-  // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.
-  s.refuse_closed = m.info.flood_filled && (s.transient.wrapsAny() || !lateralPeriodic(m.particles));
-  validateAnalysis(m.particles, s);
 
   const AnalysisResult r = analyse(m.particles, s);
   const OutputPaths paths = outputPaths(o);
