@@ -11,6 +11,8 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(PORESPH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PORESPH_BUILD_BENCHMARKS "Build the benchmarks" ON)
+set(PORESPH_WITH_PYTHON AUTO CACHE STRING "The Python module (tools/python): AUTO (when pybind11 and NumPy are found), ON, OFF")
+set_property(CACHE PORESPH_WITH_PYTHON PROPERTY STRINGS AUTO ON OFF)
 option(PORESPH_NATIVE "Compile for this machine's CPU (-march=native)" OFF)
 if(PORESPH_NATIVE)
   add_compile_options(-march=native)

@@ -1,0 +1,25 @@
+# The Python module's pytest suites, one ctest entry per file. Without the module (PORESPH_WITH_PYTHON
+# off or its packages missing) or without pytest the entries are registered and SKIP, saying why.
+file(GLOB python_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
+set(skip_reason "")
+if(NOT TARGET poresph_python)
+  set(skip_reason "the poresph Python module is not built (PORESPH_WITH_PYTHON, pybind11-dev, python3-numpy)")
+else()
+  execute_process(COMMAND ${PORESPH_PYTHON_EXECUTABLE} -c "import pytest" RESULT_VARIABLE no_pytest OUTPUT_QUIET ERROR_QUIET)
+  if(no_pytest)
+    set(skip_reason "pytest is not installed for ${PORESPH_PYTHON_EXECUTABLE} (python3-pytest)")
+    message(STATUS "poresph Python tests: skipped, ${skip_reason}")
+  endif()
+endif()
+foreach(src ${python_tests})
+  get_filename_component(name ${src} NAME_WE)
+  if(skip_reason)
+    add_test(NAME python_${name} COMMAND /bin/sh -c "echo 'skipped: ${skip_reason}'; exit 77")
+  else()
+    add_test(NAME python_${name}
+      COMMAND ${PORESPH_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${src})
+    set_tests_properties(python_${name} PROPERTIES ENVIRONMENT
+      "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PORESPH_TOOLS_DIR=${PROJECT_BINARY_DIR}/tools;PYTHONDONTWRITEBYTECODE=1")
+  endif()
+  set_tests_properties(python_${name} PROPERTIES SKIP_RETURN_CODE 77 LABELS python)
+endforeach()

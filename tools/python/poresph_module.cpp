@@ -1,0 +1,527 @@
+// The `poresph` Python module: a thin layer over the libraries, as the CLIs are. An image array
+// takes mkmedium --image's path (mkmedium::buildColumn, makeColumnMedium) and the analysis
+// sphdiff's (prepareAnalysis, poresph::analyse, buildReport), so the result is report.json's.
+//
+//   import numpy, poresph
+//   pore = numpy.ones((40, 40, 60), dtype=bool)
+//   r = poresph.tortuosity(pore, dx=1e-5)          # steady tau, report.json's keys
+//   print(r["tau"], r["porosity_open"])
+//
+// It changes no process-wide state: threads are an argument of each call (OpenMP's num_threads
+// clause, never omp_set_num_threads), and the GIL is released while C++ works.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <variant>
+
+#include "options.hpp"           // mkmedium's Options, buildColumn, makeColumnMedium
+#include "outputs.hpp"           // sphdiff's buildReport
+#include "prepare_analysis.hpp"  // sphdiff's prepareAnalysis
+#include "poresph/analysis.hpp"
+#include "poresph/medium_file.hpp"
+#include "poresph/version.hpp"
+
+namespace py = pybind11;
+using nlohmann::json;
+namespace g = poresph::geom;
+
+namespace {
+
+/// A medium and where it came from (a file, or the call that made it): the report's medium path.
+struct PyMedium {
+  poresph::Medium medium;
+  std::string source;
+};
+
+py::object toPython(const json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
+
+json toJson(const py::handle& o) { return json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>()); }
+
+void warn(const std::string& message) { PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1); }
+
+/// A read-only NumPy view of memory owned by `owner` (kept alive by the view): no copy.
+template <typename T>
+py::array view(const T* data, std::vector<py::ssize_t> shape, std::vector<py::ssize_t> strides, py::handle owner) {
+  py::array a(py::dtype::of<T>(), std::move(shape), std::move(strides), data, owner);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+/// What an array argument was, for the provenance (its samples are not recorded).
+json describeArray(const py::array& a) {
+  json shape = json::array();
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) shape.push_back(a.shape(k));
+  const int flags = a.flags();
+  const char* order = flags & py::array::c_style ? "C" : flags & py::array::f_style ? "F" : "strided";
+  return {{"shape", shape}, {"dtype", py::str(a.dtype()).cast<std::string>()}, {"order", order}};
+}
+
+mkmedium::Periodic periodicFrom(const std::string& p) {
+  if (p == "none") return mkmedium::Periodic::None;
+  if (p == "lateral") return mkmedium::Periodic::Lateral;
+  if (p == "all") return mkmedium::Periodic::All;
+  throw std::invalid_argument("periodic: '" + p + "' is not one of 'none', 'lateral', 'all'");
+}
+
+/// axis=None (the image's last), 0..2 or "x", "y", "z".
+int axisFrom(const py::object& axis) {
+  if (axis.is_none()) return -1;
+  if (py::isinstance<py::str>(axis)) {
+    const std::string a = axis.cast<std::string>();
+    if (a == "x" || a == "y" || a == "z") return a[0] - 'x';
+    throw std::invalid_argument("axis: '" + a + "' is not x, y or z");
+  }
+  if (py::isinstance<py::int_>(axis) && !py::isinstance<py::bool_>(axis)) {
+    const long a = axis.cast<long>();
+    if (a >= 0 && a <= 2) return int(a);
+  }
+  throw std::invalid_argument("axis: must be None, 0, 1, 2 or 'x', 'y', 'z', got " + py::repr(axis).cast<std::string>());
+}
+
+void requirePositive(double v, const char* name) {
+  if (!(std::isfinite(v) && v > 0.0))
+    throw std::invalid_argument(std::string(name) + ": must be a positive finite number, got " + std::to_string(v));
+}
+
+/// mkmedium's pore-rule options, spelled as keyword arguments.
+g::PoreRule ruleFrom(const py::array& image, const std::optional<double>& pore_value,
+                     const std::optional<double>& threshold, bool pore_below, bool pore_above) {
+  g::PoreRule rule;
+  if (pore_value && threshold) throw std::invalid_argument("pore_value and threshold: give one of them");
+  if (threshold && pore_below == pore_above)
+    throw std::invalid_argument("threshold: say which side is pore with pore_below=True or pore_above=True");
+  if (!threshold && (pore_below || pore_above)) throw std::invalid_argument("pore_below/pore_above: need threshold");
+  if (pore_value) rule.value = *pore_value;
+  if (threshold) rule.threshold = *threshold, rule.below = pore_below;
+  if (!pore_value && !threshold && image.dtype().kind() != 'b')
+    throw std::invalid_argument("pore_value: a non-boolean image (dtype " + py::str(image.dtype()).cast<std::string>() +
+                                ") needs pore_value= or threshold= to say which voxels are pore");
+  return rule;
+}
+
+/// The array's samples read in place through its strides (C, Fortran or any view).
+g::PoreImage poreImageFrom(const py::array& a, const g::PoreRule& rule) {
+  if (a.ndim() != 2 && a.ndim() != 3)
+    throw std::invalid_argument("image: must be a 2-D or 3-D array, got " + std::to_string(a.ndim()) + "-D");
+  const char kind = a.dtype().kind();
+  if (kind != 'b' && kind != 'u' && kind != 'i' && kind != 'f')
+    throw std::invalid_argument("image: dtype " + py::str(a.dtype()).cast<std::string>() +
+                                " is not read (bool, integers, float32, float64 are)");
+  g::SampleType type;
+  type.kind = kind;
+  type.bytes = int(a.itemsize());
+  type.big_endian = a.dtype().attr("byteorder").cast<std::string>() == ">";
+  std::vector<long> shape, strides;
+  for (py::ssize_t k = 0; k < a.ndim(); ++k) shape.push_back(long(a.shape(k))), strides.push_back(long(a.strides(k)));
+  g::PoreImage im;
+  {
+    py::gil_scoped_release release;
+    im = g::poreImage(a.data(), type, shape, strides, rule, "image");
+  }
+  std::size_t pore = 0;
+  for (std::uint8_t p : im.pore) pore += p;
+  if (pore == 0) throw std::invalid_argument("image: no voxel is pore under the given pore rule");
+  return im;
+}
+
+/// Options every generator shares; `generator` names the call in the medium's provenance.
+PyMedium build(mkmedium::Options& o, std::optional<g::PoreImage> image, const std::string& generator,
+               const json& arguments) {
+  o.quiet = true;
+  mkmedium::ColumnMedium c;
+  {
+    py::gil_scoped_release release;
+    mkmedium::Built b = mkmedium::buildColumn(o, std::move(image));
+    b.params["python"] = {{"function", generator}, {"arguments", arguments}};
+    c = mkmedium::makeColumnMedium(o, b, generator);
+    py::gil_scoped_acquire acquire;
+    for (const std::string& w : b.warnings) warn(w);
+  }
+  if (!c.fill.spans) warn(generator + ": no pore path joins inlet and outlet (tau is infinite)");
+  std::ostringstream call;
+  call << generator << "(" << arguments.dump() << ")";
+  return PyMedium{std::move(c.medium), call.str()};
+}
+
+PyMedium mediumFromImage(const py::array& image, double dx, const py::object& axis,
+                         const std::optional<double>& pore_value, const std::optional<double>& threshold,
+                         bool pore_below, bool pore_above, const std::string& periodic, double h_factor,
+                         bool keep_closed) {
+  requirePositive(dx, "dx");
+  mkmedium::Options o;
+  o.mode = mkmedium::Mode::Image;
+  o.dx = dx;
+  o.image.path = "<numpy array>";
+  o.image.format = "array";
+  o.image.rule = ruleFrom(image, pore_value, threshold, pore_below, pore_above);
+  o.image.axis = axisFrom(axis);
+  o.periodic = periodicFrom(periodic);
+  o.h_factor = h_factor;
+  o.keep_closed = keep_closed;
+  const json arguments = {{"image", describeArray(image)},
+                          {"dx", dx},
+                          {"axis", o.image.axis < 0 ? json(nullptr) : json(std::string(1, "xyz"[o.image.axis]))},
+                          {"pore_value", pore_value ? json(*pore_value) : json(nullptr)},
+                          {"threshold", threshold ? json(*threshold) : json(nullptr)},
+                          {"pore_below", pore_below},
+                          {"pore_above", pore_above},
+                          {"periodic", periodic},
+                          {"h_factor", h_factor},
+                          {"keep_closed", keep_closed}};
+  return build(o, poreImageFrom(image, o.image.rule), "poresph.medium_from_image", arguments);
+}
+
+g::LengthRange rangeFrom(const std::pair<double, double>& r, const char* name) {
+  if (!(r.first > 0.0 && r.first <= r.second))
+    throw std::invalid_argument(std::string(name) + ": give (min, max) with 0 < min <= max, in metres");
+  return {r.first, r.second};
+}
+
+void sizeAndDx(mkmedium::Options& o, const std::optional<std::vector<double>>& size, const std::optional<double>& dx) {
+  if (size) o.size = *size;
+  if (dx) {
+    requirePositive(*dx, "dx");
+    o.dx = *dx;
+  }
+}
+
+/// "random" or degrees.
+void angleFrom(const py::object& v, const char* name, double& deg, bool& random) {
+  random = py::isinstance<py::str>(v) && v.cast<std::string>() == "random";
+  if (random) return;
+  if (py::isinstance<py::str>(v)) throw std::invalid_argument(std::string(name) + ": give degrees or 'random'");
+  deg = v.cast<double>();
+}
+
+json angleJson(const py::object& v) { return py::isinstance<py::str>(v) ? json(v.cast<std::string>()) : json(v.cast<double>()); }
+
+PyMedium plates(const std::optional<std::vector<double>>& size, const std::optional<double>& dx,
+                const std::optional<double>& porosity, long count, double angle, const py::object& azimuth,
+                const py::object& spin, const std::pair<double, double>& plate_length,
+                const std::pair<double, double>& plate_width, const std::pair<double, double>& plate_thickness,
+                const std::string& centres, const std::string& periodic, std::uint64_t seed, double h_factor,
+                bool keep_closed) {
+  mkmedium::Options o;
+  o.mode = mkmedium::Mode::Plates;
+  sizeAndDx(o, size, dx);
+  o.porosity = porosity;
+  o.plates.count = count;
+  o.plates.angle_deg = angle;
+  angleFrom(azimuth, "azimuth", o.plates.azimuth_deg, o.plates.random_azimuth);
+  angleFrom(spin, "spin", o.plates.spin_deg, o.plates.random_spin);
+  o.plates.length = rangeFrom(plate_length, "plate_length");
+  o.plates.width = rangeFrom(plate_width, "plate_width");
+  o.plates.thickness = rangeFrom(plate_thickness, "plate_thickness");
+  if (centres != "dilated" && centres != "column") throw std::invalid_argument("centres: must be 'dilated' or 'column'");
+  o.plates.centres = centres == "dilated" ? g::CentreRegion::Dilated : g::CentreRegion::Column;
+  o.periodic = periodicFrom(periodic);
+  o.seed = seed;
+  o.h_factor = h_factor;
+  o.keep_closed = keep_closed;
+  const json arguments = {{"size", size ? json(*size) : json(nullptr)}, {"dx", dx ? json(*dx) : json(nullptr)},
+                          {"porosity", porosity ? json(*porosity) : json(nullptr)}, {"count", count},
+                          {"angle", angle}, {"azimuth", angleJson(azimuth)}, {"spin", angleJson(spin)},
+                          {"plate_length", plate_length}, {"plate_width", plate_width},
+                          {"plate_thickness", plate_thickness}, {"centres", centres}, {"periodic", periodic},
+                          {"seed", seed}, {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+  return build(o, std::nullopt, "poresph.plates", arguments);
+}
+
+PyMedium spheres(const std::optional<std::vector<double>>& size, const std::optional<double>& dx,
+                 const std::optional<double>& porosity, const std::optional<int>& sphere_count,
+                 const std::pair<double, double>& diameter, const std::string& distribution, double friction,
+                 double restitution, const std::string& periodic, std::uint64_t seed, double h_factor,
+                 bool keep_closed) {
+  mkmedium::Options o;
+  o.mode = mkmedium::Mode::Spheres;
+  sizeAndDx(o, size, dx);
+  o.porosity = porosity;
+  o.auto_sphere_count = !sphere_count;
+  if (sphere_count) o.pack.count = *sphere_count;
+  const g::LengthRange d = rangeFrom(diameter, "diameter");
+  o.pack.d_min = d.min;
+  o.pack.d_max = d.max;
+  o.pack.distribution = distribution;
+  o.pack.friction = friction;
+  o.pack.restitution = restitution;
+  o.periodic = periodicFrom(periodic);
+  if (o.periodic == mkmedium::Periodic::All)
+    throw std::invalid_argument("periodic: 'all' is not available for spheres (the DEM column has a floor and a plate)");
+  o.seed = seed;
+  o.h_factor = h_factor;
+  o.keep_closed = keep_closed;
+  const json arguments = {{"size", size ? json(*size) : json(nullptr)}, {"dx", dx ? json(*dx) : json(nullptr)},
+                          {"porosity", porosity ? json(*porosity) : json(nullptr)},
+                          {"sphere_count", sphere_count ? json(*sphere_count) : json(nullptr)},
+                          {"diameter", diameter}, {"distribution", distribution}, {"friction", friction},
+                          {"restitution", restitution}, {"periodic", periodic}, {"seed", seed},
+                          {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+  return build(o, std::nullopt, "poresph.spheres", arguments);
+}
+
+PyMedium inlineArray(int dim, const std::optional<std::vector<double>>& size, const std::optional<double>& dx,
+                     const std::optional<double>& radius, const std::optional<double>& porosity, double pitch,
+                     const std::string& periodic, double h_factor, bool keep_closed) {
+  mkmedium::Options o;
+  o.mode = mkmedium::Mode::Inline;
+  o.dim = dim;
+  sizeAndDx(o, size, dx);
+  o.radius = radius;
+  o.porosity = porosity;
+  requirePositive(pitch, "pitch");
+  o.pitch = pitch;
+  o.periodic = periodicFrom(periodic);
+  o.h_factor = h_factor;
+  o.keep_closed = keep_closed;
+  const json arguments = {{"dim", dim}, {"size", size ? json(*size) : json(nullptr)},
+                          {"dx", dx ? json(*dx) : json(nullptr)}, {"radius", radius ? json(*radius) : json(nullptr)},
+                          {"porosity", porosity ? json(*porosity) : json(nullptr)}, {"pitch", pitch},
+                          {"periodic", periodic}, {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+  return build(o, std::nullopt, "poresph.inline", arguments);
+}
+
+/// sphdiff's analysis of `pm` and its report; `arguments` are the call's, for the provenance.
+py::object analyseMedium(const PyMedium& pm, const std::string& method, double De, double h_factor,
+                         const std::string& lateral, const std::string& integrator,
+                         const std::optional<std::vector<double>>& tv, int threads, const json& arguments) {
+  namespace sd = poresph::sphdiff;
+  sd::Options o;
+  o.medium = pm.source;
+  o.quiet = true;
+  o.command_line = "poresph.tortuosity(" + arguments.dump() + ")";
+  poresph::AnalysisSettings& s = o.analysis;
+  if (method == "steady") {
+    s.transient_estimate = false;
+  } else if (method == "tensor") {
+    s.transient_estimate = false;
+    s.tensor = true;
+    const poresph::ParticleSet& p = pm.medium.particles;
+    for (int a = 0; a < p.dim; ++a)
+      if (!p.periodic[std::size_t(a)])
+        throw std::invalid_argument(std::string("method: 'tensor' needs a medium periodic along every axis "
+                                                "(periodic='all'); this one is not periodic along ") +
+                                    "xyz"[a]);
+  } else if (method != "transient") {
+    throw std::invalid_argument("method: '" + method + "' is not one of 'steady', 'transient', 'tensor'");
+  }
+  if (tv && method != "transient") throw std::invalid_argument("tv: output times are for method='transient'");
+  if (integrator != "heun" && method != "transient")
+    throw std::invalid_argument("integrator: applies to method='transient'");
+  if (lateral != "" && lateral != "walls" && lateral != "periodic" && lateral != "mirror")
+    throw std::invalid_argument("lateral: '" + lateral + "' is not one of None, 'walls', 'periodic', 'mirror'");
+  if (threads < 0) throw std::invalid_argument("threads: must be >= 0 (0: all cores)");
+  o.lateral = lateral;
+  s.transient.D_e = De;
+  s.transient.h_factor = h_factor;
+  s.transient.threads = threads;
+  if (integrator != "heun" && integrator != "bdf2" && integrator != "cn")
+    throw std::invalid_argument("integrator: '" + integrator + "' is not 'heun', 'bdf2' or 'cn'");
+  s.transient.integrator = integrator == "bdf2" ? poresph::Integrator::BDF2
+                           : integrator == "cn" ? poresph::Integrator::CrankNicolson
+                                                : poresph::Integrator::Heun;
+  s.transient.output_tv = tv ? *tv : poresph::tvRange(0.02, 0.6, 0.02);
+  json report;
+  {
+    py::gil_scoped_release release;
+    sd::prepareAnalysis(o, pm.medium);
+    const poresph::AnalysisResult r = poresph::analyse(pm.medium.particles, s);
+    report = sd::buildReport(o, pm.medium, r, sd::OutputPaths{});
+  }
+  report["outputs"] = {{"series_csv", nullptr}, {"profiles_csv", nullptr}, {"snapshots", json::array()}};
+  report["python"] = {{"function", "poresph.tortuosity"}, {"arguments", arguments}};
+  if (!report["connected"].get<bool>()) warn("poresph.tortuosity: no open path from inlet to outlet: tau is infinite (None)");
+  return toPython(report);
+}
+
+py::object tortuosity(const py::object& image, const std::optional<double>& dx, const py::object& axis,
+                      const std::string& method, const std::optional<double>& pore_value,
+                      const std::optional<double>& threshold, bool pore_below, bool pore_above,
+                      const std::string& periodic, double h_factor, double De, const std::optional<std::string>& lateral,
+                      const std::string& integrator, const std::optional<std::vector<double>>& tv, int threads) {
+  json arguments = {{"dx", dx ? json(*dx) : json(nullptr)},
+                    {"axis", axis.is_none() ? json(nullptr) : toJson(axis)},
+                    {"method", method},
+                    {"pore_value", pore_value ? json(*pore_value) : json(nullptr)},
+                    {"threshold", threshold ? json(*threshold) : json(nullptr)},
+                    {"pore_below", pore_below},
+                    {"pore_above", pore_above},
+                    {"periodic", periodic},
+                    {"h_factor", h_factor},
+                    {"De", De},
+                    {"lateral", lateral ? json(*lateral) : json(nullptr)},
+                    {"integrator", integrator},
+                    {"tv", tv ? json(*tv) : json(nullptr)},
+                    {"threads", threads}};
+  if (py::isinstance<PyMedium>(image)) {
+    if (dx || !axis.is_none() || pore_value || threshold || pore_below || pore_above || periodic != "none")
+      throw std::invalid_argument("dx: a Medium carries its own dx, axis, pore space and periodicity; "
+                                  "give those arguments with an image only");
+    const PyMedium& pm = image.cast<const PyMedium&>();
+    arguments["image"] = {{"medium", pm.source}};
+    return analyseMedium(pm, method, De, h_factor, lateral.value_or(""), integrator, tv, threads, arguments);
+  }
+  const py::array array = py::array::ensure(image);
+  if (!array) throw std::invalid_argument("image: not an array or a poresph.Medium");
+  if (!dx) throw std::invalid_argument("dx: give the voxel size in metres (an array carries none)");
+  arguments["image"] = describeArray(array);
+  const PyMedium pm = mediumFromImage(array, *dx, axis, pore_value, threshold, pore_below, pore_above, periodic,
+                                      h_factor, false);
+  return analyseMedium(pm, method, De, h_factor, lateral.value_or(""), integrator, tv, threads, arguments);
+}
+
+py::dict infoDict(const poresph::MediumInfo& i) {
+  py::dict d;
+  d["schema_version"] = i.schema_version;
+  d["porosity"] = i.porosity;
+  d["porosity_open"] = i.porosity_open;
+  d["closed_pore_fraction"] = i.closed_pore_fraction;
+  d["closed_pore_count"] = i.closed_pore_count;
+  d["flood_filled"] = i.flood_filled;
+  d["generator"] = i.generator;
+  d["generator_version"] = i.generator_version;
+  d["seed"] = i.seed;
+  try {
+    d["generator_params"] = toPython(json::parse(i.generator_params));
+  } catch (const json::exception&) {
+    d["generator_params"] = i.generator_params;  // not JSON: kept verbatim, as sphdiff's report does
+  }
+  return d;
+}
+
+/// The solid mask as shape (nx, ny[, nz]) indexed [x, y, z] over its storage (x fastest).
+py::array solidView(const py::object& self) {
+  const poresph::SolidMask& s = self.cast<const PyMedium&>().medium.solid;
+  const int dim = self.cast<const PyMedium&>().medium.particles.dim;
+  std::vector<py::ssize_t> shape{s.dims[0], s.dims[1]}, strides{1, s.dims[0]};
+  if (dim == 3) shape.push_back(s.dims[2]), strides.push_back(py::ssize_t(s.dims[0]) * s.dims[1]);
+  return view(s.solid.data(), shape, strides, self);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(poresph, m) {
+  m.doc() = "poresph: diffusive tortuosity of porous media by pore-scale SPH (README.md, Python)";
+  m.attr("__version__") = poresph::kVersion;
+  py::register_exception<poresph::MediumError>(m, "MediumError", PyExc_ValueError);
+  py::register_exception<g::PackError>(m, "PackError", PyExc_ValueError);
+
+  py::class_<PyMedium>(m, "Medium",
+                       "A medium: the particle set the solver reads, the column's solid mask and the provenance "
+                       "(docs/MEDIUM_FORMAT.md). Arrays are read-only views of the medium's own memory.")
+      .def_property_readonly("dim", [](const PyMedium& p) { return p.medium.particles.dim; })
+      .def_property_readonly("axis", [](const PyMedium& p) { return p.medium.particles.axis; },
+                             "gradient axis of the column (0 = x, 1 = y, 2 = z)")
+      .def_property_readonly("dx", [](const PyMedium& p) { return p.medium.particles.dx; })
+      .def_property_readonly("lo", [](const PyMedium& p) { return p.medium.particles.lo; })
+      .def_property_readonly("hi", [](const PyMedium& p) { return p.medium.particles.hi; })
+      .def_property_readonly("periodic", [](const PyMedium& p) { return p.medium.particles.periodic; })
+      .def_property_readonly("source", [](const PyMedium& p) { return p.source; },
+                             "the file it was read from, or the call that made it")
+      .def_property_readonly(
+          "positions",
+          [](const py::object& self) {
+            const auto& x = self.cast<const PyMedium&>().medium.particles.position;
+            return view(x.empty() ? nullptr : x.front().data(), {py::ssize_t(x.size()), 3},
+                        {py::ssize_t(sizeof(poresph::Vec3)), py::ssize_t(sizeof(double))}, self);
+          },
+          "(N, 3) particle positions [m]")
+      .def_property_readonly(
+          "kind",
+          [](const py::object& self) {
+            const auto& k = self.cast<const PyMedium&>().medium.particles.kind;
+            static_assert(sizeof(poresph::Kind) == sizeof(std::int32_t), "Kind is stored as int32");
+            return view(reinterpret_cast<const std::int32_t*>(k.data()), {py::ssize_t(k.size())}, {4}, self);
+          },
+          "(N,) int32: 0 fluid, 1 inlet boundary, 2 outlet boundary")
+      .def_property_readonly(
+          "volume",
+          [](const py::object& self) {
+            const auto& v = self.cast<const PyMedium&>().medium.particles.volume;
+            return view(v.data(), {py::ssize_t(v.size())}, {8}, self);
+          },
+          "(N,) particle volumes [m^dim]")
+      .def_property_readonly(
+          "diffusivity",
+          [](const py::object& self) {
+            const auto& d = self.cast<const PyMedium&>().medium.particles.diffusivity;
+            return view(d.data(), {py::ssize_t(d.size())}, {8}, self);
+          },
+          "(N,) particle diffusivities relative to D_e")
+      .def_property_readonly("solid", &solidView, "uint8 solid mask (1 = solid), shape (nx, ny[, nz]) indexed [x, y, z]")
+      .def_property_readonly(
+          "pore",
+          [](const py::object& self) {
+            py::array solid = solidView(self);
+            return py::array(solid.attr("__eq__")(0));
+          },
+          "bool pore mask (a new array, closed pores included), shape (nx, ny[, nz]) indexed [x, y, z]; "
+          "the gradient runs along the last axis")
+      .def_property_readonly("info", [](const PyMedium& p) { return infoDict(p.medium.info); },
+                             "porosities, closed pores, generator, its parameters (seed among them)")
+      .def("__len__", [](const PyMedium& p) { return p.medium.particles.size(); })
+      .def("__repr__", [](const PyMedium& p) {
+        std::ostringstream s;
+        const auto& q = p.medium.particles;
+        s << "<poresph.Medium " << q.dim << "-D, " << q.size() << " particles, dx = " << q.dx << " m, porosity "
+          << p.medium.info.porosity << ", from " << p.source << ">";
+        return s.str();
+      });
+
+  m.def("tortuosity", &tortuosity, py::arg("image"), py::arg("dx") = py::none(), py::kw_only(),
+        py::arg("axis") = py::none(), py::arg("method") = "steady", py::arg("pore_value") = py::none(),
+        py::arg("threshold") = py::none(), py::arg("pore_below") = false, py::arg("pore_above") = false,
+        py::arg("periodic") = "none", py::arg("h_factor") = 1.0, py::arg("De") = 1e-9,
+        py::arg("lateral") = py::none(), py::arg("integrator") = "heun", py::arg("tv") = py::none(),
+        py::arg("threads") = 0,
+        "Tortuosity of a segmented image (2-D or 3-D array indexed [x, y, z], any dtype and memory order) or a "
+        "poresph.Medium, by mkmedium --image's and sphdiff's path: a dict with report.json's keys.\n"
+        "method: 'steady' (sphdiff --steady-only), 'transient' (sphdiff's default: fitted tau and tau_steady) or "
+        "'tensor' (the steady column and the tensor of a medium periodic along every axis: periodic='all').");
+  m.def("medium_from_image", &mediumFromImage, py::arg("image"), py::arg("dx"), py::kw_only(),
+        py::arg("axis") = py::none(), py::arg("pore_value") = py::none(), py::arg("threshold") = py::none(),
+        py::arg("pore_below") = false, py::arg("pore_above") = false, py::arg("periodic") = "none",
+        py::arg("h_factor") = 1.0, py::arg("keep_closed") = false,
+        "The medium mkmedium --image makes of an array (the gradient axis becomes the column's last).");
+  m.def(
+      "read_medium",
+      [](const std::string& path) {
+        poresph::Medium medium;
+        {
+          py::gil_scoped_release release;
+          medium = poresph::readMedium(path);
+        }
+        return PyMedium{std::move(medium), path};
+      },
+      py::arg("path"), "Reads and validates a medium.vdb (raises poresph.MediumError, a ValueError).");
+  m.def(
+      "write_medium",
+      [](const std::string& path, const PyMedium& medium) {
+        py::gil_scoped_release release;
+        poresph::writeMedium(path, medium.medium);
+      },
+      py::arg("path"), py::arg("medium"),
+      "Writes a medium.vdb through a temporary file renamed on success (never a partial file).");
+  m.def("plates", &plates, py::kw_only(), py::arg("size") = py::none(), py::arg("dx") = py::none(),
+        py::arg("porosity") = py::none(), py::arg("count") = 0, py::arg("angle") = 0.0, py::arg("azimuth") = 0.0,
+        py::arg("spin") = "random", py::arg("plate_length") = std::make_pair(2e-3, 3e-3),
+        py::arg("plate_width") = std::make_pair(1.6e-3, 2.4e-3),
+        py::arg("plate_thickness") = std::make_pair(0.4e-3, 0.8e-3), py::arg("centres") = "dilated",
+        py::arg("periodic") = "none", py::arg("seed") = 1, py::arg("h_factor") = 1.0,
+        py::arg("keep_closed") = false, "mkmedium --plates (lengths in metres, angles in degrees): a Medium.");
+  m.def("spheres", &spheres, py::kw_only(), py::arg("size") = py::none(), py::arg("dx") = py::none(),
+        py::arg("porosity") = py::none(), py::arg("sphere_count") = py::none(),
+        py::arg("diameter") = std::make_pair(1e-3, 2.5e-3), py::arg("distribution") = "uniform",
+        py::arg("friction") = 0.5, py::arg("restitution") = 0.5, py::arg("periodic") = "none", py::arg("seed") = 1,
+        py::arg("h_factor") = 1.0, py::arg("keep_closed") = false,
+        "mkmedium --spheres (a DEM-packed sphere column, lengths in metres): a Medium.");
+  m.def("inline", &inlineArray, py::kw_only(), py::arg("dim") = 2, py::arg("size") = py::none(),
+        py::arg("dx") = py::none(), py::arg("radius") = py::none(), py::arg("porosity") = py::none(),
+        py::arg("pitch") = 3e-3, py::arg("periodic") = "none", py::arg("h_factor") = 1.0,
+        py::arg("keep_closed") = false, "mkmedium --inline (circles or spheres on a square lattice): a Medium.");
+}
