@@ -9,6 +9,7 @@ packages=(
   libcgal-dev libeigen3-dev libgsl-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
+  python3-dev python3-numpy python3-pytest pybind11-dev
   gnuplot-nox
 )
 

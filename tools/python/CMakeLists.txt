@@ -32,6 +32,9 @@ target_link_libraries(poresph_python PRIVATE poresph_mkmedium_build poresph_sphd
 
 set(PORESPH_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
   CACHE STRING "Where cmake --install puts the Python module, relative to the prefix")
+# The installed module finds the installed poresph libraries from wherever the prefix is.
+file(RELATIVE_PATH module_to_libdir /${PORESPH_PYTHON_INSTALL_DIR} /${CMAKE_INSTALL_LIBDIR})
+set_target_properties(poresph_python PROPERTIES INSTALL_RPATH "$ORIGIN/${module_to_libdir}")
 install(TARGETS poresph_python LIBRARY DESTINATION ${PORESPH_PYTHON_INSTALL_DIR})
 message(STATUS "poresph Python module: built into ${PROJECT_BINARY_DIR}/python (${Python3_EXECUTABLE} "
                "${Python3_VERSION}), installed into <prefix>/${PORESPH_PYTHON_INSTALL_DIR}")
