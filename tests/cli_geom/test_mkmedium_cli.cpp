@@ -400,6 +400,8 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
   writeNpy(good, "|u1", false, {6, 6, 8}, [](int x, int, int) { return u8(x % 2); });
   const std::string tif = tmp("bad.tif");
   std::ofstream(tif) << "II*";
+  const std::string nan_npy = tmp("bad_nan.npy");
+  writeNpy(nan_npy, "<f4", false, {6, 6, 8}, [](int x, int y, int z) { return f32(x + y + z == 7 ? NAN : 0.0f); });
   const std::string short_raw = tmp("bad_short.raw");
   std::ofstream(short_raw) << "abc";
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -413,6 +415,7 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
       {"--image " + good + " --dx 0.1mm --pore-value 1 --axis w", "--axis"},
       {"--image " + short_raw + " --raw-dims 4,4,4 --dx 0.1mm --pore-value 1", "bytes"},
       {"--image " + short_raw + " --raw-dims 4,4,4 --raw-type u12 --dx 0.1mm --pore-value 1", "--raw-type"},
+      {"--image " + nan_npy + " --dx 0.1mm --threshold 0.5 --pore-below", "NaN"},
       {"--plates --pore-value 1", "--pore-value"},
   };
   for (const auto& [args, expect] : cases) {

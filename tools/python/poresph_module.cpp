@@ -41,9 +41,24 @@ struct PyMedium {
 
 py::object toPython(const json& j) { return py::module_::import("json").attr("loads")(j.dump()); }
 
+template <typename T>
+json orNull(const std::optional<T>& v) {
+  return v ? json(*v) : json(nullptr);
+}
+
+/// The pore-rule arguments as given, for the provenance.
+json ruleArguments(const std::optional<double>& pore_value, const std::optional<double>& threshold, bool pore_below,
+                   bool pore_above) {
+  return {{"pore_value", orNull(pore_value)}, {"threshold", orNull(threshold)}, {"pore_below", pore_below},
+          {"pore_above", pore_above}};
+}
+
 json toJson(const py::handle& o) { return json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>()); }
 
-void warn(const std::string& message) { PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1); }
+/// A UserWarning (an exception where the warnings filter makes it one).
+void warn(const std::string& message) {
+  if (PyErr_WarnEx(PyExc_UserWarning, message.c_str(), 1) < 0) throw py::error_already_set();
+}
 
 /// A read-only NumPy view of memory owned by `owner` (kept alive by the view): no copy.
 template <typename T>
@@ -107,14 +122,8 @@ g::PoreRule ruleFrom(const py::array& image, const std::optional<double>& pore_v
 
 /// The array's samples read in place through its strides (C, Fortran or any view).
 g::PoreImage poreImageFrom(const py::array& a, const g::PoreRule& rule) {
-  if (a.ndim() != 2 && a.ndim() != 3)
-    throw std::invalid_argument("image: must be a 2-D or 3-D array, got " + std::to_string(a.ndim()) + "-D");
-  const char kind = a.dtype().kind();
-  if (kind != 'b' && kind != 'u' && kind != 'i' && kind != 'f')
-    throw std::invalid_argument("image: dtype " + py::str(a.dtype()).cast<std::string>() +
-                                " is not read (bool, integers, float32, float64 are)");
   g::SampleType type;
-  type.kind = kind;
+  type.kind = a.dtype().kind();
   type.bytes = int(a.itemsize());
   type.big_endian = a.dtype().attr("byteorder").cast<std::string>() == ">";
   std::vector<long> shape, strides;
@@ -164,16 +173,13 @@ PyMedium mediumFromImage(const py::array& image, double dx, const py::object& ax
   o.periodic = periodicFrom(periodic);
   o.h_factor = h_factor;
   o.keep_closed = keep_closed;
-  const json arguments = {{"image", describeArray(image)},
-                          {"dx", dx},
-                          {"axis", o.image.axis < 0 ? json(nullptr) : json(std::string(1, "xyz"[o.image.axis]))},
-                          {"pore_value", pore_value ? json(*pore_value) : json(nullptr)},
-                          {"threshold", threshold ? json(*threshold) : json(nullptr)},
-                          {"pore_below", pore_below},
-                          {"pore_above", pore_above},
-                          {"periodic", periodic},
-                          {"h_factor", h_factor},
-                          {"keep_closed", keep_closed}};
+  json arguments = ruleArguments(pore_value, threshold, pore_below, pore_above);
+  arguments.update({{"image", describeArray(image)},
+                    {"dx", dx},
+                    {"axis", o.image.axis < 0 ? json(nullptr) : json(std::string(1, "xyz"[o.image.axis]))},
+                    {"periodic", periodic},
+                    {"h_factor", h_factor},
+                    {"keep_closed", keep_closed}});
   return build(o, poreImageFrom(image, o.image.rule), "poresph.medium_from_image", arguments);
 }
 
@@ -224,8 +230,8 @@ PyMedium plates(const std::optional<std::vector<double>>& size, const std::optio
   o.seed = seed;
   o.h_factor = h_factor;
   o.keep_closed = keep_closed;
-  const json arguments = {{"size", size ? json(*size) : json(nullptr)}, {"dx", dx ? json(*dx) : json(nullptr)},
-                          {"porosity", porosity ? json(*porosity) : json(nullptr)}, {"count", count},
+  const json arguments = {{"size", orNull(size)}, {"dx", orNull(dx)},
+                          {"porosity", orNull(porosity)}, {"count", count},
                           {"angle", angle}, {"azimuth", angleJson(azimuth)}, {"spin", angleJson(spin)},
                           {"plate_length", plate_length}, {"plate_width", plate_width},
                           {"plate_thickness", plate_thickness}, {"centres", centres}, {"periodic", periodic},
@@ -256,9 +262,9 @@ PyMedium spheres(const std::optional<std::vector<double>>& size, const std::opti
   o.seed = seed;
   o.h_factor = h_factor;
   o.keep_closed = keep_closed;
-  const json arguments = {{"size", size ? json(*size) : json(nullptr)}, {"dx", dx ? json(*dx) : json(nullptr)},
-                          {"porosity", porosity ? json(*porosity) : json(nullptr)},
-                          {"sphere_count", sphere_count ? json(*sphere_count) : json(nullptr)},
+  const json arguments = {{"size", orNull(size)}, {"dx", orNull(dx)},
+                          {"porosity", orNull(porosity)},
+                          {"sphere_count", orNull(sphere_count)},
                           {"diameter", diameter}, {"distribution", distribution}, {"friction", friction},
                           {"restitution", restitution}, {"periodic", periodic}, {"seed", seed},
                           {"h_factor", h_factor}, {"keep_closed", keep_closed}};
@@ -279,9 +285,9 @@ PyMedium inlineArray(int dim, const std::optional<std::vector<double>>& size, co
   o.periodic = periodicFrom(periodic);
   o.h_factor = h_factor;
   o.keep_closed = keep_closed;
-  const json arguments = {{"dim", dim}, {"size", size ? json(*size) : json(nullptr)},
-                          {"dx", dx ? json(*dx) : json(nullptr)}, {"radius", radius ? json(*radius) : json(nullptr)},
-                          {"porosity", porosity ? json(*porosity) : json(nullptr)}, {"pitch", pitch},
+  const json arguments = {{"dim", dim}, {"size", orNull(size)},
+                          {"dx", orNull(dx)}, {"radius", orNull(radius)},
+                          {"porosity", orNull(porosity)}, {"pitch", pitch},
                           {"periodic", periodic}, {"h_factor", h_factor}, {"keep_closed", keep_closed}};
   return build(o, std::nullopt, "poresph.inline", arguments);
 }
@@ -344,20 +350,17 @@ py::object tortuosity(const py::object& image, const std::optional<double>& dx, 
                       const std::optional<double>& threshold, bool pore_below, bool pore_above,
                       const std::string& periodic, double h_factor, double De, const std::optional<std::string>& lateral,
                       const std::string& integrator, const std::optional<std::vector<double>>& tv, int threads) {
-  json arguments = {{"dx", dx ? json(*dx) : json(nullptr)},
+  json arguments = ruleArguments(pore_value, threshold, pore_below, pore_above);
+  arguments.update({{"dx", orNull(dx)},
                     {"axis", axis.is_none() ? json(nullptr) : toJson(axis)},
                     {"method", method},
-                    {"pore_value", pore_value ? json(*pore_value) : json(nullptr)},
-                    {"threshold", threshold ? json(*threshold) : json(nullptr)},
-                    {"pore_below", pore_below},
-                    {"pore_above", pore_above},
                     {"periodic", periodic},
                     {"h_factor", h_factor},
                     {"De", De},
-                    {"lateral", lateral ? json(*lateral) : json(nullptr)},
+                    {"lateral", orNull(lateral)},
                     {"integrator", integrator},
-                    {"tv", tv ? json(*tv) : json(nullptr)},
-                    {"threads", threads}};
+                    {"tv", orNull(tv)},
+                    {"threads", threads}});
   if (py::isinstance<PyMedium>(image)) {
     if (dx || !axis.is_none() || pore_value || threshold || pore_below || pore_above || periodic != "none")
       throw std::invalid_argument("dx: a Medium carries its own dx, axis, pore space and periodicity; "
@@ -392,6 +395,12 @@ py::dict infoDict(const poresph::MediumInfo& i) {
     d["generator_params"] = i.generator_params;  // not JSON: kept verbatim, as sphdiff's report does
   }
   return d;
+}
+
+/// A read-only view of one per-particle array of doubles of the medium behind `self`.
+py::array particleDoubles(const py::object& self, std::vector<double> poresph::ParticleSet::*field) {
+  const std::vector<double>& v = self.cast<const PyMedium&>().medium.particles.*field;
+  return view(v.data(), {py::ssize_t(v.size())}, {py::ssize_t(sizeof(double))}, self);
 }
 
 /// The solid mask as shape (nx, ny[, nz]) indexed [x, y, z] over its storage (x fastest).
@@ -440,18 +449,10 @@ PYBIND11_MODULE(poresph, m) {
           },
           "(N,) int32: 0 fluid, 1 inlet boundary, 2 outlet boundary")
       .def_property_readonly(
-          "volume",
-          [](const py::object& self) {
-            const auto& v = self.cast<const PyMedium&>().medium.particles.volume;
-            return view(v.data(), {py::ssize_t(v.size())}, {8}, self);
-          },
+          "volume", [](const py::object& self) { return particleDoubles(self, &poresph::ParticleSet::volume); },
           "(N,) particle volumes [m^dim]")
       .def_property_readonly(
-          "diffusivity",
-          [](const py::object& self) {
-            const auto& d = self.cast<const PyMedium&>().medium.particles.diffusivity;
-            return view(d.data(), {py::ssize_t(d.size())}, {8}, self);
-          },
+          "diffusivity", [](const py::object& self) { return particleDoubles(self, &poresph::ParticleSet::diffusivity); },
           "(N,) particle diffusivities relative to D_e")
       .def_property_readonly("solid", &solidView, "uint8 solid mask (1 = solid), shape (nx, ny[, nz]) indexed [x, y, z]")
       .def_property_readonly(

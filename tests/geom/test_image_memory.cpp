@@ -1,0 +1,76 @@
+// geom::poreImage: samples in memory read through their strides, in any order, with the pore rule.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "poresph/geom/image_io.hpp"
+
+namespace g = poresph::geom;
+
+namespace {
+constexpr long nx = 5, ny = 4, nz = 3;
+double sample(long x, long y, long z) { return double((x * 7 + y * 3 + z * 5) % 4); }  // labels 0..3
+}  // namespace
+
+TEST(PoreImage, COrderFortranOrderAndAStridedViewGiveTheSameVoxels) {
+  std::vector<float> c(nx * ny * nz), f(nx * ny * nz), wide(2 * nx * ny * nz);
+  for (long x = 0; x < nx; ++x)
+    for (long y = 0; y < ny; ++y)
+      for (long z = 0; z < nz; ++z) {
+        c[std::size_t((x * ny + y) * nz + z)] = float(sample(x, y, z));
+        f[std::size_t(x + nx * (y + ny * z))] = float(sample(x, y, z));
+        wide[std::size_t(((2 * x) * ny + y) * nz + z)] = float(sample(x, y, z));  // every other x plane
+      }
+  g::PoreRule rule;
+  rule.value = 2.0;
+  const long s = sizeof(float);
+  const g::PoreImage a = g::poreImage(c.data(), {'f', 4}, {nx, ny, nz}, {s * ny * nz, s * nz, s}, rule, "c");
+  const g::PoreImage b = g::poreImage(f.data(), {'f', 4}, {nx, ny, nz}, {s, s * nx, s * nx * ny}, rule, "f");
+  const g::PoreImage v = g::poreImage(wide.data(), {'f', 4}, {nx, ny, nz}, {2 * s * ny * nz, s * nz, s}, rule, "v");
+  ASSERT_EQ(a.dim, 3);
+  EXPECT_EQ(a.dims, (std::array<long, 3>{nx, ny, nz}));
+  EXPECT_EQ(a.pore, b.pore);
+  EXPECT_EQ(a.pore, v.pore);
+  for (long x = 0; x < nx; ++x)
+    for (long y = 0; y < ny; ++y)
+      for (long z = 0; z < nz; ++z)
+        EXPECT_EQ(a.pore[std::size_t(x + nx * (y + ny * z))], sample(x, y, z) == 2.0) << x << y << z;
+}
+
+TEST(PoreImage, BigEndianIntegersAndThresholdsDecode) {
+  // u16 big-endian 300 and 2: 300 is above the threshold 100.
+  const std::vector<std::uint8_t> bytes{0x01, 0x2c, 0x00, 0x02, 0x00, 0x02, 0x01, 0x2c};
+  g::PoreRule rule;
+  rule.threshold = 100.0;
+  rule.below = false;
+  const g::PoreImage im = g::poreImage(bytes.data(), {'u', 2, true}, {2, 2}, {4, 2}, rule, "be");
+  EXPECT_EQ(im.dim, 2);
+  EXPECT_EQ(im.pore, (std::vector<std::uint8_t>{1, 0, 0, 1}));  // x fastest: [0,0], [1,0], [0,1], [1,1]
+}
+
+TEST(PoreImage, RefusesNaNsShapesAndMissingRulesNamingTheArgument) {
+  std::vector<double> grey(8, 0.0);
+  grey[5] = std::nan("");
+  g::PoreRule threshold;
+  threshold.threshold = 0.5;
+  auto message = [&](auto&& call) {
+    try {
+      call();
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 2, 2}, {32, 16, 8}, threshold, "img"); }),
+            "img: holds NaN samples, neither pore nor solid");
+  EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {8}, {8}, threshold, "img"); }).find("img: the image has 1"),
+            std::string::npos);
+  grey[5] = 1.0;
+  EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 4}, {32, 8}, g::PoreRule{}, "img"); }).find("img: a non-boolean"),
+            std::string::npos);
+  EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 2}, {2, 4}, {8, 2}, threshold, "img"); }).find("not read"),
+            std::string::npos);
+}
