@@ -1,6 +1,7 @@
 # read_medium / write_medium and the generators: round trips, seeds, analytic porosities.
 import math
 import os
+import threading
 
 import numpy as np
 import pytest
@@ -42,13 +43,25 @@ def test_arrays_are_read_only_views_with_the_documented_shapes():
     assert m.volume[fluid] == pytest.approx(1e-12)
 
 
-def test_reading_repeatedly_after_solver_threads_never_hangs(tmp_path):
-    # readMedium parses in a forked child; the host here is a Python process that has run OpenMP.
+def test_reading_from_threads_after_solver_threads_never_hangs(tmp_path):
+    # readMedium parses in a forked child; the host here is a Python process that has run OpenMP
+    # and TBB (the write), with reads forking from three threads at once (the GIL is released).
     path = str(tmp_path / "m.vdb")
     poresph.write_medium(path, poresph.medium_from_image(np.ones((8, 8, 8), dtype=bool), 1e-4))
     poresph.tortuosity(np.ones((8, 8, 10), dtype=bool), dx=1e-4, threads=2)
-    for _ in range(40):
-        assert len(poresph.read_medium(path)) == 8 * 8 * 8 + 2 * 3 * 64
+    counts = []
+
+    def read(times):
+        for _ in range(times):
+            counts.append(len(poresph.read_medium(path)))
+
+    threads = [threading.Thread(target=read, args=(20,)) for _ in range(3)]
+    for t in threads:
+        t.start()
+    read(20)
+    for t in threads:
+        t.join()
+    assert counts == [8 * 8 * 8 + 2 * 3 * 64] * 80
 
 
 def test_a_damaged_file_raises_medium_error_naming_it(tmp_path):
