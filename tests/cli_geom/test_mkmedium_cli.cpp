@@ -221,6 +221,7 @@ TEST(MkmediumCli, HopelessSphereColumnsAreRefusedUpFront) {
     const char* says;
   };
   for (const Case& c : {Case{"--spheres --sphere-count 100000000", "accepted range 1 to 1000000"},
+                        Case{"--spheres --sphere-count 1e8", "--sphere-count = 1e8: not an integer"},
                         Case{"--spheres --porosity 0.15", "ask for a target of at least 0.3"}}) {
     const auto t0 = std::chrono::steady_clock::now();
     const Result r = mkmedium(std::string(c.args) + " -o " + path);

@@ -1,11 +1,15 @@
 #pragma once
 /// \file typed_values.hpp
-/// The tools' one check that a typed value is never silently replaced by a default: CLI11 accepts
-/// `--report ""` or `--beta 0`, and the tools use "" and 0 internally to mean "not given". Call
-/// after parsing; throws std::invalid_argument naming the first option given an empty value, or
-/// given 0 where 0 would mean its default.
+/// The tools' checks of typed values, after CLI11 has parsed them:
+///  - refuseSilentDefaults: a typed value is never silently replaced by a default. CLI11 accepts
+///    `--report ""` or `--beta 0`, and the tools use "" and 0 internally to mean "not given";
+///    throws std::invalid_argument naming the first option given an empty value, or given 0 where
+///    0 would mean its default.
+///  - parseErrorLine: the one line for a value CLI11 could not convert, saying what the option
+///    takes (`--sphere-count 1e8` or `--terms 2e9` is not an integer the option can hold; CLI11
+///    says only "Could not convert").
 ///
-///   app.parse(argc, argv);
+///   try { app.parse(argc, argv); } catch (const CLI::ParseError& e) { fail(parseErrorLine(app, e)); }
 ///   poresph::cli::refuseSilentDefaults(app, {"--beta", "--dt"});
 #include <cmath>
 #include <initializer_list>
@@ -34,6 +38,19 @@ inline void refuseSilentDefaults(const CLI::App& app, std::initializer_list<cons
                                     ": must be > 0 (0 would mean its default: leave the option out for that)");
     }
   }
+}
+
+inline std::string parseErrorLine(const CLI::App& app, const CLI::ParseError& e) {
+  const std::string what = e.what();
+  const std::string prefix = "Could not convert: ";
+  if (!dynamic_cast<const CLI::ConversionError*>(&e) || what.rfind(prefix, 0) != 0) return what;
+  const std::string rest = what.substr(prefix.size());  // "NAME = VALUE"
+  const CLI::Option* opt = app.get_option_no_throw(rest.substr(0, rest.find(" = ")));
+  if (!opt) return what;
+  const std::string type = opt->get_type_name();
+  const bool integer = type.rfind("INT", 0) == 0 || type.rfind("UINT", 0) == 0;
+  return rest + (integer ? ": not an integer this option can hold (write it in digits: 100000000, not 1e8)"
+                         : ": not a number");
 }
 
 }  // namespace poresph::cli

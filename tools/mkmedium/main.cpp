@@ -224,7 +224,7 @@ int run(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    throw BadInput(e.what());
+    throw BadInput(poresph::cli::parseErrorLine(app, e));
   }
   poresph::cli::refuseSilentDefaults(app, {"--dx"});
 

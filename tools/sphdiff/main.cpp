@@ -254,7 +254,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    return fail(kBadInput, e.what());
+    return fail(kBadInput, poresph::cli::parseErrorLine(app, e));
   }
 
   try {
@@ -298,6 +298,11 @@ int main(int argc, char** argv) {
     if (o.medium.empty()) throw std::invalid_argument("no medium file given (usage: sphdiff medium.vdb [options])");
     if (o.report.empty()) o.report = (std::filesystem::path(o.medium).parent_path() / "report.json").string();
     if (o.prefix.empty()) {
+      // The CSVs go beside the report, which a device or FIFO (--report /dev/stdout) has not.
+      const bool writes_csv = s.transient_estimate || !s.transient.snapshot_tv.empty();
+      if (writes_csv && !poresph::resolveOutput(o.report).via_temp)
+        throw std::invalid_argument("--report " + o.report +
+                                    " is not a regular file, so the CSV files have no place beside it: give --csv-prefix");
       std::filesystem::path r(o.report);
       o.prefix = (r.extension() == ".json" ? r.parent_path() / r.stem() : r).string();
     }
