@@ -17,6 +17,7 @@
 
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
+#include "poresph/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -455,4 +456,10 @@ TEST(MkmediumCli, ExportedImageReadsBackAsTheSameMedium) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--export-image"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(tmp("export_bad.vdb")));
+}
+
+TEST(MkmediumCli, VersionPrintsTheToolVersion) {
+  const Result r = mkmedium("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string(poresph::kVersion) + "\n");
 }

@@ -154,6 +154,7 @@ void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const st
 int run(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   CLI::App app{"mkmedium: make a porous medium for sphdiff (poresph " + std::string(poresph::kVersion) + ")"};
+  app.set_version_flag("--version", std::string(poresph::kVersion));
   Options o;
   bool spheres = false, plates = false, inline_ = false;
   std::string image, raw_dims, raw_type = "u8", raw_endian = "little", axis, crop;
