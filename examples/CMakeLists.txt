@@ -20,14 +20,14 @@ if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
               --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
     set_tests_properties(examples.${pipeline}.quick PROPERTIES LABELS examples TIMEOUT 300)
   endforeach()
-  # A ladder that cannot fit (plates at 0.2 mm, 5 levels: about 200 GiB) is refused with the estimate,
-  # exit 2, and its output directory is never created.
+  # A ladder that fits no machine (a 48 x 48 x 70 mm plate column down to dx = 0.025 mm: about
+  # 1800 GiB) is refused with the estimate, exit 2, and its output directory is never created.
   add_test(NAME examples.converge.refuses_oversized
     COMMAND sh -c [=[out=$1; script=$2; shift 2; rm -rf "$out"; msg=$("$script" --out "$out" "$@" 2>&1); rc=$?; echo "$msg"
-                 [ "$rc" -eq 2 ] && [ ! -e "$out" ] && echo "$msg" | grep -q "refused: finest level dx = 0.0125 mm: .* need about [0-9.]* GiB"]=]
-            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --levels 5
+                 [ "$rc" -eq 2 ] && [ ! -e "$out" ] && echo "$msg" | grep -q "refused: finest level dx = 0.025 mm: .* need about [0-9.e+]* GiB"]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_refused ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh --dx 0.4mm --levels 5
             --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
-            --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45)
+            --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45 --size 48mm,48mm,70mm)
   set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120)
   # Bad options: one line on stderr, exit 2, nothing written (checked before the probe runs mkmedium).
   add_test(NAME examples.converge.bad_options

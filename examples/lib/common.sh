@@ -96,18 +96,20 @@ parse_common() {
   command -v gnuplot >/dev/null || { echo "$PIPELINE: gnuplot not found (tools/install-deps.sh installs it)" >&2; exit 2; }
   export MKMEDIUM SPHDIFF REPORT_FIELD MKMEDIUM_VERSION SPHDIFF_VERSION OUT THREADS FRESH KEEP_MEDIA MKMEDIUM_TIMEOUT
   : >"$OUT/cases.list"
+  rm -f "$OUT/reused.list"
   CASES_RUN=0
   write_provenance
 }
 
-# find_tool NAME EXPLICIT DEFAULT: the explicit path, else the build tree's, else PATH.
+# find_tool NAME EXPLICIT DEFAULT: the explicit path, else the build tree's, else PATH; made
+# absolute, because every case runs in its own directory.
 find_tool() {
   local name=$1 explicit=$2 default=$3
   if [[ -n $explicit ]]; then
-    [[ -x $explicit ]] || { echo "$PIPELINE: --$name '$explicit' is not an executable" >&2; exit 2; }
-    echo "$explicit"
+    [[ -x $explicit && ! -d $explicit ]] || { echo "$PIPELINE: --$name '$explicit' is not an executable" >&2; exit 2; }
+    realpath -s -- "$explicit"
   elif [[ -x $default ]]; then
-    echo "$default"
+    realpath -s -- "$default"
   elif command -v "$name" >/dev/null; then
     command -v "$name"
   else
@@ -161,7 +163,12 @@ run_cases() {
   local rc=0
   tail -n +$((CASES_RUN + 1)) "$OUT/cases.list" | tr '\n' '\0' | xargs -0 -r -P "$JOBS" -n 1 "$EXAMPLES_DIR/lib/run_case.sh" || rc=$?
   CASES_RUN=$total
-  echo "pipeline_cases_seconds: $(($(date +%s) - t0))" >>"$OUT/provenance.txt"
+  {
+    echo "pipeline_cases_seconds: $(($(date +%s) - t0))"
+    # A reused case was made by an earlier run: its own args file names the tools and arguments.
+    [[ -s $OUT/reused.list ]] && echo "reused from earlier runs (see cases/ID/args): $(sort "$OUT/reused.list" | tr '\n' ' ')"
+  } >>"$OUT/provenance.txt"
+  rm -f "$OUT/reused.list"
   # Every command that ran, in case order, for the record.
   cut -d'|' -f1 "$OUT/cases.list" | while read -r id; do cat "$OUT/cases/$id/commands.sh"; done >"$OUT/commands.sh"
   return $rc

@@ -37,6 +37,7 @@ key=$(
 if ((!FRESH)) && [[ -f $dir/args && -f $dir/status && $(cat "$dir/status") == ok && -f $dir/report.json && -f $dir/series.csv && -f $dir/times ]]; then
   if [[ $(cat "$dir/args") == "$key" ]]; then
     echo "case $id: cached ($dir/args unchanged), tau $("$REPORT_FIELD" "$dir/report.json" tau 2>/dev/null || echo -)" >&2
+    echo "$id" >>"$OUT/reused.list"  # one short line per append: safe from parallel cases
     exit 0
   fi
   echo "case $id: arguments or tools differ from the cached run ($dir/args); running again" >&2
