@@ -1,4 +1,6 @@
 // mkmedium: the three generators, from parsed options to a voxelised column and its parameters.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -140,8 +142,10 @@ void spheres(Options& o, Built& b) {
   }
   const std::string warn = g::checkResolution(s.d_min, o.dx, "sphere diameter");
   if (!warn.empty()) b.warnings.push_back(warn);
+  // The DEM's stages are progress: for a person at a terminal, not for a log.
+  const bool show_progress = !o.quiet && isatty(STDERR_FILENO);
   auto progress = [&](const std::string& m) {
-    if (!o.quiet) std::cerr << "mkmedium: " << m << '\n';
+    if (show_progress) std::cerr << "mkmedium: " << m << '\n';
   };
   g::PackResult r = g::packSpheres(s, progress);
   std::vector<g::Sphere> moved = r.spheres;
