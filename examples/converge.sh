@@ -12,9 +12,8 @@ usage() {
 usage: converge.sh [--quick] [--out DIR] [--dx 0.2mm] [--levels 3] [--lateral walls|periodic|mirror]
        [common options] -- <mkmedium generator args: --plates ... | --inline ... | --spheres ...>
 Level k is solved at dx / 2^k (k = 0 .. levels-1, levels 2 to 5). Each level: mkmedium <args>
---size <the coarsest lattice's column> --dx D, then sphdiff --integrator bdf2 --tv 0.001
---lateral L (the transient only to T_v = 0.001: only tau_steady is used), plus --tensor when the
-args include --periodic all.
+--size <the coarsest lattice's column> --dx D, then sphdiff --steady-only --lateral L, plus --tensor
+when the args include --periodic all.
 --dx: the coarsest spacing, in mm or um (default 0.2mm).
 --lateral: default periodic when the args include --periodic lateral|all, else walls.
 --quick: a 2-D in-line circle array (2 x 2 circles, 6 mm square) at 0.2/0.1/0.05 mm, seconds;
@@ -152,7 +151,7 @@ echo "generator: ${GEN[*]}; seed $SEED; dx $DX_MM mm, $LEVELS levels (ratio 2); 
 echo "memory estimate: $ESTIMATE" >>"$OUT/provenance.txt"
 echo "column: $PROBE_COLUMN at every level (the coarsest lattice's); ladder generator args: ${LADDER_GEN[*]}" >>"$OUT/provenance.txt"
 
-SPH_ARGS="--integrator bdf2 --tv 0.001 --lateral $LATERAL"
+SPH_ARGS="--steady-only --lateral $LATERAL"
 ((!TENSOR)) || SPH_ARGS+=" --tensor"
 case_id() { echo "level$1_dx$(level_dx "$1")"; }
 
