@@ -17,6 +17,7 @@
 
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
+#include "poresph/version.hpp"
 
 namespace fs = std::filesystem;
 
@@ -221,6 +222,7 @@ TEST(MkmediumCli, HopelessSphereColumnsAreRefusedUpFront) {
     const char* says;
   };
   for (const Case& c : {Case{"--spheres --sphere-count 100000000", "accepted range 1 to 1000000"},
+                        Case{"--spheres --sphere-count 1e8", "--sphere-count = 1e8: not an integer"},
                         Case{"--spheres --porosity 0.15", "ask for a target of at least 0.3"}}) {
     const auto t0 = std::chrono::steady_clock::now();
     const Result r = mkmedium(std::string(c.args) + " -o " + path);
@@ -457,4 +459,10 @@ TEST(MkmediumCli, ExportedImageReadsBackAsTheSameMedium) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--export-image"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(tmp("export_bad.vdb")));
+}
+
+TEST(MkmediumCli, VersionPrintsTheToolVersion) {
+  const Result r = mkmedium("--version");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, std::string(poresph::kVersion) + "\n");
 }
