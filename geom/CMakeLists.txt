@@ -1,6 +1,7 @@
 # poresph::geom makes media: DEM sphere packs, Monte-Carlo plate media, in-line arrays,
 # voxelisation, flood fill and particle emission. Depends on poresph::medium, never on the solver.
 find_package(CGAL REQUIRED)
+find_package(TIFF 4.5 REQUIRED)  # TIFFOpenExt: per-file message handlers
 
 file(GLOB geom_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(poresph_geom ${geom_sources})
@@ -11,7 +12,7 @@ target_include_directories(poresph_geom PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(poresph_geom
   PUBLIC poresph_medium
-  PRIVATE OpenVDB::openvdb CGAL::CGAL Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX)
+  PRIVATE OpenVDB::openvdb CGAL::CGAL Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX TIFF::TIFF)
 
 install(TARGETS poresph_geom EXPORT poresphTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -21,7 +21,8 @@ endfunction()
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 poresph_add_tests(medium poresph::medium OpenVDB::openvdb)
 poresph_add_tests(solver poresph::solver Eigen3::Eigen GSL::gsl)
-poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb)
+find_package(TIFF REQUIRED)  # the geom suites write their TIFF inputs with libtiff
+poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb TIFF::TIFF Eigen3::Eigen)
 # Command-line suites drive the built tools; each folder has its own CMakeLists.txt.
 foreach(dir cli cli_geom install)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)

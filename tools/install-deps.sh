@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev zlib1g-dev
-  libcgal-dev libeigen3-dev libgsl-dev
+  libcgal-dev libeigen3-dev libgsl-dev libtiff-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
   gnuplot-nox

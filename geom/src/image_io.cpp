@@ -8,50 +8,16 @@
 #include <regex>
 #include <stdexcept>
 
+#include "poresph/geom/memory_budget.hpp"
 #include "poresph/npy.hpp"
+#include "image_samples.hpp"
 
 namespace poresph::geom {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw std::invalid_argument(path + ": " + what);
-}
-
-struct Sample {
-  char kind = 'f';  // b (bool), u, i, f
-  int bytes = 4;
-  bool big_endian = false;
-};
-
-// One sample as a double, from its bytes in the file's byte order.
-double decode(const unsigned char* p, const Sample& s) {
-  unsigned char b[8];
-  for (int k = 0; k < s.bytes; ++k) b[k] = p[s.big_endian ? s.bytes - 1 - k : k];  // this machine is little-endian
-  switch (s.kind) {
-    case 'b': return b[0] != 0;
-    case 'u':
-      if (s.bytes == 1) return b[0];
-      if (s.bytes == 2) { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-      if (s.bytes == 4) { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-      { std::uint64_t v; std::memcpy(&v, b, 8); return double(v); }
-    case 'i':
-      if (s.bytes == 1) return std::int8_t(b[0]);
-      if (s.bytes == 2) { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-      if (s.bytes == 4) { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-      { std::int64_t v; std::memcpy(&v, b, 8); return double(v); }
-    default:
-      if (s.bytes == 4) { float v; std::memcpy(&v, b, 4); return v; }
-      { double v; std::memcpy(&v, b, 8); return v; }
-  }
-}
-
-bool isPore(double v, const Sample& s, const PoreRule& r, const std::string& path) {
-  if (r.value) return v == *r.value;
-  if (r.threshold) return r.below ? v < *r.threshold : v > *r.threshold;
-  if (s.kind != 'b') fail(path, "a non-boolean image needs --pore-value or --threshold to say which voxels are pore");
-  return v != 0.0;
-}
+using detail::fail;
+using detail::Sample;
 
 std::vector<unsigned char> slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
@@ -73,7 +39,7 @@ PoreImage decodeAll(const std::vector<unsigned char>& bytes, std::size_t offset,
     im.dims[a] = shape[a];
     count *= double(shape[a]);
   }
-  if (count > 4e9) fail(path, "the image has more than 4 x 10^9 voxels");
+  refuseBeyondMemory(path, count);
   const std::size_t n = std::size_t(count), need = n * std::size_t(s.bytes);
   if (bytes.size() < offset || bytes.size() - offset != need)
     fail(path, "holds " + std::to_string(bytes.size() - std::min(bytes.size(), offset)) + " bytes of samples, its shape needs " +
@@ -85,8 +51,9 @@ PoreImage decodeAll(const std::vector<unsigned char>& bytes, std::size_t offset,
       for (long x = 0; x < nx; ++x) {
         const std::size_t ours = std::size_t(x + nx * (y + ny * z));
         const std::size_t file = fortran ? ours : im.dim == 3 ? std::size_t((x * ny + y) * nz + z) : std::size_t(x * ny + y);
-        im.pore[ours] = isPore(decode(&bytes[offset + file * std::size_t(s.bytes)], s), s, rule, path);
+        im.pore[ours] = detail::isPore(detail::decode(&bytes[offset + file * std::size_t(s.bytes)], s), s, rule, path, x, y, z);
       }
+  detail::refuseNoPore(im, path);
   return im;
 }
 
@@ -147,6 +114,7 @@ PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawT
   }
   std::vector<long> shape{dims[0], dims[1]};
   if (dims[2] > 1) shape.push_back(dims[2]);
+  refuseBeyondMemory(path, double(dims[0]) * double(dims[1]) * double(dims[2]));  // before reading the file
   return decodeAll(slurp(path), 0, shape, s, true, rule, path);
 }
 

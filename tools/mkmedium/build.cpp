@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <stdexcept>
@@ -10,6 +9,8 @@
 
 #include "options.hpp"
 #include "poresph/geom/inline_array.hpp"
+#include "poresph/geom/memory_budget.hpp"
+#include "poresph/geom/tiff_io.hpp"
 #include "poresph/geom/voxelise.hpp"
 
 namespace mkmedium {
@@ -26,20 +27,7 @@ std::string fmt(const char* f, double a) {
 
 json range(const g::LengthRange& r) { return json{{"min", r.min}, {"max", r.max}}; }
 
-/// The memory this machine has free for a new process (MemAvailable), or 0 when unknown.
-double availableBytes() {
-  std::ifstream f("/proc/meminfo");
-  std::string key;
-  double kb = 0.0;
-  while (f >> key >> kb) {
-    if (key == "MemAvailable:") return kb * 1024.0;
-    f.ignore(256, '\n');
-  }
-  return 0.0;
-}
-
-/// Refuses, before any work, a lattice that cannot fit in memory: at least 24 bytes a site (the
-/// mask, the flood fill's marks and the particles of the pore sites), against what is free.
+/// Refuses, before any work, a lattice that cannot fit in memory (memory_budget.hpp).
 void refuseHopelessLattice(const Options& o) {
   double sites = 1.0;
   std::string dims;
@@ -48,7 +36,7 @@ void refuseHopelessLattice(const Options& o) {
     sites *= n;
     dims += (dims.empty() ? "" : " x ") + fmt("%.0f", n);
   }
-  const double need = 24.0 * sites, have = availableBytes();
+  const double need = g::kBuildBytesPerSite * sites, have = g::availableMemoryBytes();
   if (have > 0.0 && need > have)
     throw std::invalid_argument("dx: the " + dims + " lattice (" + fmt("%.3g", sites) + " sites) needs at least " +
                                 fmt("%.3g", need / 1e9) + " GB, more than the " + fmt("%.3g", have / 1e9) +
@@ -215,13 +203,18 @@ void inlineArray(Options& o, Built& b) {
   b.summary = t.str();
 }
 
-/// Reads --image (cropped) and sets the medium's dimension and column size from it.
+/// Reads --image (cropped) and sets the medium's dimension, column size and (no --dx) spacing from it.
 poresph::geom::PoreImage readImage(Options& o) {
   const ImageOptions& io = o.image;
-  if (o.dx == 0.0) throw std::invalid_argument("dx: --image needs --dx (a .npy or raw file carries no voxel size)");
-  poresph::geom::PoreImage im = io.format == "npy" ? poresph::geom::readNpy(io.path, io.rule)
-                                                   : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type,
-                                                                            io.big_endian, io.rule);
+  if (o.dx == 0.0 && io.format != "tiff")
+    throw std::invalid_argument("dx: --image needs --dx (a .npy or raw file carries no voxel size)");
+  poresph::geom::PoreImage im = io.format == "tiff" ? poresph::geom::readTiff(io.path, io.rule)
+                                : io.format == "npy" ? poresph::geom::readNpy(io.path, io.rule)
+                                                     : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type,
+                                                                              io.big_endian, io.rule);
+  if (o.dx == 0.0 && !im.dx)
+    throw std::invalid_argument("dx: " + io.path + " states no voxel size (no resolution tags, or unit none): give --dx");
+  if (o.dx == 0.0) o.dx = *im.dx;  // a given --dx overrides the tags (both are recorded)
   if (io.crop) {
     if (io.crop_axes != im.dim)
       throw std::invalid_argument("crop: give " + std::to_string(im.dim) + " ranges for this " + std::to_string(im.dim) +
@@ -241,7 +234,7 @@ poresph::geom::PoreImage readImage(Options& o) {
   return im;
 }
 
-void imageColumn(const Options& o, const poresph::geom::PoreImage& im, Built& b) {
+void imageColumn(const Options& o, const poresph::geom::PoreImage& im, bool dx_given, Built& b) {
   const ImageOptions& io = o.image;
   const int axis = io.axis < 0 ? im.dim - 1 : io.axis;
   b.mask = poresph::geom::columnMask(im, o.dx, axis);
@@ -259,6 +252,8 @@ void imageColumn(const Options& o, const poresph::geom::PoreImage& im, Built& b)
                        {"raw_type", io.format == "raw" ? json(io.raw_type_name) : json(nullptr)},
                        {"raw_endian", io.format == "raw" ? json(io.big_endian ? "big" : "little") : json(nullptr)},
                        {"rule", rule},
+                       {"dx_in_file", im.dx ? json(*im.dx) : json(nullptr)},
+                       {"dx_from", dx_given ? "--dx" : "the file's resolution tags"},
                        {"gradient_axis_of_image", std::string(1, "xyz"[axis])},
                        {"crop", crop},
                        {"voxels", {im.dims[0], im.dims[1], im.dims[2]}},
@@ -274,12 +269,13 @@ void imageColumn(const Options& o, const poresph::geom::PoreImage& im, Built& b)
 
 Built buildColumn(Options& o) {
   std::optional<poresph::geom::PoreImage> im;
-  if (o.mode == Mode::Image) im = readImage(o);  // the image sets the dimension and the column size
+  const bool dx_given = o.dx != 0.0;
+  if (o.mode == Mode::Image) im = readImage(o);  // the image sets the dimension, column size and maybe dx
   complete(o);
   Built b;
   if (o.mode == Mode::Plates) plates(o, b);
   else if (o.mode == Mode::Spheres) spheres(o, b);
-  else if (o.mode == Mode::Image) imageColumn(o, *im, b);
+  else if (o.mode == Mode::Image) imageColumn(o, *im, dx_given, b);
   else inlineArray(o, b);
 
   std::vector<double> actual;

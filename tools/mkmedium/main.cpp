@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -14,6 +16,7 @@
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/mesh_export.hpp"
 #include "poresph/geom/preview.hpp"
+#include "poresph/geom/tiff_io.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
@@ -98,12 +101,13 @@ void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const st
     if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": does not apply to --image (the image defines the medium)");
   if (image.empty()) throw BadInput("--image: give the image file");
   io.path = image;
-  const std::string ext = fs::path(image).extension().string();
-  if (ext == ".tif" || ext == ".tiff")
-    throw BadInput("--image: TIFF is not read by this version; save the array as .npy (numpy.save) or raw");
-  io.format = !raw_dims.empty() ? "raw" : ext == ".npy" ? "npy" : "";
-  if (io.format.empty()) throw BadInput("--image: '" + image + "' is neither .npy nor a raw volume (give --raw-dims)");
-  if (io.format == "npy")
+  std::string ext = fs::path(image).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const bool tiff = ext == ".tif" || ext == ".tiff" || fs::is_directory(image);  // a file, a glob or a directory of slices
+  io.format = !raw_dims.empty() ? "raw" : tiff ? "tiff" : ext == ".npy" ? "npy" : "";
+  if (io.format.empty())
+    throw BadInput("--image: '" + image + "' is neither .tif/.tiff (or a directory of slices), .npy nor a raw volume (give --raw-dims)");
+  if (io.format != "raw")
     for (const char* flag : {"--raw-type", "--raw-endian"})
       if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": applies to raw images (--raw-dims) only");
   if (io.format == "raw") {
@@ -166,7 +170,7 @@ int run(int argc, char** argv) {
   app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
   app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
   app.add_flag("--inline", inline_, "in-line array: circles on a square (2-D) or spheres on a cubic (3-D) lattice");
-  app.add_option("--image", image, "a segmented or grey image: FILE.npy (NumPy) or a headerless raw volume (--raw-dims)");
+  app.add_option("--image", image, "a segmented or grey image: FILE.tif (multi-page), a directory or glob of 2-D TIFF slices, FILE.npy (NumPy) or a headerless raw volume (--raw-dims)");
   app.add_option("-o,--output", o.output, "output medium file (medium.vdb)")->required();
   app.add_option("--seed", o.seed, "random seed (recorded in the file)")->capture_default_str();
   app.add_option("--dx", dx, "lattice spacing (default 0.2mm in 3-D, 0.1mm in 2-D)");
@@ -183,7 +187,7 @@ int run(int argc, char** argv) {
   app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
   app.add_option("--preview", o.preview, "also write three orthogonal mid-slices as PNG");
   app.add_option("--export-image", o.export_image,
-                 "also write the pore mask (1 = pore, index [x, y, z]) as F.npy (NumPy) or F.raw (u8, x fastest)");
+                 "also write the pore mask (1 = pore, index [x, y, z]) as F.tif (8-bit pages, page = z), F.npy (NumPy) or F.raw (u8, x fastest)");
   app.add_flag("-q,--quiet", o.quiet, "no progress or summary (warnings still go to stderr)");
 
   std::vector<CLI::Option*> plate_opts = {
@@ -273,17 +277,19 @@ int run(int argc, char** argv) {
     if (!o.stl.empty()) out.emplace_back(o.stl, "--stl");
     if (!o.preview.empty()) out.emplace_back(o.preview, "--preview");
     if (!o.export_image.empty()) out.emplace_back(o.export_image, "--export-image");
-    poresph::cli::refuseClobbering(o.mode == Mode::Image ? poresph::cli::NamedPaths{{o.image.path, "--image"}}
-                                                         : poresph::cli::NamedPaths{},
-                                   out);
+    poresph::cli::NamedPaths in;
+    if (o.mode == Mode::Image)  // every slice of a TIFF stack is an input
+      for (const std::string& f : o.image.format == "tiff" ? g::tiffFiles(o.image.path) : std::vector<std::string>{o.image.path})
+        in.emplace_back(f, "--image");
+    poresph::cli::refuseClobbering(in, out);
   }
   poresph::cli::checkWritable(o.output, "--output");
   if (!o.stl.empty()) poresph::cli::checkWritable(o.stl, "--stl");
   if (!o.preview.empty()) poresph::cli::checkWritable(o.preview, "--preview");
   if (!o.export_image.empty()) {
     const std::string ext = fs::path(o.export_image).extension().string();
-    if (ext != ".npy" && ext != ".raw")
-      throw BadInput("--export-image: '" + o.export_image + "' must end in .npy or .raw");
+    if (ext != ".npy" && ext != ".raw" && ext != ".tif" && ext != ".tiff")
+      throw BadInput("--export-image: '" + o.export_image + "' must end in .tif, .tiff, .npy or .raw");
     poresph::cli::checkWritable(o.export_image, "--export-image");
   }
   const std::string csv = fs::path(o.output).replace_extension(".spheres.csv").string();
@@ -319,9 +325,12 @@ int run(int argc, char** argv) {
     extras += ", " + o.stl;
   }
   if (!o.export_image.empty()) {
-    poresph::writeFileAtomically(o.export_image, fs::path(o.export_image).extension() == ".npy"
-                                                     ? g::poreMaskNpy(b.mask, o.dim)
-                                                     : g::poreMaskRaw(b.mask));
+    const std::string ext = fs::path(o.export_image).extension().string();
+    const nlohmann::json description = {{"tool", "mkmedium"}, {"version", poresph::kVersion},
+                                        {"content", "pore mask, 1 = pore; page z, column x, row y"}, {"params", b.params}};
+    poresph::writeFileAtomically(o.export_image, ext == ".npy"   ? g::poreMaskNpy(b.mask, o.dim)
+                                                 : ext == ".raw" ? g::poreMaskRaw(b.mask)
+                                                                 : g::poreMaskTiff(b.mask, o.dim, description.dump()));
     extras += ", " + o.export_image;
   }
   if (!o.preview.empty()) {

@@ -36,12 +36,14 @@ struct PoreImage {
   int dim = 3;
   std::array<long, 3> dims{1, 1, 1};
   std::vector<std::uint8_t> pore;
+  std::optional<double> dx;  ///< the voxel size the file states [m] (TIFF resolution tags), if any
 };
 
 enum class RawType { U8, U16, I16, U32, I32, F32, F64 };
 
 /// Reads `path` (std::invalid_argument naming the file and the fault: not .npy, an unsupported
-/// dtype, a size that does not match its header, no rule for a non-boolean array, ...).
+/// dtype, a size that does not match its header, no rule for a non-boolean array, a NaN sample,
+/// no pore voxel, more voxels than memory_budget.hpp allows, ...). TIFF: tiff_io.hpp.
 PoreImage readNpy(const std::string& path, const PoreRule& rule);
 /// A headerless volume of dims (dims[2] = 1: 2-D) samples of `type`, x fastest.
 PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawType type, bool big_endian,
