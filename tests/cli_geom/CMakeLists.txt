@@ -3,9 +3,11 @@
 if(NOT TARGET mkmedium OR NOT TARGET poresph::solver)
   return()
 endif()
+find_package(TIFF REQUIRED)  # the TIFF inputs are written by the test with libtiff
 add_executable(test_mkmedium_cli test_mkmedium_cli.cpp)
+target_include_directories(test_mkmedium_cli PRIVATE ${PROJECT_SOURCE_DIR}/tests/geom)  # write_test_tiff.hpp
 target_link_libraries(test_mkmedium_cli PRIVATE poresph::solver poresph::medium nlohmann_json::nlohmann_json
-  GTest::gtest GTest::gtest_main)
+  TIFF::TIFF GTest::gtest GTest::gtest_main)
 target_compile_definitions(test_mkmedium_cli PRIVATE
   MKMEDIUM_EXE="$<TARGET_FILE:mkmedium>"
   CLI_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")

@@ -17,6 +17,7 @@
 
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
+#include "write_test_tiff.hpp"
 
 namespace fs = std::filesystem;
 
@@ -402,10 +403,48 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
   std::ofstream(tif) << "II*";
   const std::string short_raw = tmp("bad_short.raw");
   std::ofstream(short_raw) << "abc";
+  // TIFFs: a truncated one, RGB, a unitless resolution, a NaN, slices that disagree.
+  using poresph::test::TiffLayout;
+  using poresph::test::writeTestTiff;
+  const std::vector<poresph::test::TiffPage> pages(4, poresph::test::TiffPage(48, 1.0));
+  const std::string whole = tmp("bad_whole.tif"), cut = tmp("bad_cut.tif");
+  writeTestTiff(whole, pages, 8, 6);
+  std::ofstream(cut, std::ios::binary) << slurp(whole).substr(0, 250);
+  TiffLayout rgb, unitless, float_layout;
+  rgb.samples_per_pixel = 3;
+  unitless.x_resolution = 10.0f, unitless.unit = RESUNIT_NONE;
+  float_layout.bits = 32, float_layout.format = SAMPLEFORMAT_IEEEFP;
+  const std::string rgb_tif = tmp("bad_rgb.tif"), unitless_tif = tmp("bad_unitless.tif"), nan_tif = tmp("bad_nan.tif");
+  writeTestTiff(rgb_tif, pages, 8, 6, rgb);
+  writeTestTiff(unitless_tif, pages, 8, 6, unitless);
+  auto nan_pages = pages;
+  nan_pages[1][3] = std::nan("");
+  writeTestTiff(nan_tif, nan_pages, 8, 6, float_layout);
+  const std::string stack = tmp("bad_stack");
+  fs::create_directories(stack);
+  writeTestTiff(stack + "/s1.tif", {pages[0]}, 8, 6);
+  writeTestTiff(stack + "/s2.tif", {pages[0]}, 6, 8);
+  const std::string good_stack = tmp("good_stack");
+  fs::create_directories(good_stack);
+  writeTestTiff(good_stack + "/s1.tif", {pages[0]}, 8, 6);
+  writeTestTiff(good_stack + "/s2.tif", {pages[0]}, 8, 6);
+  const std::string nan_npy = tmp("bad_nan.npy"), solid_npy = tmp("bad_solid.npy");
+  writeNpy(nan_npy, "<f4", false, {4, 4, 4}, [](int x, int y, int z) { return f32(x + y + z == 5 ? NAN : 0.0f); });
+  writeNpy(solid_npy, "|u1", false, {4, 4, 4}, [](int, int, int) { return u8(0); });
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--image " + good + " --pore-value 1", "--dx"},
       {"--image " + good + " --dx 0.1mm", "--pore-value or --threshold"},
-      {"--image " + tif + " --dx 0.1mm --pore-value 1", "TIFF"},
+      {"--image " + tif + " --dx 0.1mm --pore-value 1", tif + ": not a readable TIFF"},
+      {"--image " + cut + " --dx 0.1mm --pore-value 1", cut + ":"},
+      {"--image " + rgb_tif + " --dx 0.1mm --pore-value 1", "samples per pixel"},
+      {"--image " + unitless_tif + " --pore-value 1", "give --dx"},
+      {"--image " + nan_tif + " --dx 0.1mm --threshold 0.5 --pore-above", "voxel (3, 0, 1) is NaN"},
+      {"--image " + nan_npy + " --dx 0.1mm --threshold 0.5 --pore-below", "is NaN"},
+      {"--image " + stack + " --dx 0.1mm --pore-value 1", stack + "/s2.tif: has 6 x 8 pixels"},
+      {"--image " + solid_npy + " --dx 0.1mm --pore-value 1", "no voxel is pore"},
+      {"--image " + short_raw + " --raw-dims 100000,100000,2 --dx 0.1mm --pore-value 1", "2e+10 voxels need at least 480 GB"},
+      {"--image " + good_stack + " --dx 0.1mm --pore-value 1 --export-image " + good_stack + "/s2.tif", "the same file as --image"},
+      {"--image " + good_stack + " --dx 0.1mm --pore-value 1 --raw-type u16", "--raw-type"},
       {"--image " + good + " --dx 0.1mm --pore-value 1 --size 1mm,1mm,1mm", "--size"},
       {"--image " + good + " --dx 0.1mm --threshold 1", "--pore-below or --pore-above"},
       {"--image " + good + " --dx 0.1mm --pore-value 1 --crop 0:3,0:3", "crop"},
@@ -454,4 +493,67 @@ TEST(MkmediumCli, ExportedImageReadsBackAsTheSameMedium) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("--export-image"), std::string::npos) << bad.err;
   EXPECT_FALSE(fs::exists(tmp("export_bad.vdb")));
+}
+
+// --export-image F.tif: a multi-page 8-bit TIFF that --image reads back, without --dx, as the same
+// medium at the same spacing; --dx overrides the tags and both are recorded; the description
+// carries the tool, its version and the parameters. The same mask as a directory of slices and as
+// a glob reads back the same too.
+TEST(MkmediumCli, ExportedTiffReadsBackAsTheSameMediumAndSpacing) {
+  const std::string ref = tmp("tiff_ref.vdb"), tif = tmp("tiff_export.tif");
+  ASSERT_EQ(mkmedium(kSmallPlates + "--angle 45 --seed 5 -q -o " + ref + " --export-image " + tif).status, 0);
+  const poresph::Medium m = poresph::readMedium(ref);
+  TIFF* t = TIFFOpen(tif.c_str(), "r");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(TIFFNumberOfDirectories(t), m.solid.dims[2]);
+  char* text = nullptr;
+  ASSERT_TRUE(TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &text));
+  const nlohmann::json d = nlohmann::json::parse(text);
+  EXPECT_EQ(d["tool"], "mkmedium");
+  EXPECT_FALSE(d["version"].get<std::string>().empty());
+  EXPECT_EQ(d["params"]["seed"], 5);
+  EXPECT_EQ(d["params"]["plates"]["angle_deg"], 45.0);
+  TIFFClose(t);
+
+  const std::string back = tmp("tiff_back.vdb");
+  const Result r = mkmedium("--image " + tif + " --pore-value 1 -q -o " + back);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium b = poresph::readMedium(back);
+  EXPECT_EQ(b.solid.dims, m.solid.dims);
+  EXPECT_EQ(b.solid.solid, m.solid.solid);
+  EXPECT_NEAR(b.solid.dx, m.solid.dx, 1e-12 * m.solid.dx);
+  EXPECT_EQ(sorted(b.particles), sorted(m.particles));
+  const nlohmann::json p = nlohmann::json::parse(b.info.generator_params);
+  EXPECT_EQ(p["image"]["format"], "tiff");
+  EXPECT_EQ(p["image"]["dx_from"], "the file's resolution tags");
+
+  const std::string over = tmp("tiff_over.vdb");
+  ASSERT_EQ(mkmedium("--image " + tif + " --pore-value 1 --dx 0.1mm -q -o " + over).status, 0);
+  const poresph::Medium o = poresph::readMedium(over);
+  EXPECT_NEAR(o.solid.dx, 1e-4, 1e-16);
+  const nlohmann::json q = nlohmann::json::parse(o.info.generator_params);
+  EXPECT_EQ(q["image"]["dx_from"], "--dx");
+  EXPECT_NEAR(q["image"]["dx_in_file"].get<double>(), 2e-4, 1e-15);
+
+  // The same voxels as numbered slices (written out of order; slice10 after slice9).
+  const std::string dir = tmp("tiff_slices");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  poresph::test::TiffLayout l;
+  l.x_resolution = 50.0f;  // 0.2 mm
+  const auto& n = m.solid.dims;
+  for (int z = n[2] - 1; z >= 0; --z) {
+    poresph::test::TiffPage page(std::size_t(n[0] * n[1]));
+    for (int y = 0; y < n[1]; ++y)
+      for (int x = 0; x < n[0]; ++x) page[std::size_t(x + n[0] * y)] = m.solid.solid[m.solid.index(x, y, z)] ? 0 : 255;
+    poresph::test::writeTestTiff(dir + "/slice" + std::to_string(z + 1) + ".tif", {page}, std::uint32_t(n[0]), std::uint32_t(n[1]), l);
+  }
+  for (const std::string& spec : {dir, "'" + dir + "/slice*.tif'"}) {
+    const std::string out = tmp("tiff_stack.vdb");
+    const Result s = mkmedium("--image " + spec + " --pore-value 255 -q -o " + out);
+    ASSERT_EQ(s.status, 0) << spec << ": " << s.err;
+    const poresph::Medium k = poresph::readMedium(out);
+    EXPECT_EQ(k.solid.solid, m.solid.solid) << spec;
+    EXPECT_NEAR(k.solid.dx, m.solid.dx, 1e-12 * m.solid.dx) << spec;
+  }
 }
