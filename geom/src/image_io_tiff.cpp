@@ -223,8 +223,8 @@ PoreImage readTiff(const std::string& spec, const PoreRule& rule) {
     if (!h.error.empty() || here < 1) fail(file, "its page chain is broken (truncated?): " + h.error);
     if (stack && here != 1)
       fail(file, "holds " + std::to_string(here) + " pages: a stack of slices needs one page a file");
+    if (!TIFFSetDirectory(h.tif, 0)) fail(file, "unreadable first page: " + h.error);
     if (z == 0) {
-      if (!TIFFSetDirectory(h.tif, 0)) fail(file, "unreadable first page: " + h.error);
       first = describePage(h.tif, file);
       pages = stack ? long(files.size()) : here;
       im.dim = pages > 1 ? 3 : 2;
@@ -236,7 +236,7 @@ PoreImage readTiff(const std::string& spec, const PoreRule& rule) {
     }
     for (long page = 0; page < here; ++page, ++z) {
       const std::string where = stack ? file : file + " page " + std::to_string(page);
-      if (!TIFFSetDirectory(h.tif, tdir_t(page))) fail(where, "unreadable page: " + h.error);
+      if (page > 0 && !TIFFReadDirectory(h.tif)) fail(where, "unreadable page: " + h.error);  // pages in file order
       const Page p = describePage(h.tif, where);
       if (!p.sameLayout(first))
         fail(where, "has " + p.describe() + ", the first " + (stack ? "slice" : "page") + " " + first.describe());

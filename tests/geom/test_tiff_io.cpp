@@ -73,13 +73,15 @@ TEST(TiffIo, EverySampleFormatAndLayoutReadsToTheVoxelsWritten) {
     r.below = below;
     return r;
   };
-  TiffLayout u8, i16_tiles, u16_deflate, f32, f64_tiles, u32, i8;
+  TiffLayout u8, i16_tiles, u16_deflate, f32, f64_tiles, u32, i8, u16_big, f32_big;
   i16_tiles.bits = 16, i16_tiles.format = SAMPLEFORMAT_INT, i16_tiles.tiled = true;
   u16_deflate.bits = 16, u16_deflate.compression = COMPRESSION_ADOBE_DEFLATE, u16_deflate.rows_per_strip = 8;
   f32.bits = 32, f32.format = SAMPLEFORMAT_IEEEFP;
   f64_tiles.bits = 64, f64_tiles.format = SAMPLEFORMAT_IEEEFP, f64_tiles.tiled = true, f64_tiles.compression = COMPRESSION_LZW;
   u32.bits = 32;
   i8.format = SAMPLEFORMAT_INT;
+  u16_big.bits = 16, u16_big.big_endian = true;
+  f32_big.bits = 32, f32_big.format = SAMPLEFORMAT_IEEEFP, f32_big.big_endian = true, f32_big.tiled = true;
   const std::vector<Case> cases = {
       {"u8.tif", u8, 1, 0, value(3)},
       {"i16_tiles.tif", i16_tiles, -1000, 0, value(-3000)},
@@ -88,6 +90,8 @@ TEST(TiffIo, EverySampleFormatAndLayoutReadsToTheVoxelsWritten) {
       {"f64_tiles_lzw.tif", f64_tiles, 1.5, 0, value(4.5)},
       {"u32.tif", u32, 1e9, 0, value(3e9)},
       {"i8.tif", i8, -20, 0, value(-60)},
+      {"u16_big_endian.tif", u16_big, 300, 1, value(901)},
+      {"f32_big_endian_tiles.tif", f32_big, -0.125, 0, value(-0.375)},
   };
   for (const Case& c : cases) {
     const std::string path = tmp(c.name);

@@ -20,6 +20,7 @@ struct TiffLayout {
   std::uint32_t tile = 16;            ///< tile width and length (tiled)
   std::uint32_t rows_per_strip = 3;   ///< strips
   std::uint16_t compression = COMPRESSION_NONE;
+  bool big_endian = false;            ///< a Motorola-order ("MM") file
   std::optional<float> x_resolution;  ///< pixels per unit; none: no resolution tags
   std::optional<float> y_resolution;  ///< default: x_resolution
   std::optional<std::uint16_t> unit = RESUNIT_CENTIMETER;  ///< nullopt: no ResolutionUnit tag
@@ -54,7 +55,7 @@ inline void putSample(std::vector<unsigned char>& out, double v, const TiffLayou
 /// the right size, for the refusal tests.
 inline void writeTestTiff(const std::string& path, const std::vector<TiffPage>& pages, std::uint32_t w, std::uint32_t h,
                           const TiffLayout& l = {}) {
-  TIFF* t = TIFFOpen(path.c_str(), "w");
+  TIFF* t = TIFFOpen(path.c_str(), l.big_endian ? "wb" : "wl");
   if (!t) throw std::runtime_error("cannot write " + path);
   const bool plain = l.bits >= 8 && l.format != SAMPLEFORMAT_COMPLEXIEEEFP && l.format != SAMPLEFORMAT_COMPLEXINT;
   const std::size_t pixel_bytes = plain ? std::size_t(l.bits / 8 * l.samples_per_pixel) : 0;

@@ -1,8 +1,8 @@
 #pragma once
 /// \file image_io.hpp
 /// Images in and out. In: a NumPy `.npy` array or a headerless raw volume read into the pore mask
-/// of a column (mkmedium --image). Out: a column's pore mask as the same formats (mkmedium
-/// --export-image), 1 = pore, so that other tools can measure the same voxels.
+/// of a column (mkmedium --image; TIFF: tiff_io.hpp). Out: a column's pore mask as the same
+/// formats (mkmedium --export-image), 1 = pore, so that other tools can measure the same voxels.
 ///
 /// Axis convention: array index [i, j, k] (NumPy's order) is voxel x = i, y = j, z = k, whatever
 /// the memory order (C or Fortran, both read). A raw volume has x fastest, then y, then z (the
