@@ -19,10 +19,13 @@ namespace {
 using detail::fail;
 using detail::Sample;
 
-std::vector<unsigned char> slurp(const std::string& path) {
+// The file's bytes, or only its first `limit` (a header) when it is longer.
+std::vector<unsigned char> slurp(const std::string& path, std::size_t limit = std::size_t(-1)) {
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open the image");
-  return std::vector<unsigned char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<unsigned char> bytes;
+  for (std::istreambuf_iterator<char> it(in), end; it != end && bytes.size() < limit; ++it) bytes.push_back((unsigned char)*it);
+  return bytes;
 }
 
 // The samples of `bytes` (starting at `offset`) as a pore image; `fortran`: the first index is
@@ -60,7 +63,7 @@ PoreImage decodeAll(const std::vector<unsigned char>& bytes, std::size_t offset,
 }  // namespace
 
 PoreImage readNpy(const std::string& path, const PoreRule& rule) {
-  const std::vector<unsigned char> bytes = slurp(path);
+  const std::vector<unsigned char> bytes = slurp(path, 12 + 65536);  // the header; the samples once it is checked
   if (bytes.size() < 10 || std::memcmp(bytes.data(), "\x93NUMPY", 6) != 0) fail(path, "not a NumPy .npy file");
   const int major = bytes[6];
   std::size_t header_len = 0, start = 0;
@@ -96,7 +99,10 @@ PoreImage readNpy(const std::string& path, const PoreRule& rule) {
     if (it->str().size() > 12) fail(path, "an axis of the shape is too long");
     shape.push_back(std::stol(it->str()));
   }
-  return decodeAll(bytes, start + header_len, shape, s, fortran, rule, path);
+  double count = 1.0;
+  for (long n : shape) count *= double(n);
+  refuseBeyondMemory(path, count);  // before reading the samples
+  return decodeAll(slurp(path), start + header_len, shape, s, fortran, rule, path);
 }
 
 PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawType type, bool big_endian,

@@ -430,6 +430,12 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
   fs::create_directories(good_stack);
   writeTestTiff(good_stack + "/s1.tif", {pages[0]}, 8, 6);
   writeTestTiff(good_stack + "/s2.tif", {pages[0]}, 8, 6);
+  const std::string huge_npy = tmp("bad_huge.npy");  // a header of 2 x 10^10 voxels, no samples
+  {
+    std::string header = "{'descr': '|u1', 'fortran_order': False, 'shape': (100000, 100000, 2), }";
+    while ((10 + header.size() + 1) % 64 != 0) header += ' ';
+    std::ofstream(huge_npy, std::ios::binary) << "\x93NUMPY" << char(1) << char(0) << char(header.size() + 1) << char(0) << header << '\n';
+  }
   const std::string nan_npy = tmp("bad_nan.npy"), solid_npy = tmp("bad_solid.npy");
   writeNpy(nan_npy, "<f4", false, {4, 4, 4}, [](int x, int y, int z) { return f32(x + y + z == 5 ? NAN : 0.0f); });
   writeNpy(solid_npy, "|u1", false, {4, 4, 4}, [](int, int, int) { return u8(0); });
@@ -445,6 +451,7 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
       {"--image " + stack + " --dx 0.1mm --pore-value 1", stack + "/s2.tif: has 6 x 8 pixels"},
       {"--image " + solid_npy + " --dx 0.1mm --pore-value 1", "no voxel is pore"},
       {"--image " + short_raw + " --raw-dims 100000,100000,2 --dx 0.1mm --pore-value 1", "2e+10 voxels need at least 480 GB"},
+      {"--image " + huge_npy + " --dx 0.1mm --pore-value 1", huge_npy + ": 2e+10 voxels need at least 480 GB"},
       {"--image " + good_stack + " --dx 0.1mm --pore-value 1 --export-image " + good_stack + "/s2.tif", "the same file as --image"},
       {"--image " + good_stack + " --dx 0.1mm --pore-value 1 --raw-type u16", "--raw-type"},
       {"--image " + good + " --dx 0.1mm --pore-value 1 --size 1mm,1mm,1mm", "--size"},
