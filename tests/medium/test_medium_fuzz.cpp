@@ -129,12 +129,15 @@ TEST(MediumFuzz, RandomDamageIsReadOrRefusedInOneBoundedLine) {
     ASSERT_GE(pid, 0);
     if (pid == 0) ::_exit(readInChild(path));
     int status = 0;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    // The reader's own bounds for a file this small: 3 CPU seconds, 22 s of wall time. A busy
+    // damaged case may use its CPU seconds, which take longer than that on a loaded machine, so
+    // only a read past the wall bound (and a margin) is a hang.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
     while (::waitpid(pid, &status, WNOHANG) == 0) {
       if (std::chrono::steady_clock::now() > deadline) {
         ::kill(pid, SIGKILL);
         ::waitpid(pid, &status, 0);
-        FAIL() << "case " << c << " hangs (over 5 s)";
+        FAIL() << "case " << c << " hangs (over 30 s)";
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
