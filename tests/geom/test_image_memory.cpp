@@ -1,6 +1,7 @@
 // geom::poreImage: samples in memory read through their strides, in any order, with the pore rule.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
@@ -51,7 +52,7 @@ TEST(PoreImage, BigEndianIntegersAndThresholdsDecode) {
   EXPECT_EQ(im.pore, (std::vector<std::uint8_t>{1, 0, 0, 1}));  // x fastest: [0,0], [1,0], [0,1], [1,1]
 }
 
-TEST(PoreImage, RefusesNaNsShapesAndMissingRulesNamingTheArgument) {
+TEST(PoreImage, RefusesNaNsShapesMissingRulesAndNoPoreNamingTheArgument) {
   std::vector<double> grey(8, 0.0);
   grey[5] = std::nan("");
   g::PoreRule threshold;
@@ -64,13 +65,18 @@ TEST(PoreImage, RefusesNaNsShapesAndMissingRulesNamingTheArgument) {
     }
     return std::string("no exception");
   };
-  EXPECT_EQ(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 2, 2}, {32, 16, 8}, threshold, "img"); }),
-            "img: holds NaN samples, neither pore nor solid");
+  // Sample 5 of a C-order 2 x 2 x 2 array is voxel (1, 0, 1).
+  EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 2, 2}, {32, 16, 8}, threshold, "img"); })
+                .find("img: voxel (1, 0, 1) is NaN"),
+            std::string::npos);
   EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {8}, {8}, threshold, "img"); }).find("img: the image has 1"),
             std::string::npos);
   grey[5] = 1.0;
   EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 4}, {32, 8}, g::PoreRule{}, "img"); }).find("img: a non-boolean"),
             std::string::npos);
   EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 2}, {2, 4}, {8, 2}, threshold, "img"); }).find("not read"),
+            std::string::npos);
+  std::fill(grey.begin(), grey.end(), 1.0);
+  EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 4}, {32, 8}, threshold, "img"); }).find("img: no voxel is pore"),
             std::string::npos);
 }

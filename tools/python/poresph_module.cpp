@@ -120,7 +120,8 @@ g::PoreRule ruleFrom(const py::array& image, const std::optional<double>& pore_v
   return rule;
 }
 
-/// The array's samples read in place through its strides (C, Fortran or any view).
+/// The array's samples read in place through its strides (C, Fortran or any view); refused
+/// (std::invalid_argument, "image: ...") as a file would be: NaN, no pore voxel, bad dtype or shape.
 g::PoreImage poreImageFrom(const py::array& a, const g::PoreRule& rule) {
   g::SampleType type;
   type.kind = a.dtype().kind();
@@ -133,9 +134,6 @@ g::PoreImage poreImageFrom(const py::array& a, const g::PoreRule& rule) {
     py::gil_scoped_release release;
     im = g::poreImage(a.data(), type, shape, strides, rule, "image");
   }
-  std::size_t pore = 0;
-  for (std::uint8_t p : im.pore) pore += p;
-  if (pore == 0) throw std::invalid_argument("image: no voxel is pore under the given pore rule");
   return im;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file image_io.hpp
 /// Images in and out. In: a NumPy `.npy` array or a headerless raw volume read into the pore mask
-/// of a column (mkmedium --image). Out: a column's pore mask as the same formats (mkmedium
-/// --export-image), 1 = pore, so that other tools can measure the same voxels.
+/// of a column (mkmedium --image; TIFF: tiff_io.hpp). Out: a column's pore mask as the same
+/// formats (mkmedium --export-image), 1 = pore, so that other tools can measure the same voxels.
 ///
 /// Axis convention: array index [i, j, k] (NumPy's order) is voxel x = i, y = j, z = k, whatever
 /// the memory order (C or Fortran, both read). A raw volume has x fastest, then y, then z (the
@@ -36,6 +36,7 @@ struct PoreImage {
   int dim = 3;
   std::array<long, 3> dims{1, 1, 1};
   std::vector<std::uint8_t> pore;
+  std::optional<double> dx;  ///< the voxel size the file states [m] (TIFF resolution tags), if any
 };
 
 enum class RawType { U8, U16, I16, U32, I32, F32, F64 };
@@ -63,7 +64,8 @@ PoreImage poreImage(const void* samples, const SampleType& type, const std::vect
                     const std::vector<long>& strides, const PoreRule& rule, const std::string& what);
 
 /// Reads `path` (std::invalid_argument naming the file and the fault: not .npy, an unsupported
-/// dtype, a size that does not match its header, no rule for a non-boolean array, ...).
+/// dtype, a size that does not match its header, no rule for a non-boolean array, a NaN sample,
+/// no pore voxel, more voxels than memory_budget.hpp allows, ...). TIFF: tiff_io.hpp.
 PoreImage readNpy(const std::string& path, const PoreRule& rule);
 /// A headerless volume of dims (dims[2] = 1: 2-D) samples of `type`, x fastest.
 PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawType type, bool big_endian,
