@@ -23,7 +23,7 @@ poresph_add_tests(medium poresph::medium OpenVDB::openvdb)
 poresph_add_tests(solver poresph::solver Eigen3::Eigen GSL::gsl)
 poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb)
 # Command-line suites drive the built tools; each folder has its own CMakeLists.txt.
-foreach(dir cli cli_geom install)
+foreach(dir cli cli_geom install petsc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

@@ -67,6 +67,8 @@ struct AnalysisSettings {
   bool transient_estimate = true;
   bool steady = true;           ///< also run solveSteady
   double steady_tolerance = 1e-10;
+  /// The steady and tensor linear solves (system_solver.hpp); nullptr = the built-in CG. Not owned.
+  const SystemSolver* solver = nullptr;
   /// Also compute the effective diffusivity tensor (solveTensor, with steady_tolerance) of the
   /// fluid particles as one period of the medium, whether or not the column is connected.
   bool tensor = false;

@@ -25,6 +25,7 @@
 
 #include "poresph/discretisation.hpp"
 #include "poresph/particle_set.hpp"
+#include "poresph/system_solver.hpp"
 
 namespace poresph {
 
@@ -33,6 +34,9 @@ namespace poresph {
 struct SteadySettings : DiscretisationSettings {
   double tolerance = 1e-10;  ///< CG relative residual
   int max_iterations = 0;    ///< 0 = default: 2 n on the general path, 1000 on the lattice path
+  /// The medium's linear solve (system_solver.hpp); nullptr = the built-in CG. Not owned. The
+  /// solid-free column, where it needs a solve (h > dx), always uses the built-in one.
+  const SystemSolver* solver = nullptr;
 };
 
 struct SteadyResult {

@@ -24,6 +24,7 @@
 
 #include "poresph/discretisation.hpp"
 #include "poresph/particle_set.hpp"
+#include "poresph/system_solver.hpp"
 
 namespace poresph {
 
@@ -32,6 +33,7 @@ namespace poresph {
 struct TensorSettings : DiscretisationSettings {
   double tolerance = 1e-10;  ///< CG relative residual per axis
   int max_iterations = 0;    ///< 0 = the operator's default
+  const SystemSolver* solver = nullptr;  ///< the cell problems' linear solve; nullptr = built-in CG. Not owned.
 };
 
 using Matrix3 = std::array<std::array<double, 3>, 3>;

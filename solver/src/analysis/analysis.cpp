@@ -26,6 +26,7 @@ SteadyResult steadyOn(const Discretisation& disc, const ParticleSet& p, const An
   SteadySettings ss;
   static_cast<DiscretisationSettings&>(ss) = s.transient;
   ss.tolerance = s.steady_tolerance;
+  ss.solver = s.solver;
   ss.exclude_closed = true;
   return s.transient.exclude_closed ? solveSteady(disc, ss) : solveSteady(p, ss);
 }
@@ -121,6 +122,7 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
     TensorSettings ts;
     static_cast<DiscretisationSettings&>(ts) = s.transient;
     ts.tolerance = s.steady_tolerance;
+    ts.solver = s.solver;
     r.tensor = solveTensor(p, ts);
   }
 

@@ -14,7 +14,7 @@
 
 #include "common/validate.hpp"
 #include "discretisation/operator.hpp"
-#include "linear/pcg.hpp"
+#include "linear/system_solve.hpp"
 #include "poresph/kernel.hpp"
 #include "poresph/stencil.hpp"
 
@@ -37,18 +37,19 @@ struct FluxSolve {
 FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
   const auto t0 = Clock::now();
   const detail::Operator& op = d.op();
-  detail::Pcg cg(op);
+  detail::SystemSolveOn solve(op, s.solver);
   FluxSolve out;
   out.setup_seconds = since(t0);
   const auto t1 = Clock::now();
   Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.size()));
-  const detail::Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, s.tolerance, s.max_iterations);
+  const SystemSolve r = solve(0.0, op.inletSource(), x, s.tolerance, s.max_iterations);
   out.solve_seconds = since(t1);
   out.iterations = r.iterations;
   out.residual = r.residual;
   if (!r.converged)
     throw std::runtime_error("steady CG did not converge: residual " + std::to_string(r.residual) + " after " +
-                             std::to_string(r.iterations) + " iterations");
+                             std::to_string(r.iterations) + " iterations" +
+                             (r.failure.empty() ? "" : " (" + r.failure + ")"));
   const auto t2 = Clock::now();
   out.flow = op.outletFlow(x);
   out.pair_flux = op.pairFlux(x);
@@ -152,6 +153,7 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
     const ParticleSet open = openColumn(p, s.h_factor);
     SteadySettings os = s;
     os.general_path = true;  // h > dx: the lattice implementation does not apply anyway
+    os.solver = nullptr;     // a small column, and off the lattice an outside solver may not apply
     r.flux_open = solveFlux(Discretisation(open, os), os).flow / area;
   }
 

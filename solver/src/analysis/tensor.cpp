@@ -13,7 +13,7 @@
 
 #include "common/validate.hpp"
 #include "discretisation/operator.hpp"
-#include "linear/pcg.hpp"
+#include "linear/system_solve.hpp"
 #include "poresph/kernel.hpp"
 #include "poresph/stencil.hpp"
 
@@ -73,16 +73,16 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
   // K is singular (chi + constant is a solution on each component); a shift far below K's
   // smallest nonzero eigenvalue fixes the constant without moving the flux beyond the tolerance.
   const double shift = 1e-12 * t.free_diffusivity / (cell.dx * cell.dx);
-  detail::Pcg cg(op);
+  detail::SystemSolveOn solve(op, settings.solver);
   Eigen::Matrix3d d = Eigen::Matrix3d::Zero();
   for (int a = 0; a < dim; ++a) {
     const Eigen::VectorXd f = op.cellSource(a);
     Eigen::VectorXd chi = Eigen::VectorXd::Zero(long(op.size()));
-    const detail::Pcg::Result r = cg.solve(shift, 1.0, f, chi, settings.tolerance, settings.max_iterations);
+    const SystemSolve r = solve(shift, f, chi, settings.tolerance, settings.max_iterations);
     if (!r.converged)
       throw std::runtime_error(std::string("tensor: CG did not converge along ") + "xyz"[a] + ": residual " +
                                detail::num(r.residual) + " after " + std::to_string(r.iterations) + " iterations" +
-                               (cg.failure().empty() ? "" : " (" + cg.failure() + ")"));
+                               (r.failure.empty() ? "" : " (" + r.failure + ")"));
     t.iterations[std::size_t(a)] = r.iterations;
     t.residual[std::size_t(a)] = r.residual;
     const std::array<double, 3> flux = op.cellFlux(chi, a);

@@ -73,6 +73,19 @@ class LatticeOperator final : public Operator {
     for (std::size_t p = image_start_[row]; p < image_start_[row + 1]; ++p)
       if (images_[p].site == s) fn(images_[p].image, images_[p].w);
   }
+  /// Calls fn(j, d, w) for each off-diagonal entry -w of dynamic site s's row of K: the dynamic
+  /// site j (dense index) its lattice neighbour at offset d stands for (itself, or its image across
+  /// a wrapped or mirrored face; j = s for a site's own mirror image). With diag()[s] the whole row:
+  /// what an assembled copy of the operator (petsc/) is built from.
+  template <class Fn>
+  void forEachCoupling(long s, Fn&& fn) const {
+    const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+    for (std::size_t k = 0; k < nbr_.size(); ++k) {
+      const long raw = s + nbr_[k].first, j = face ? grid_->image(raw) : raw;
+      if (diag_[j] >= 0.0) fn(j, nbr_d_[k], nbr_[k].second);
+    }
+  }
+  const LatticeGrid& grid() const { return *grid_; }
   /// Dense index range [begin, end) holding every dynamic site.
   std::size_t begin() const override { return begin_; }
   std::size_t end() const override { return end_; }

@@ -1,0 +1,18 @@
+#include "linear/system_solve.hpp"
+
+namespace poresph::detail {
+
+SystemSolve SystemSolveOn::operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,
+                                      int max_iterations) {
+  if (solver_) return solver_->solve(op_, shift, f.data(), x.data(), tolerance, max_iterations);
+  if (!cg_) cg_ = std::make_unique<Pcg>(op_);
+  const Pcg::Result r = cg_->solve(shift, 1.0, f, x, tolerance, max_iterations);
+  SystemSolve out;
+  out.iterations = r.iterations;
+  out.residual = r.residual;
+  out.converged = r.converged;
+  out.failure = cg_->failure();
+  return out;
+}
+
+}  // namespace poresph::detail

@@ -1,0 +1,32 @@
+#pragma once
+// The steady and tensor solves' one entry to a linear solver: the settings' SystemSolver
+// (poresph/system_solver.hpp) when one is given, else the built-in preconditioned CG (pcg.hpp),
+// built on first use so that an outside solver never pays for the built-in multigrid.
+//
+//   SystemSolveOn solve(d.op(), settings.solver);
+//   SystemSolve r = solve(0.0, d.op().inletSource(), x, 1e-10, 0);   // K x = f
+#include <memory>
+
+#include <Eigen/Core>
+
+#include "discretisation/operator.hpp"
+#include "linear/pcg.hpp"
+#include "poresph/system_solver.hpp"
+
+namespace poresph::detail {
+
+class SystemSolveOn {
+ public:
+  /// op must outlive this; solver may be null (the built-in CG).
+  SystemSolveOn(const Operator& op, const SystemSolver* solver) : op_(op), solver_(solver) {}
+  /// (shift M + K) x = f from the guess in x; max_iterations 0 = the operator's default.
+  SystemSolve operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,
+                         int max_iterations);
+
+ private:
+  const Operator& op_;
+  const SystemSolver* solver_;
+  std::unique_ptr<Pcg> cg_;
+};
+
+}  // namespace poresph::detail
