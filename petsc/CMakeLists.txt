@@ -9,3 +9,6 @@ target_include_directories(poresph_petsc
 target_link_libraries(poresph_petsc
   PUBLIC poresph_solver
   PRIVATE PkgConfig::PETSC MPI::MPI_CXX Eigen3::Eigen OpenMP::OpenMP_CXX)
+install(TARGETS poresph_petsc
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages poresph needs to build, test and plot.
 # Idempotent: asks apt only for what dpkg says is missing. Run as root (or with sudo available).
+# --petsc: also PETSc with Open MPI and hypre, for -DPORESPH_WITH_PETSC=ON (docs/SPHDIFF.md).
 set -euo pipefail
 
 packages=(
@@ -11,6 +12,12 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   gnuplot-nox
 )
+for arg in "$@"; do
+  case "$arg" in
+    --petsc) packages+=(petsc-dev openmpi-bin) ;;
+    *) echo "install-deps: unknown option $arg (--petsc is the only one)" >&2; exit 2 ;;
+  esac
+done
 
 missing=()
 for p in "${packages[@]}"; do

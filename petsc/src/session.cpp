@@ -3,6 +3,8 @@
 #include "poresph/petsc_session.hpp"
 
 #include <algorithm>
+#include <cctype>
+#include <sstream>
 #include <stdexcept>
 
 #include <petscsys.h>
@@ -37,11 +39,33 @@ std::string takeError() {
 }
 }  // namespace detail
 
+namespace {
+// PETSc takes a word that follows a value, or a first word without '-', silently as nothing.
+void requireOptionSyntax(const std::string& options) {
+  std::istringstream words(options);
+  std::string word, previous;
+  while (words >> word) {
+    const bool name = word.size() > 1 && word[0] == '-' && !std::isdigit(static_cast<unsigned char>(word[1])) &&
+                      word[1] != '.';
+    const bool after_name = !previous.empty() && previous[0] == '-' &&
+                            !std::isdigit(static_cast<unsigned char>(previous[1])) && previous[1] != '.';
+    if (!name && !after_name)
+      throw std::invalid_argument("PETSc options '" + options + "': '" + word +
+                                  "' is neither an option (-name) nor the value of one");
+    previous = name ? word : std::string();
+  }
+}
+}  // namespace
+
 Session::Session(const std::string& options) {
+  requireOptionSyntax(options);
   if (PetscInitializeNoArguments() != 0) throw std::runtime_error("PETSc could not be initialised");
   PetscPushErrorHandler(detail::rememberError, nullptr);
-  detail::check<std::invalid_argument>(PetscOptionsInsertString(nullptr, options.c_str()),
-                                       "PETSc options '" + options + "'");
+  if (PetscOptionsInsertString(nullptr, options.c_str()) != 0) {
+    const std::string why = detail::takeError();
+    PetscFinalize();  // no destructor runs for a half-made session: MPI must still end cleanly
+    throw std::invalid_argument("PETSc options '" + options + "': " + why);
+  }
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank_);
   MPI_Comm_size(PETSC_COMM_WORLD, &size_);
   MPI_Comm node;

@@ -1,4 +1,26 @@
-# The PETSc engine against the built-in solver, under mpirun -np 1 and -np 2 (PORESPH_WITH_PETSC).
+# The PETSc engine: the library against the built-in solver under mpirun -np 1 and -np 2, and
+# sphdiff --engine petsc end to end (a build without PETSc checks that it refuses the engine).
+find_program(PORESPH_MPIEXEC NAMES mpirun mpiexec)
+if(NOT PORESPH_MPIEXEC)
+  set(PORESPH_MPIEXEC "")
+endif()
+# Open MPI refuses root unless told; oversubscribe so that -np 2 runs on a one-core runner too.
+set(poresph_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+    OMP_NUM_THREADS=1)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+
+if(TARGET sphdiff)
+  add_executable(test_sphdiff_engine test_sphdiff_engine.cpp)
+  target_link_libraries(test_sphdiff_engine PRIVATE poresph::solver OpenVDB::openvdb nlohmann_json::nlohmann_json
+    GTest::gtest GTest::gtest_main)
+  target_compile_definitions(test_sphdiff_engine PRIVATE
+    SPHDIFF_EXE="$<TARGET_FILE:sphdiff>" MPIEXEC="${PORESPH_MPIEXEC}"
+    PORESPH_TEST_TMPDIR="${CMAKE_CURRENT_BINARY_DIR}/tmp"
+    $<$<BOOL:${PORESPH_WITH_PETSC}>:PORESPH_WITH_PETSC>)
+  add_dependencies(test_sphdiff_engine sphdiff)
+  gtest_discover_tests(test_sphdiff_engine DISCOVERY_TIMEOUT 60 PROPERTIES LABELS petsc)
+endif()
+
 if(NOT PORESPH_WITH_PETSC)
   add_test(NAME petsc_engine COMMAND sh -c "echo 'PETSc engine not built (-DPORESPH_WITH_PETSC=ON)'; exit 77")
   set_tests_properties(petsc_engine PROPERTIES SKIP_RETURN_CODE 77 LABELS petsc)
@@ -6,11 +28,7 @@ if(NOT PORESPH_WITH_PETSC)
 endif()
 add_executable(test_petsc_engine test_petsc_engine.cpp)
 target_link_libraries(test_petsc_engine PRIVATE poresph::petsc PkgConfig::PETSC MPI::MPI_CXX GTest::gtest)
-# Open MPI refuses root unless told; oversubscribe so that -np 2 runs on a one-core runner too.
-set(poresph_mpi_env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
-    OMP_NUM_THREADS=1)
 foreach(np 1 2)
-  add_test(NAME petsc_engine_np${np}
-           COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${np} $<TARGET_FILE:test_petsc_engine>)
+  add_test(NAME petsc_engine_np${np} COMMAND ${PORESPH_MPIEXEC} -np ${np} $<TARGET_FILE:test_petsc_engine>)
   set_tests_properties(petsc_engine_np${np} PROPERTIES ENVIRONMENT "${poresph_mpi_env}" LABELS petsc TIMEOUT 300)
 endforeach()

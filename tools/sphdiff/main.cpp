@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "engine.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
 #include "poresph/medium_file.hpp"
@@ -31,7 +32,8 @@ std::string oneLine(std::string s) {
 }
 
 int fail(int status, const std::string& message) {
-  std::fprintf(stderr, "sphdiff: error: %s\n", oneLine(message).c_str());
+  if (leadProcess())  // under mpirun, one line from rank 0; every rank exits with the status
+    std::fprintf(stderr, "sphdiff: error: %s\n", oneLine(message).c_str());
   return status;
 }
 
@@ -130,7 +132,7 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
   std::printf("  report: %s\ntau = %.6g\n", o.report.c_str(), r.tau);
 }
 
-int runMedium(Options& o) {
+int runMedium(Options& o, const Engine& engine) {
   // Everything that can be refused is refused before the run, so bad input writes nothing.
   {
     const OutputPaths paths = outputPaths(o);
@@ -150,8 +152,11 @@ int runMedium(Options& o) {
   // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.
   s.refuse_closed = m.info.flood_filled && (s.transient.wrapsAny() || !lateralPeriodic(m.particles));
   validateAnalysis(m.particles, s);
+  s.solver = engine.solver();
 
   const AnalysisResult r = analyse(m.particles, s);
+  engine.requireOptionsUsed();
+  if (!engine.writes()) return r.connected ? kOk : kNotConnected;
   const OutputPaths paths = outputPaths(o);
   // A report from an earlier run must not survive beside this run's files if writing them fails.
   // Only a regular file is removed, through a symlink: the link and a device node stay.
@@ -166,7 +171,9 @@ int runMedium(Options& o) {
                                                            ? snapshotNpy(m.particles, r, k)
                                                            : snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
   }
-  poresph::writeFileAtomically(o.report, buildReport(o, m, r, paths).dump(2) + "\n");
+  nlohmann::json report = buildReport(o, m, r, paths);
+  report["engine"] = engine.report();
+  poresph::writeFileAtomically(o.report, report.dump(2) + "\n");
   printSummary(o, m, r);
   if (!r.connected) {
     std::fprintf(stderr, "sphdiff: %s: no open path from inlet to outlet, tau is infinite (report: %s)\n",
@@ -237,6 +244,12 @@ int main(int argc, char** argv) {
                "also compute the effective diffusivity tensor (a medium periodic along every axis: mkmedium "
                "--periodic all)");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
+  app.add_option("--engine", o.engine,
+                 "steady and tensor solves: builtin, or petsc (MPI ranks, mpirun -np N sphdiff ...; a build with "
+                 "-DPORESPH_WITH_PETSC=ON)")
+      ->capture_default_str();
+  app.add_option("--petsc-options", o.petsc_options,
+                 "--engine petsc: PETSc options, e.g. '-pc_type hypre -ksp_rtol 1e-12' (also PETSC_OPTIONS)");
   app.add_flag("--float-state", s.transient.single_precision,
                "Heun on the lattice path: float state (about 1.8x faster, tau moves by a few 1e-5)");
   app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");
@@ -289,6 +302,10 @@ int main(int argc, char** argv) {
     if (tau_at != 0.0) s.tau_at = mergeSnapshots(s.transient.output_tv, {tau_at}).front();
     if (s.transient.threads < 0) throw std::invalid_argument("--threads must be >= 0");
     installProgress(o);
+    if (app.count("--engine") > 0 && o.n1_check)
+      throw std::invalid_argument("--engine applies to a medium file, not to --n1-check");
+    if (o.engine == "petsc" && s.transient_estimate)
+      throw std::invalid_argument("--engine petsc runs the steady solve (and --tensor) only: add --steady-only");
     if (o.n1_check) {
       if (o.n1_dim != 2 && o.n1_dim != 3) throw std::invalid_argument("--dim must be 2 or 3");
       if (!o.lateral.empty() || s.tensor)
@@ -301,7 +318,9 @@ int main(int argc, char** argv) {
       std::filesystem::path r(o.report);
       o.prefix = (r.extension() == ".json" ? r.parent_path() / r.stem() : r).string();
     }
-    return runMedium(o);
+    const Engine engine(o.engine, o.petsc_options);
+    s.transient.threads = engine.threads(s.transient.threads);
+    return runMedium(o, engine);
   } catch (const std::invalid_argument& e) {
     return fail(kBadInput, e.what());
   } catch (const poresph::MediumError& e) {

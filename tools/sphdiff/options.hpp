@@ -22,6 +22,8 @@ struct Options {
   std::string snapshot_format = "vtk";  ///< --snapshot-format: vtk (particles) or npy (the lattice field)
   std::string lateral;          ///< --lateral as typed: "walls", "periodic" or "" (what the file says)
   bool lateral_seamed = false;  ///< lateral faces wrapped though the file's geometry is not periodic there
+  std::string engine = "builtin";  ///< --engine: builtin or petsc (engine.hpp)
+  std::string petsc_options;       ///< --petsc-options, PETSc's own -ksp_* / -pc_* options
 };
 
 /// "0.05,0.1,0.2" -> values; throws std::invalid_argument naming `flag` on a bad entry.

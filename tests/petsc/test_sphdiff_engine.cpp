@@ -1,0 +1,159 @@
+// sphdiff --engine petsc end to end, under mpirun -np 1 and 2 (a PETSc build): the report's tau
+// equals the built-in engine's within 1e-6 and records the engine; bad PETSc options, a box that
+// cannot be split and a build without PETSc each give exit 2 on every rank, one "sphdiff:" line
+// (from rank 0) and no report.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "poresph/mask_particles.hpp"
+#include "poresph/medium_file.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Lines of `text` that begin with `start` (mpirun adds its own notes on a failed rank).
+int linesStarting(const std::string& text, const std::string& start) {
+  int n = 0;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) n += line.rfind(start, 0) == 0;
+  return n;
+}
+int sphdiffLines(const std::string& text) { return linesStarting(text, "sphdiff:"); }
+
+fs::path freshDir(const std::string& name) {
+  const fs::path d = fs::path(PORESPH_TEST_TMPDIR) / ("engine_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// np = 0: sphdiff alone; else under mpirun -np np (Open MPI refuses root unless told; one thread
+// per rank on the shared cores).
+RunResult sphdiff(const fs::path& dir, int np, const std::string& args) {
+  const std::string mpi = np > 0 ? "env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 "
+                                   "OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 " +
+                                       std::string(MPIEXEC) + " -np " + std::to_string(np) + " "
+                                 : "";
+  const std::string cmd = mpi + SPHDIFF_EXE + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
+                          (dir / "stderr.txt").string() + "'";
+  const int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  r.out = slurp(dir / "stdout.txt");
+  r.err = slurp(dir / "stderr.txt");
+  fs::remove(dir / "stdout.txt");
+  fs::remove(dir / "stderr.txt");
+  return r;
+}
+
+bool haveMpirun() { return std::string(MPIEXEC).size() > 0; }
+
+// 12 x 10 x 16 sites of 0.1 mm, gradient along z, periodic lateral geometry: a pseudo-random
+// speckle (dead ends) and a sealed one-site pore, written as mkmedium would.
+void writeSpeckle(const fs::path& path) {
+  poresph::Medium m;
+  m.solid = poresph::openMask({12, 10, 16}, 1e-4);
+  for (int k = 0; k < 16; ++k)
+    for (int j = 0; j < 10; ++j)
+      for (int i = 0; i < 12; ++i) {
+        const unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
+        const bool shell = std::abs(i - 6) <= 1 && std::abs(j - 5) <= 1 && std::abs(k - 8) <= 1;
+        const bool solid = shell ? !(i == 6 && j == 5 && k == 8) : h % 5u < 2u;
+        if (solid) m.solid.solid[m.solid.index(i, j, k)] = 1;
+      }
+  m.particles = poresph::particlesFromMask(m.solid, 3, 2);
+  m.particles.periodic = {true, true, false};
+  std::size_t pore = 0;
+  for (auto s : m.solid.solid) pore += s == 0;
+  m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
+  m.info.generator = "test_sphdiff_engine";
+  m.info.generator_params = "{}";
+  m.info.seed = 1;
+  poresph::writeMedium(path.string(), m);
+}
+
+#ifdef PORESPH_WITH_PETSC
+TEST(SphdiffEngine, PetscReportEqualsTheBuiltInOneAtOneAndTwoRanks) {
+  const fs::path dir = freshDir("agree");
+  writeSpeckle(dir / "m.vdb");
+  const RunResult b = sphdiff(dir, 0, (dir / "m.vdb").string() + " --steady-only --threads 1 --report " +
+                                          (dir / "b.json").string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json jb = nlohmann::json::parse(slurp(dir / "b.json"));
+  EXPECT_EQ(jb["engine"]["name"], "builtin");
+  for (int np : {1, 2}) {
+    const std::string report = "p" + std::to_string(np) + ".json";
+    const RunResult p = sphdiff(dir, np, (dir / "m.vdb").string() + " --steady-only --engine petsc --report " +
+                                             (dir / report).string());
+    ASSERT_EQ(p.status, 0) << p.err;
+    EXPECT_EQ(linesStarting(p.out, "tau = "), 1) << "one summary, from rank 0:\n" << p.out;
+    const nlohmann::json j = nlohmann::json::parse(slurp(dir / report));
+    EXPECT_NEAR(j["tau"].get<double>() / jb["tau"].get<double>() - 1.0, 0.0, 1e-6) << np;
+    EXPECT_GT(jb["tau"].get<double>(), 1.0);
+    EXPECT_EQ(j["engine"]["name"], "petsc");
+    EXPECT_EQ(j["engine"]["ranks"], np);
+    EXPECT_EQ(j["engine"]["ksp_type"], "cg");
+    EXPECT_EQ(j["engine"]["pc_type"], "gamg");
+    EXPECT_EQ(j["engine"]["converged_reason"], "CONVERGED_RTOL");
+    EXPECT_EQ(j["steady"]["iterations"], j["engine"]["iterations_total"]);
+    EXPECT_LE(j["steady"]["residual"].get<double>(), 1e-10);
+    EXPECT_EQ(j["porosity_open"], jb["porosity_open"]);
+  }
+}
+
+TEST(SphdiffEngine, BadPetscInputExitsTwoOnEveryRankWithOneLineAndNoReport) {
+  const fs::path dir = freshDir("bad");
+  writeSpeckle(dir / "m.vdb");
+  const std::string m = (dir / "m.vdb").string(), report = (dir / "r.json").string();
+  for (const std::string opts : {"-ksp_type nonsense", "-ksp_rtol abc", "-ksp_rtoll 1e-8", "ksp_type cg",
+                                 "-pc_type hypre stray", "-da_processors_x 3"}) {
+    const RunResult r =
+        sphdiff(dir, 2, m + " --steady-only --engine petsc --report " + report + " --petsc-options '" + opts + "'");
+    EXPECT_EQ(r.status, 2) << opts << ": " << r.err;
+    EXPECT_EQ(sphdiffLines(r.err), 1) << opts << ":\n" << r.err;
+    EXPECT_NE(r.err.find("sphdiff: error:"), std::string::npos) << opts;
+    EXPECT_FALSE(fs::exists(report)) << opts;
+  }
+  const RunResult t = sphdiff(dir, 2, m + " --engine petsc --report " + report);  // the transient
+  EXPECT_EQ(t.status, 2);
+  EXPECT_NE(t.err.find("--steady-only"), std::string::npos) << t.err;
+  EXPECT_FALSE(fs::exists(report));
+}
+#else
+TEST(SphdiffEngine, PetscIsRefusedInABuildWithoutIt) {
+  const fs::path dir = freshDir("absent");
+  writeSpeckle(dir / "m.vdb");
+  const std::string args = (dir / "m.vdb").string() + " --steady-only --engine petsc --report " + (dir / "r.json").string();
+  for (int np : {0, 2}) {
+    if (np > 0 && !haveMpirun()) continue;  // no Open MPI: the plain run is still checked
+    const RunResult r = sphdiff(dir, np, args);
+    EXPECT_EQ(r.status, 2) << np << ": " << r.err;
+    EXPECT_EQ(sphdiffLines(r.err), 1) << np << ":\n" << r.err;
+    EXPECT_NE(r.err.find("without PETSc"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "r.json"));
+  }
+}
+#endif
+
+}  // namespace

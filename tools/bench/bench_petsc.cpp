@@ -1,0 +1,91 @@
+// bench_petsc: the PETSc engine's steady solve on the steady mode's porous N^3 column
+// (docs/PERFORMANCE.md, "PETSc engine"), run under mpirun; every rank builds the column.
+//
+//   mpirun -np 2 bench_petsc sites=128 threads=1 tol=1e-10 builtin=0|1
+//       solveSteady with poresph::petsc::PetscSolver (CG + GAMG unless PETSC_OPTIONS says other),
+//       timed; builtin=1 first runs the built-in solver in the same process (on one rank) for the
+//       wall-time ratio and the tau difference. Prints iterations, the phases' wall times, peak
+//       resident memory per rank (max over ranks) and per open particle per rank.
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "bench_common.hpp"
+#include "poresph/petsc_session.hpp"
+#include "poresph/petsc_solver.hpp"
+#include "poresph/steady.hpp"
+
+using namespace bench;
+
+namespace {
+
+double maxOverRanks(double v) {
+  double m = v;
+  MPI_Allreduce(&v, &m, 1, MPI_DOUBLE, MPI_MAX, MPI_COMM_WORLD);
+  return m;
+}
+
+int run(const Args& a, const poresph::petsc::Session& session) {
+  const int n = int(get(a, "sites", 128));
+  const bool lead = session.rank() == 0;
+  const auto set = porousColumn(n, n, n, 0.45, 7);
+  std::size_t open = 0;
+  for (std::size_t i = 0; i < set.size(); ++i) open += set.kind[i] == poresph::Kind::Fluid ? 1 : 0;
+  poresph::SteadySettings s;
+  s.threads = int(get(a, "threads", 1));
+  s.tolerance = get(a, "tol", s.tolerance);
+  poresph::SteadyResult builtin;
+  if (get(a, "builtin", 0) != 0) {
+    if (session.size() != 1) throw std::invalid_argument("builtin=1 compares on one rank: run with -np 1");
+    builtin = poresph::solveSteady(set, s);
+    std::printf("builtin %d^3 threads=%d: tau_ss = %.9f, %d CG iterations, wall %.3f s (connectivity %.3f, set-up "
+                "%.3f, solve %.3f, flux %.3f), peak RSS %.1f MB\n",
+                n, s.threads, builtin.tau, builtin.iterations, builtin.wall_seconds, builtin.connectivity_seconds,
+                builtin.setup_seconds, builtin.solve_seconds, builtin.flux_seconds, peakRssBytes() / 1e6);
+  }
+  const double rss_set = maxOverRanks(peakRssBytes());
+  poresph::petsc::PetscSolver solver;
+  s.solver = &solver;
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto t0 = Clock::now();
+  const poresph::SteadyResult r = poresph::solveSteady(set, s);
+  const double wall = maxOverRanks(seconds(t0));
+  const double rss = maxOverRanks(peakRssBytes());
+  const poresph::petsc::PetscSolveStats& st = solver.stats();
+  if (lead) {
+    std::printf("petsc %d^3 ranks=%d (%d x %d x %d) threads=%d %s/%s tol %g: tau_ss = %.9f, n_open = %.4f, %d "
+                "iterations (%s), residual %.2e\n",
+                n, st.ranks, st.split[0], st.split[1], st.split[2], s.threads, st.ksp_type.c_str(), st.pc_type.c_str(),
+                s.tolerance, r.tau, r.porosity_open, r.iterations, st.converged_reason.c_str(), r.residual);
+    std::printf("  wall %.3f s: connectivity %.3f, assembly %.3f, PETSc set-up %.3f, solve %.3f, flux %.3f\n", wall,
+                r.connectivity_seconds, st.assembly_seconds, st.setup_seconds, st.solve_seconds, r.flux_seconds);
+    std::printf("  peak RSS per rank %.1f MB (%.1f MB before the PETSc solve); %.0f bytes per open particle per rank, "
+                "%.0f of them PETSc's\n",
+                rss / 1e6, rss_set / 1e6, rss / (double(open) / st.ranks), (rss - rss_set) / (double(open) / st.ranks));
+    if (builtin.iterations > 0)
+      std::printf("  builtin / petsc wall %.3f; tau relative difference %.2e\n", builtin.wall_seconds / wall,
+                  r.tau / builtin.tau - 1.0);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    poresph::petsc::Session session;
+    try {
+      return run(parseArgs(argc, argv, 1), session);
+    } catch (const std::exception& e) {
+      if (session.rank() == 0) std::fprintf(stderr, "bench_petsc: %s\n", e.what());
+      return 1;
+    }
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_petsc: %s\n", e.what());
+    return 1;
+  }
+}

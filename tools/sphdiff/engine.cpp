@@ -1,0 +1,102 @@
+// sphdiff's --engine (engine.hpp); the PETSc half is compiled only with PORESPH_WITH_PETSC.
+#include "engine.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+#include <thread>
+
+#ifdef PORESPH_WITH_PETSC
+#include "poresph/petsc_session.hpp"
+#include "poresph/petsc_solver.hpp"
+#endif
+
+namespace poresph::sphdiff {
+
+bool leadProcess() {
+  for (const char* var : {"OMPI_COMM_WORLD_RANK", "PMIX_RANK", "PMI_RANK"})
+    if (const char* v = std::getenv(var)) return std::atoi(v) == 0;
+  return true;
+}
+
+#ifdef PORESPH_WITH_PETSC
+struct Engine::Petsc {
+  explicit Petsc(const std::string& options) : session(options) {}
+  petsc::Session session;  // first in, last out: the solver's PETSc objects go before PetscFinalize
+  petsc::PetscSolver solver;
+};
+#else
+struct Engine::Petsc {};
+#endif
+
+Engine::Engine(const std::string& name, const std::string& petsc_options) : name_(name), petsc_options_(petsc_options) {
+  if (name == "builtin") {
+    if (!petsc_options.empty()) throw std::invalid_argument("--petsc-options applies with --engine petsc");
+    return;
+  }
+  if (name != "petsc") throw std::invalid_argument("--engine must be builtin or petsc, not " + name);
+#ifdef PORESPH_WITH_PETSC
+  petsc_ = std::make_unique<Petsc>(petsc_options);
+#else
+  throw std::invalid_argument("--engine petsc: this sphdiff was built without PETSc (configure with "
+                              "-DPORESPH_WITH_PETSC=ON, docs/SPHDIFF.md)");
+#endif
+}
+
+Engine::~Engine() = default;
+
+const SystemSolver* Engine::solver() const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) return &petsc_->solver;
+#endif
+  return nullptr;
+}
+
+bool Engine::writes() const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) return petsc_->session.rank() == 0;
+#endif
+  return leadProcess();
+}
+
+int Engine::threads(int threads) const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_ && threads == 0)
+    return std::max(1, int(std::thread::hardware_concurrency()) / petsc_->session.nodeSize());
+#endif
+  return threads;
+}
+
+void Engine::requireOptionsUsed() const {
+#ifdef PORESPH_WITH_PETSC
+  if (!petsc_) return;
+  const std::string unused = petsc_->session.unusedOptions();
+  if (!unused.empty())
+    throw std::invalid_argument("PETSc options not used by the solve (misspelt, or not for CG/" +
+                                petsc_->solver.stats().pc_type + "): " + unused);
+#endif
+}
+
+nlohmann::json Engine::report() const {
+  nlohmann::json j{{"name", name_}, {"ranks", 1}};
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) {
+    const petsc::PetscSolveStats& s = petsc_->solver.stats();
+    j["ranks"] = petsc_->session.size();
+    j["petsc_options"] = petsc_options_;
+    j["ksp_type"] = s.ksp_type;
+    j["pc_type"] = s.pc_type;
+    j["grid"] = s.grid;
+    j["ranks_per_axis"] = s.split;
+    j["unknowns"] = s.unknowns;
+    j["iterations_total"] = s.total_iterations;
+    j["converged_reason"] = s.converged_reason;
+    j["assembly_seconds"] = s.assembly_seconds;
+    j["setup_seconds"] = s.setup_seconds;
+    j["solve_seconds"] = s.solve_seconds;
+  }
+#endif
+  return j;
+}
+
+}  // namespace poresph::sphdiff

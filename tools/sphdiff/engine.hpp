@@ -1,0 +1,48 @@
+#pragma once
+// sphdiff's --engine: who runs the steady and tensor linear solves. "builtin" is the solver
+// library's own CG; "petsc" (a build configured with -DPORESPH_WITH_PETSC=ON) is poresph::petsc
+// over the MPI ranks sphdiff was started on (mpirun -np N sphdiff ...): every rank reads the
+// medium and runs the analysis, rank 0 alone prints and writes.
+//
+//   Engine e("petsc", "-pc_type hypre");        // MPI and PETSc up until e is destroyed
+//   settings.solver = e.solver();
+//   if (e.writes()) write(report);
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "poresph/system_solver.hpp"
+
+namespace poresph::sphdiff {
+
+/// False on every MPI rank but 0 of a job started by mpirun (Open MPI, MPICH and PMIx say which
+/// rank a process is in its environment), whatever the engine: the rank that prints.
+bool leadProcess();
+
+class Engine {
+ public:
+  /// name "builtin" or "petsc"; petsc_options: PETSc's own (-ksp_*, -pc_*), for petsc only.
+  /// Throws std::invalid_argument for petsc in a build without it, or options PETSc cannot parse.
+  Engine(const std::string& name, const std::string& petsc_options);
+  ~Engine();
+  const std::string& name() const { return name_; }
+  /// The linear solver to put in the settings; nullptr for the built-in one.
+  const SystemSolver* solver() const;
+  /// This process prints and writes the outputs.
+  bool writes() const;
+  /// Threads per rank for a --threads of `threads` (0: the node's cores shared by its ranks).
+  int threads(int threads) const;
+  /// Throws std::invalid_argument naming the PETSc options that no solve read (misspelt ones).
+  void requireOptionsUsed() const;
+  /// The report's "engine" entry: name, ranks, and for petsc the KSP/PC types, the DMDA split,
+  /// iterations and options.
+  nlohmann::json report() const;
+
+ private:
+  struct Petsc;
+  std::string name_, petsc_options_;
+  std::unique_ptr<Petsc> petsc_;
+};
+
+}  // namespace poresph::sphdiff
