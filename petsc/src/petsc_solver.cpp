@@ -155,7 +155,12 @@ void PetscSolver::State::assemble(const poresph::detail::LatticeOperator& lop, d
   check(KSPSetType(ksp, KSPCG), "KSPSetType");
   PC pc;
   check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  check(PCSetType(pc, PCGAMG), "PCSetType");
+  // BoomerAMG where PETSc has hypre: on these media it needs 8 to 9 iterations from 64^3 to 128^3
+  // where GAMG's defaults need 83 to 149 (docs/PERFORMANCE.md, PETSc engine); else GAMG.
+  if (PCSetType(pc, PCHYPRE) != 0) {
+    detail::takeError();
+    check(PCSetType(pc, PCGAMG), "PCSetType");
+  }
   // The built-in's stopping rule is on the true residual.
   check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
   check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");

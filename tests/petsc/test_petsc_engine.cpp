@@ -88,7 +88,7 @@ void expectSameTau(const ParticleSet& p, const poresph::SteadySettings& s, const
   EXPECT_EQ(r.stats.ranks, session->size());
   EXPECT_EQ(r.stats.split[0] * r.stats.split[1] * r.stats.split[2], session->size());
   EXPECT_EQ(r.stats.ksp_type, "cg");
-  EXPECT_EQ(r.stats.pc_type, "gamg");
+  EXPECT_EQ(r.stats.pc_type, "hypre");  // Debian's PETSc has hypre: BoomerAMG
 }
 
 TEST(PetscSteady, DeadEndsAndClosedPoresBetweenWalls) {
@@ -136,17 +136,17 @@ TEST(PetscSteady, TwoDimensionsAndOtherGradientAxis) {
   expectSameTau(px, steady({false, false, true}, {false, true, false}), "gradient x, mirror y, periodic z");
 }
 
-TEST(PetscSteady, BoomerAmgGivesTheSameTau) {
+TEST(PetscSteady, GamgGivesTheSameTau) {
   // Options set after the solver was made are read at its set-up.
   const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, speckle);
   poresph::SteadySettings s = steady({true, true, false}, {false, false, false});
   const poresph::SteadyResult builtin = poresph::solveSteady(p, s);
-  PetscOptionsSetValue(nullptr, "-pc_type", "hypre");
+  PetscOptionsSetValue(nullptr, "-pc_type", "gamg");
   poresph::petsc::PetscSolver solver;
   s.solver = &solver;
   const poresph::SteadyResult petsc = poresph::solveSteady(p, s);
   PetscOptionsClearValue(nullptr, "-pc_type");
-  EXPECT_EQ(solver.stats().pc_type, "hypre");
+  EXPECT_EQ(solver.stats().pc_type, "gamg");
   EXPECT_NEAR(petsc.tau / builtin.tau - 1.0, 0.0, kAgree);
 }
 

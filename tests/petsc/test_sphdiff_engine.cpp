@@ -114,7 +114,7 @@ TEST(SphdiffEngine, PetscReportEqualsTheBuiltInOneAtOneAndTwoRanks) {
     EXPECT_EQ(j["engine"]["name"], "petsc");
     EXPECT_EQ(j["engine"]["ranks"], np);
     EXPECT_EQ(j["engine"]["ksp_type"], "cg");
-    EXPECT_EQ(j["engine"]["pc_type"], "gamg");
+    EXPECT_EQ(j["engine"]["pc_type"], "hypre");
     EXPECT_EQ(j["engine"]["converged_reason"], "CONVERGED_RTOL");
     EXPECT_EQ(j["steady"]["iterations"], j["engine"]["iterations_total"]);
     EXPECT_LE(j["steady"]["residual"].get<double>(), 1e-10);
@@ -127,7 +127,7 @@ TEST(SphdiffEngine, BadPetscInputExitsTwoOnEveryRankWithOneLineAndNoReport) {
   writeSpeckle(dir / "m.vdb");
   const std::string m = (dir / "m.vdb").string(), report = (dir / "r.json").string();
   for (const std::string opts : {"-ksp_type nonsense", "-ksp_rtol abc", "-ksp_rtoll 1e-8", "ksp_type cg",
-                                 "-pc_type hypre stray", "-da_processors_x 3"}) {
+                                 "-pc_type gamg stray", "-da_processors_x 3"}) {
     const RunResult r =
         sphdiff(dir, 2, m + " --steady-only --engine petsc --report " + report + " --petsc-options '" + opts + "'");
     EXPECT_EQ(r.status, 2) << opts << ": " << r.err;

@@ -249,7 +249,7 @@ int main(int argc, char** argv) {
                  "-DPORESPH_WITH_PETSC=ON)")
       ->capture_default_str();
   app.add_option("--petsc-options", o.petsc_options,
-                 "--engine petsc: PETSc options, e.g. '-pc_type hypre -ksp_rtol 1e-12' (also PETSC_OPTIONS)");
+                 "--engine petsc: PETSc options, e.g. '-pc_type gamg -ksp_rtol 1e-12' (also PETSC_OPTIONS)");
   app.add_flag("--float-state", s.transient.single_precision,
                "Heun on the lattice path: float state (about 1.8x faster, tau moves by a few 1e-5)");
   app.add_option("--report", o.report, "JSON report (default report.json beside the medium)");

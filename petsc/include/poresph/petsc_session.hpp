@@ -6,7 +6,7 @@
 /// PETSc: they come back as exceptions with PETSc's message (one line).
 ///
 /// \code
-///   poresph::petsc::Session session("-pc_type hypre");   // under mpirun -np N
+///   poresph::petsc::Session session("-ksp_monitor");      // under mpirun -np N
 ///   poresph::petsc::PetscSolver solver;                   // petsc_solver.hpp
 ///   if (session.rank() == 0) write(report);
 /// \endcode

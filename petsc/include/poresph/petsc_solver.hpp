@@ -4,9 +4,10 @@
 /// distributed over the ranks of PETSC_COMM_WORLD: a DMDA over the lattice box (one site per grid
 /// point, box stencil of width 1, periodic along the wrapped axes), the matrix assembled row by
 /// row from the lattice operator's own couplings (MatSetValuesStencil; sites that are not
-/// unknowns get an identity row and a zero right-hand side), CG with GAMG by default, stopping at
+/// unknowns get an identity row and a zero right-hand side), CG with hypre's BoomerAMG by default
+/// (GAMG when PETSc has no hypre), stopping at
 /// the built-in rule ||f - A x|| <= tolerance ||f|| on the unpreconditioned residual. PETSc
-/// options (-ksp_type, -pc_type hypre, -ksp_rtol, ...) override those defaults. Every rank holds
+/// options (-ksp_type, -pc_type gamg, -ksp_rtol, ...) override those defaults. Every rank holds
 /// the whole discretisation and gets the whole solution back, so what follows the solve (fluxes,
 /// tau) is the built-in code on every rank. Collective: every rank calls solve() alike.
 ///
@@ -16,7 +17,7 @@
 ///   poresph::SteadySettings s;
 ///   s.solver = &solver;
 ///   poresph::SteadyResult r = poresph::solveSteady(particles, s);   // same tau as built-in
-///   solver.stats().ksp_type;                          // "cg"
+///   solver.stats().pc_type;                           // "hypre"
 /// \endcode
 #include <array>
 #include <memory>
