@@ -23,22 +23,14 @@
 
 #include "poresph/mask_particles.hpp"
 #include "poresph/medium_file.hpp"
+#include "run_tool.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using poresph::test::RunResult;
+using poresph::test::slurp;
 
 int lines(const std::string& s) {
   int n = 0;
@@ -56,16 +48,7 @@ fs::path freshDir(const std::string& name) {
 
 // env: a prefix such as "env -u NAME" or "NAME=value" for the run's environment.
 RunResult sphdiff(const fs::path& dir, const std::string& args, const std::string& env = "") {
-  const std::string cmd = env + " " + SPHDIFF_EXE + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
-                          (dir / "stderr.txt").string() + "'";
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(dir / "stdout.txt");
-  r.err = slurp(dir / "stderr.txt");
-  fs::remove(dir / "stdout.txt");
-  fs::remove(dir / "stderr.txt");
-  return r;
+  return poresph::test::runTool(dir, env + " " + SPHDIFF_EXE + " " + args);
 }
 
 // The files in dir other than the given ones.

@@ -3,7 +3,6 @@
 // cannot be split and a build without PETSc each give exit 2 on every rank, one "sphdiff:" line
 // (from rank 0) and no report.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -15,22 +14,14 @@
 
 #include "poresph/mask_particles.hpp"
 #include "poresph/medium_file.hpp"
+#include "../cli/run_tool.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct RunResult {
-  int status = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using poresph::test::RunResult;
+using poresph::test::slurp;
 
 // Lines of `text` that begin with `start` (mpirun adds its own notes on a failed rank).
 int linesStarting(const std::string& text, const std::string& start) {
@@ -55,16 +46,7 @@ RunResult sphdiff(const fs::path& dir, int np, const std::string& args) {
                                    "OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1 " +
                                        std::string(MPIEXEC) + " -np " + std::to_string(np) + " "
                                  : "";
-  const std::string cmd = mpi + SPHDIFF_EXE + " " + args + " > '" + (dir / "stdout.txt").string() + "' 2> '" +
-                          (dir / "stderr.txt").string() + "'";
-  const int raw = std::system(cmd.c_str());
-  RunResult r;
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  r.out = slurp(dir / "stdout.txt");
-  r.err = slurp(dir / "stderr.txt");
-  fs::remove(dir / "stdout.txt");
-  fs::remove(dir / "stderr.txt");
-  return r;
+  return poresph::test::runTool(dir, mpi + SPHDIFF_EXE + " " + args);
 }
 
 bool haveMpirun() { return std::string(MPIEXEC).size() > 0; }
