@@ -24,7 +24,7 @@ poresph_add_tests(solver poresph::solver Eigen3::Eigen GSL::gsl)
 find_package(TIFF REQUIRED)  # the geom suites write their TIFF inputs with libtiff
 poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb TIFF::TIFF Eigen3::Eigen)
 # Command-line suites drive the built tools; each folder has its own CMakeLists.txt.
-foreach(dir cli cli_geom install python)
+foreach(dir cli cli_geom install petsc python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()
