@@ -338,6 +338,7 @@ py::object analyseMedium(const PyMedium& pm, const std::string& method, double D
     report = sd::buildReport(o, pm.medium, r, sd::OutputPaths{});
   }
   report["outputs"] = {{"series_csv", nullptr}, {"profiles_csv", nullptr}, {"snapshots", json::array()}};
+  report["engine"] = {{"name", "builtin"}, {"ranks", 1}};  // sphdiff's default --engine; PETSc is not offered here
   report["python"] = {{"function", "poresph.tortuosity"}, {"arguments", arguments}};
   if (!report["connected"].get<bool>()) warn("poresph.tortuosity: no open path from inlet to outlet: tau is infinite (None)");
   return toPython(report);
