@@ -50,7 +50,11 @@ extern "C" void removeTempFilesAndReraise(int sig) {
   ::raise(sig);
 }
 
-void installHandlers() {
+std::mutex g_claim;  // between threads registering at once; the handler never takes it
+
+}  // namespace
+
+void removeTempFilesOnSignal() {
   static std::once_flag once;
   std::call_once(once, [] {
     for (int sig : kSignals) {
@@ -65,13 +69,8 @@ void installHandlers() {
   });
 }
 
-std::mutex g_claim;  // between threads registering at once; the handler never takes it
-
-}  // namespace
-
 TempFileGuard::TempFileGuard(const std::string& path) {
   if (path.size() >= PATH_MAX) return;
-  installHandlers();
   std::lock_guard<std::mutex> lock(g_claim);
   for (int i = 0; i < kSlots; ++i) {
     if (g_used[i].load(std::memory_order_relaxed)) continue;

@@ -30,6 +30,7 @@ template <typename Body>
 int inChildThenSigterm(Body body) {
   const pid_t pid = ::fork();
   if (pid == 0) {
+    removeTempFilesOnSignal();  // as the tools' main does
     body();
     ::raise(SIGTERM);
     ::_exit(0);  // not reached when the signal ends the process, as it must
@@ -102,4 +103,14 @@ TEST(OutputFile, MediumWrittenThroughSymlinkAndToDevNull) {
   EXPECT_TRUE(S_ISCHR(st.st_mode));
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_TRUE(e.path().filename() == "link.vdb" || e.path().filename() == "real.vdb") << e.path();
+}
+
+TEST(OutputFile, LibraryWritesInstallNoSignalHandler) {
+  const fs::path dir = freshDir("no_handler");
+  writeFileAtomically((dir / "a.json").string(), "{}");
+  for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
+    struct sigaction now {};
+    ASSERT_EQ(::sigaction(sig, nullptr, &now), 0);
+    EXPECT_EQ(now.sa_handler, SIG_DFL) << "signal " << sig;
+  }
 }

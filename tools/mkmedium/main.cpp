@@ -361,6 +361,7 @@ std::string oneLine(std::string s) {
 
 int main(int argc, char** argv) {
   poresph::cli::tuneRuntime(argv);
+  poresph::removeTempFilesOnSignal();  // a signal leaves no half-written temporary
   try {
     return run(argc, argv);
   } catch (const std::invalid_argument& e) {  // BadInput and the libraries' parameter errors

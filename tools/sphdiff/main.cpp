@@ -163,6 +163,7 @@ int runMedium(Options& o, const Engine& engine) {
 int main(int argc, char** argv) {
   using namespace poresph::sphdiff;
   poresph::cli::tuneRuntime(argv);
+  poresph::removeTempFilesOnSignal();  // a signal leaves no half-written temporary
   Options o;
   o.command_line = joinCommandLine(argc, argv);
   poresph::AnalysisSettings& s = o.analysis;

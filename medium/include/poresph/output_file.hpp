@@ -19,10 +19,16 @@ OutputTarget resolveOutput(const std::string& path);
 /// device node or FIFO), so a failure never leaves a partial file; throws std::runtime_error.
 void writeFileAtomically(const std::string& path, const std::string& content);
 
-/// Registers `path`, a temporary file being written, for removal if SIGINT, SIGTERM or SIGHUP
-/// arrives before release(): the handler unlinks every registered file and re-raises the signal,
-/// so the process still ends as the signal says. Handlers are installed on first use, only for
-/// signals still at their default action. Up to 16 files at once; more are simply not registered.
+/// For programs (the tools' main), never called by the libraries: installs handlers for SIGINT,
+/// SIGTERM and SIGHUP, where those are still at their default action, that unlink every
+/// temporary file a TempFileGuard holds and re-raise the signal, so the process still ends as the
+/// signal says. A host that does not call it (a Python interpreter) keeps its own signal handling;
+/// a signal then leaves the in-flight temporary behind.
+void removeTempFilesOnSignal();
+
+/// Registers `path`, a temporary file being written, for removal by removeTempFilesOnSignal's
+/// handlers if a signal arrives before release(). Up to 16 files at once; more are simply not
+/// registered.
 class TempFileGuard {
  public:
   explicit TempFileGuard(const std::string& path);
