@@ -29,6 +29,21 @@ if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
             --mkmedium $<TARGET_FILE:mkmedium> --sphdiff $<TARGET_FILE:sphdiff>
             --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit> -- --plates --angle 45 --size 48mm,48mm,70mm)
   set_tests_properties(examples.converge.refuses_oversized PROPERTIES LABELS examples TIMEOUT 120)
+  # converge_seeds.sh on the quick ladder given twice: the mean t0 is that ladder's t0, the seed sd 0.
+  set_tests_properties(examples.converge.quick PROPERTIES FIXTURES_SETUP converge_quick)
+  add_test(NAME examples.converge_seeds.two_copies
+    COMMAND sh -c [=[script=$1; in=$2; out=$3; rm -rf "$out"
+                 "$script" --out "$out" a="$in,$in" >/dev/null || exit 1
+                 t0=$(sed -n 's/^t0=//p' "$in/richardson/tau_steady.txt")
+                 awk -F, -v t0="$t0" 'NR == 2 { ok = ($3 - t0 < 1e-4 && t0 - $3 < 1e-4 && $4 == 0 && $6 == 2) }
+                   END { if (!ok) { print "t0.csv does not hold the ladder t0 " t0 " with sd 0"; exit 1 } }' "$out/t0.csv" &&
+                 [ -s "$out/figures/converge_seeds.png" ] && [ -s "$out/figures/converge_seeds.svg" ] &&
+                 [ "$(wc -l <"$out/seeds.csv")" -eq 7 ] &&
+                 ! "$script" --out "$out/bad" a=/nonexistent 2>/dev/null && [ ! -e "$out/bad" ]]=]
+            sh ${CMAKE_CURRENT_SOURCE_DIR}/converge_seeds.sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge
+            ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_seeds)
+  set_tests_properties(examples.converge_seeds.two_copies PROPERTIES LABELS examples TIMEOUT 60
+    FIXTURES_REQUIRED converge_quick)
   # Bad options: one line on stderr, exit 2, nothing written (checked before the probe runs mkmedium).
   add_test(NAME examples.converge.bad_options
     COMMAND sh -c [=[out=$1; script=$2; rm -rf "$out"
