@@ -9,6 +9,10 @@ add_executable(tau_powerfit helpers/tau_powerfit.cpp)
 target_link_libraries(tau_powerfit PRIVATE GSL::gsl)
 add_executable(laminate_columns helpers/laminate_columns.cpp)
 target_link_libraries(laminate_columns PRIVATE poresph::solver CLI11::CLI11)
+add_executable(subvoxel_study helpers/subvoxel_study.cpp)
+target_link_libraries(subvoxel_study PRIVATE poresph::solver poresph::geom CLI11::CLI11)
+add_executable(subvoxel_cell helpers/subvoxel_cell.cpp)
+target_link_libraries(subvoxel_cell PRIVATE poresph::solver poresph::geom Eigen3::Eigen CLI11::CLI11)
 
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.

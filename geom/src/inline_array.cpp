@@ -50,6 +50,13 @@ double inlinePorosity(int dim, double radius, double pitch) {
   return dim == 2 ? 1.0 - kPi * q * q : 1.0 - 4.0 / 3.0 * kPi * q * q * q;
 }
 
+double squareArrayTortuosity(double n) {
+  if (!(n > 0.0 && n <= 1.0)) throw std::invalid_argument("porosity: must lie in (0, 1]");
+  const double f = 1.0 - n, f4 = f * f * f * f, f8 = f4 * f4;
+  const double sigma = 1.0 - 2.0 * f / (1.0 + f - 0.305828 * f4 / (1.0 - 1.402960 * f8) - 0.013362 * f8);
+  return n / sigma;
+}
+
 double inlineRadiusForPorosity(int dim, double pitch, double n) {
   checkDim(dim);
   if (!(n > 0.0 && n < 1.0)) throw std::invalid_argument("porosity: must lie in (0, 1)");

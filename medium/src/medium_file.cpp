@@ -2,6 +2,7 @@
 // in readMedium() so that the solver can trust what it gets.
 #include "poresph/medium_file.hpp"
 #include "poresph/output_file.hpp"
+#include "poresph/pair_aperture.hpp"
 
 #include <openvdb/openvdb.h>
 #include <openvdb/points/PointAttribute.h>
@@ -68,6 +69,8 @@ vdb::math::Transform::Ptr latticeTransform(double dx, const Vec3& origin) {
   return t;
 }
 
+std::string apertureName(std::size_t slot) { return "aperture_" + std::to_string(slot); }
+
 bool allEqual(const std::vector<double>& v, double value) {
   for (double x : v)
     if (x != value) return false;
@@ -110,6 +113,14 @@ vp::PointDataGrid::Ptr particleGrid(const ParticleSet& set, const vdb::math::Tra
     addAttribute(*grid, *index, "D", std::vector<float>(set.diffusivity.begin(), set.diffusivity.end()));
   if (!allEqual(set.volume, std::pow(set.dx, set.dim)))
     addAttribute(*grid, *index, "V", std::vector<float>(set.volume.begin(), set.volume.end()));
+  // Sub-voxel pair apertures, one attribute per forward stencil offset, only when the set has them.
+  const std::size_t slots = std::size_t(apertureSlots(set.dim));
+  if (!set.aperture.empty())
+    for (std::size_t s = 0; s < slots; ++s) {
+      std::vector<float> values(set.size());
+      for (std::size_t i = 0; i < set.size(); ++i) values[i] = set.aperture[i * slots + s];
+      addAttribute(*grid, *index, apertureName(s).c_str(), values);
+    }
   return grid;
 }
 
@@ -156,6 +167,11 @@ void checkParticleSet(const ParticleSet& p, const std::string& path) {
   for (int a = 0; a < p.dim; ++a)
     if (!(p.hi[a] > p.lo[a])) fail(path, "column box is empty along axis " + std::to_string(a));
   if (p.dim == 2 && p.periodic[2]) fail(path, "periodic_axes: a 2-D medium cannot be periodic along z");
+  if (!p.aperture.empty() && p.aperture.size() != p.size() * std::size_t(apertureSlots(p.dim)))
+    fail(path, "pair apertures: " + std::to_string(p.aperture.size()) + " values for " + std::to_string(p.size()) +
+                   " particles, expected " + std::to_string(apertureSlots(p.dim)) + " each");
+  for (float c : p.aperture)
+    if (!(c >= 0.0f && c <= 1.0f)) fail(path, "pair aperture " + std::to_string(c) + " is outside [0, 1]");
 }
 
 /// periodic_axes of a schema-2 file: a vec3i of 0/1 flags for x, y, z.
@@ -228,6 +244,10 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
   requireAttributeType(desc, path, "V", "float", false);
   const bool hasD = desc.find("D") != vp::AttributeSet::INVALID_POS;
   const bool hasV = desc.find("V") != vp::AttributeSet::INVALID_POS;
+  const std::size_t slots = std::size_t(apertureSlots(p.dim));
+  const bool hasAperture = desc.find(apertureName(0)) != vp::AttributeSet::INVALID_POS;
+  for (std::size_t s = 0; s < slots; ++s)
+    requireAttributeType(desc, path, apertureName(s).c_str(), "float", hasAperture);
   const double defaultVolume = std::pow(p.dx, p.dim);
 
   p.reserve(count);
@@ -238,6 +258,10 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
     std::unique_ptr<vp::AttributeHandle<float>> diff, vol;
     if (hasD) diff = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("D"));
     if (hasV) vol = std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray("V"));
+    std::vector<std::unique_ptr<vp::AttributeHandle<float>>> aperture;
+    if (hasAperture)
+      for (std::size_t s = 0; s < slots; ++s)
+        aperture.push_back(std::make_unique<vp::AttributeHandle<float>>(leaf->constAttributeArray(apertureName(s))));
     for (auto idx = leaf->beginIndexOn(); idx; ++idx) {
       const vdb::Vec3d w = xform.indexToWorld(idx.getCoord().asVec3d() + vdb::Vec3d(pos.get(*idx)));
       const std::int32_t k = kind.get(*idx);
@@ -247,6 +271,11 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
       const double v = vol ? vol->get(*idx) : defaultVolume;
       if (!std::isfinite(v) || v <= 0) fail(path, "particle volume V = " + std::to_string(v) + " must be positive");
       p.add({w.x(), w.y(), p.dim == 2 ? 0.0 : w.z()}, v, d, static_cast<Kind>(k));
+      for (const auto& a : aperture) {
+        const float c = a->get(*idx);
+        if (!(c >= 0.0f && c <= 1.0f)) fail(path, "pair aperture " + std::to_string(c) + " is outside [0, 1]");
+        p.aperture.push_back(c);
+      }
     }
   }
 }
@@ -420,7 +449,7 @@ void transfer(Io& io, M& m) {
   io.str(i.generator), io.str(i.generator_version), io.str(i.generator_params);
   auto& p = m.particles;
   io.pod(p.dim), io.pod(p.axis), io.pod(p.dx), io.pod(p.lo), io.pod(p.hi), io.pod(p.periodic);
-  io.vec(p.position), io.vec(p.volume), io.vec(p.diffusivity), io.vec(p.kind);
+  io.vec(p.position), io.vec(p.volume), io.vec(p.diffusivity), io.vec(p.kind), io.vec(p.aperture);
   auto& s = m.solid;
   io.pod(s.dims), io.pod(s.dx), io.pod(s.origin), io.vec(s.solid);
 }

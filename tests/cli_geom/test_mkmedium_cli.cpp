@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -17,6 +18,7 @@
 
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
+#include "poresph/steady.hpp"
 #include "poresph/version.hpp"
 
 namespace fs = std::filesystem;
@@ -212,7 +214,10 @@ INSTANTIATE_TEST_SUITE_P(
                       "--spheres --periodic all",                                // DEM has a floor and a plate
                       "--plates --bogus",
                       "--spheres --sphere-count 100000000",                      // months of DEM: refused up front
-                      "--spheres --porosity 0.15"));                             // below random close packing
+                      "--spheres --porosity 0.15",                               // below random close packing
+                      "--inline --subvoxel maybe",                               // not on or off
+                      "--plates --size 4mm,4mm,6mm --subvoxel on",               // cut cells of circles and spheres only
+                      "--inline --periodic lateral --subvoxel on"));             // no apertures across the wrap
 
 // Hopeless or unreachable sphere columns are refused before the DEM runs, saying what is accepted.
 TEST(MkmediumCli, HopelessSphereColumnsAreRefusedUpFront) {
@@ -462,4 +467,43 @@ TEST(MkmediumCli, VersionPrintsTheToolVersion) {
   const Result r = mkmedium("--version");
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.out, std::string(poresph::kVersion) + "\n");
+}
+
+// --subvoxel off (the default) is today's staircase, the same medium as no flag (every field and
+// particle; the files differ only in OpenVDB's per-file UUID); on
+// writes cut-cell volumes and pair apertures, the exact porosity, records the choice, and its
+// steady tau is within 1 % of the exact PMM value where the staircase is 4 % high.
+TEST(MkmediumCli, SubvoxelOffIsTheStaircaseAndOnMeetsTheExactReference) {
+  const std::string plain = tmp("sv_plain.vdb"), off = tmp("sv_off.vdb"), on = tmp("sv_on.vdb");
+  for (const auto& f : {plain, off, on}) fs::remove(f);
+  ASSERT_EQ(mkmedium("--inline -q -o " + plain).status, 0);
+  ASSERT_EQ(mkmedium("--inline -q --subvoxel off -o " + off).status, 0);
+  const Result r = mkmedium("--inline --subvoxel on -o " + on);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium p0 = poresph::readMedium(plain), a = poresph::readMedium(off), b = poresph::readMedium(on);
+  EXPECT_EQ(p0.info.generator_params, a.info.generator_params);
+  EXPECT_EQ(p0.info.porosity, a.info.porosity);
+  EXPECT_EQ(p0.info.porosity_open, a.info.porosity_open);
+  EXPECT_EQ(p0.solid.solid, a.solid.solid);
+  EXPECT_EQ(sorted(p0.particles), sorted(a.particles));
+  EXPECT_EQ(p0.particles.volume, a.particles.volume);
+  EXPECT_EQ(p0.particles.diffusivity, a.particles.diffusivity);
+  EXPECT_TRUE(a.particles.aperture.empty());
+  EXPECT_EQ(countKind(a.particles, poresph::Kind::Fluid), 9344u);
+  for (double v : a.particles.volume) EXPECT_DOUBLE_EQ(v, 1e-8);
+  EXPECT_EQ(nlohmann::json::parse(a.info.generator_params).at("subvoxel"), "off");
+  EXPECT_EQ(nlohmann::json::parse(b.info.generator_params).at("subvoxel"), "on");
+  EXPECT_EQ(b.particles.aperture.size(), 4 * b.particles.size());
+  EXPECT_GT(countKind(b.particles, poresph::Kind::Fluid), 9344u);  // cut cells whose centre is solid
+  const double exact = 1.0 - 3.14159265358979323846 / 9.0;
+  EXPECT_NEAR(b.info.porosity, exact, 1e-6);
+  EXPECT_NEAR(b.info.porosity_open, exact, 1e-6);
+  poresph::SteadySettings s;
+  s.threads = 1;
+  const double pmm = 1.353975;  // Perrins, McKenzie & McPhedran at n = 1 - pi/9
+  const double tau_on = poresph::solveSteady(b.particles, s).tau, tau_off = poresph::solveSteady(a.particles, s).tau;
+  std::printf("tau_ss: staircase %.5f (%+.2f %%), sub-voxel %.5f (%+.2f %%) against PMM %.5f\n", tau_off,
+              100 * (tau_off / pmm - 1), tau_on, 100 * (tau_on / pmm - 1), pmm);
+  EXPECT_NEAR(tau_on / pmm, 1.0, 0.01);
+  EXPECT_GT(tau_off / pmm, 1.03);
 }

@@ -9,6 +9,7 @@
 #include <openvdb/points/PointDataGrid.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <tuple>
 
@@ -312,4 +313,35 @@ TEST(MediumFile, RefusesBadPeriodicAxes) {
   fs::remove(path);
   EXPECT_THROW(writeMedium(path, flat), MediumError);
   EXPECT_FALSE(fs::exists(path));
+}
+
+// Sub-voxel pair apertures travel with their particle (the file orders particles by voxel); a set
+// without them writes no aperture attribute and reads back without them; out of [0, 1] is refused.
+TEST(MediumFile, PairAperturesRoundTripWithTheirParticles) {
+  Medium m = smallMedium(false);
+  ParticleSet& p = m.particles;
+  const std::size_t slots = 13;
+  auto value = [&](const Vec3& x, std::size_t s) {  // varies with the site and the slot, in [0, 1]
+    long k[3];
+    for (int a = 0; a < 3; ++a) k[a] = std::lround(x[a] / p.dx - 0.5) + 3;
+    return float((7 * k[0] + 11 * k[1] + 13 * k[2] + 3 * long(s)) % 17) / 16.0f;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.volume[i] *= 0.5;
+    for (std::size_t s = 0; s < slots; ++s) p.aperture.push_back(value(p.position[i], s));
+  }
+  const std::string path = tmpPath("apertures.vdb");
+  writeMedium(path, m);
+  const Medium r = readMedium(path);
+  ASSERT_EQ(r.particles.aperture.size(), r.particles.size() * slots);
+  for (std::size_t i = 0; i < r.particles.size(); ++i)
+    for (std::size_t s = 0; s < slots; ++s)
+      EXPECT_FLOAT_EQ(r.particles.aperture[i * slots + s], value(r.particles.position[i], s));
+  const std::string plain = tmpPath("no_apertures.vdb");
+  writeMedium(plain, smallMedium(false));
+  EXPECT_TRUE(readMedium(plain).particles.aperture.empty());
+  m.particles.aperture[5] = 1.5f;
+  EXPECT_THROW(writeMedium(tmpPath("bad_aperture.vdb"), m), MediumError);
+  m.particles.aperture.pop_back();
+  EXPECT_THROW(writeMedium(tmpPath("bad_aperture.vdb"), m), MediumError);
 }

@@ -148,6 +148,7 @@ void spheres(Options& o, Built& b) {
   for (auto& sp : moved)
     for (int a = 0; a < 3; ++a) sp.centre[a] -= r.column_lo[a];  // column lo -> lattice origin
   g::addSpheres(b.mask, 3, moved, o.periodic_axes);
+  b.bodies = moved;
   const double nvox = g::porosity(b.mask);
   b.params["spheres"] = {
       {"count", s.count}, {"count_automatic", o.auto_sphere_count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
@@ -201,6 +202,7 @@ void inlineArray(Options& o, Built& b) {
   }
   const auto bodies = g::inlineArray(s);
   g::addSpheres(b.mask, o.dim, bodies, s.periodic);
+  b.bodies = bodies;
   const double n_cont = g::inlinePorosity(o.dim, r, o.pitch);
   b.params["inline"] = {{"dim", o.dim},
                         {"radius", r},
@@ -308,6 +310,7 @@ Built buildColumn(Options& o) {
   b.params["porosity_target"] = o.porosity ? json(*o.porosity) : json(nullptr);
   b.params["h_factor"] = o.h_factor;
   b.params["keep_closed"] = o.keep_closed;
+  b.params["subvoxel"] = o.subvoxel ? "on" : "off";
   b.params["boundary_layers"] = 3;
   b.params["gradient_axis"] = o.dim - 1;
   const char* periodic_names[] = {"none", "lateral", "all"};

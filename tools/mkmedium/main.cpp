@@ -14,6 +14,7 @@
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/mesh_export.hpp"
 #include "poresph/geom/preview.hpp"
+#include "poresph/geom/subvoxel.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
 #include "runtime_tuning.hpp"
@@ -162,7 +163,7 @@ int run(int argc, char** argv) {
   bool pore_below = false, pore_above = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
               pthk = "0.4mm:0.8mm", diameter = "1mm:2.5mm", column_z0 = "0", radius = "", pitch = "3mm",
-              centres = "dilated", periodic = "none";
+              centres = "dilated", periodic = "none", subvoxel = "off";
   double porosity = 0.0;
   app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
   app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
@@ -180,6 +181,10 @@ int run(int argc, char** argv) {
                  "or all (plates, inline)")
       ->capture_default_str();
   app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
+  app.add_option("--subvoxel", subvoxel,
+                 "on: cut cells (particle volume = the cell's fluid fraction, pair apertures from the exact geometry; "
+                 "--inline and --spheres); off: the staircase (a site is pore when its centre is)")
+      ->capture_default_str();
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
   app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
   app.add_option("--preview", o.preview, "also write three orthogonal mid-slices as PNG");
@@ -251,6 +256,14 @@ int run(int argc, char** argv) {
   if (o.mode == Mode::Spheres && o.periodic == mkmedium::Periodic::All)
     throw BadInput("--periodic all is not available for --spheres (the DEM column has a floor and a plate): use lateral");
 
+  if (subvoxel != "on" && subvoxel != "off") throw BadInput("--subvoxel: '" + subvoxel + "' is not one of on, off");
+  o.subvoxel = subvoxel == "on";
+  if (o.subvoxel && o.mode != Mode::Inline && o.mode != Mode::Spheres)
+    throw BadInput("--subvoxel on: available for --inline and --spheres (exact cut cells of circles and spheres); "
+                   "plates and images are voxelised as a staircase only");
+  if (o.subvoxel && o.periodic != mkmedium::Periodic::None)
+    throw BadInput("--subvoxel on: not with --periodic (the pair apertures are not computed across periodic faces)");
+
   o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
   if (!size.empty()) o.size = parseSize(size);
@@ -292,7 +305,13 @@ int run(int argc, char** argv) {
   mkmedium::Built b = mkmedium::buildColumn(o);
   for (const auto& w : b.warnings) std::cerr << "mkmedium: " << w << '\n';
 
-  const g::FloodFill fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
+  // Sub-voxel: every cell holding fluid is a site of the medium (cutCellMask), its particle then
+  // takes the cell's fluid volume and its pairs the apertures of the exact geometry.
+  std::vector<double> phi;
+  if (o.subvoxel) phi = g::cellFluidFractions(b.mask, o.dim, b.bodies);
+  const poresph::SolidMask sites = o.subvoxel ? g::cutCellMask(b.mask, phi) : poresph::SolidMask{};
+  const poresph::SolidMask& pore_sites = o.subvoxel ? sites : b.mask;
+  const g::FloodFill fill = g::floodFill(pore_sites, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
   if (fill.pore_sites == 0) throw BadInput("porosity: the voxelised column has no pore space at all");
   if (fill.open_sites == 0 && !o.keep_closed)
     throw BadInput("porosity: no pore space is connected to either end face (use --keep-closed to write it anyway)");
@@ -303,7 +322,17 @@ int run(int argc, char** argv) {
   es.axis = o.dim - 1;
   es.keep_closed = o.keep_closed;
   es.periodic = o.periodic_axes;
-  poresph::Medium m = g::makeMedium(b.mask, fill, es);
+  poresph::Medium m = g::makeMedium(pore_sites, fill, es);
+  if (o.subvoxel) {
+    g::applySubvoxel(m.particles, b.mask, phi, b.bodies);
+    // Porosities are the exact fluid volumes: every cell's, and the open particles'.
+    double total = 0.0, open = 0.0;
+    for (double f : phi) total += f;
+    for (std::size_t i = 0; i < m.particles.size(); ++i)
+      if (m.particles.kind[i] == poresph::Kind::Fluid) open += m.particles.volume[i];
+    m.info.porosity = total / double(b.mask.sites());
+    m.info.porosity_open = open / m.particles.columnVolume();
+  }
   m.info.generator = "mkmedium";
   m.info.generator_version = poresph::kVersion;
   m.info.generator_params = b.params.dump();
@@ -326,7 +355,7 @@ int run(int argc, char** argv) {
     extras += ", " + o.export_image;
   }
   if (!o.preview.empty()) {
-    const g::RgbImage img = g::renderMidSlices(b.mask, &fill, 3);
+    const g::RgbImage img = g::renderMidSlices(pore_sites, &fill, 3);
     mkmedium::writePng(o.preview, img.width, img.height, img.rgb);
     extras += ", " + o.preview;
   }

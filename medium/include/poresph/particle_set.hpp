@@ -39,6 +39,8 @@ struct ParticleSet {
   std::vector<double> volume;      ///< [m^dim]
   std::vector<double> diffusivity; ///< relative to the free-solution D_e (1 = free water)
   std::vector<Kind> kind;
+  /// Empty, or sub-voxel pair apertures (pair_aperture.hpp): apertureSlots(dim) per particle.
+  std::vector<float> aperture;
 
   std::size_t size() const { return position.size(); }
   /// A set with this one's frame (dim, axis, dx, box, periodic axes) and no particles.

@@ -50,6 +50,9 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
     throw std::invalid_argument("tensor tolerance = " + detail::num(settings.tolerance) + " must be below 1");
   if (settings.max_iterations < 0) throw std::invalid_argument("tensor max_iterations must be >= 0");
   detail::validateParticles(particles);
+  if (!particles.aperture.empty())
+    throw std::invalid_argument("tensor: a medium with sub-voxel pair apertures has none across periodic faces (make it "
+                                "with mkmedium --subvoxel off)");
   const ParticleSet cell = fluidCell(particles);
   if (cell.size() == 0) throw std::invalid_argument("tensor: the particle set has no fluid particles");
   const int dim = cell.dim;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "poresph/pair_aperture.hpp"
+
 namespace poresph::detail {
 
 namespace {
@@ -91,6 +93,11 @@ void validateParticles(const ParticleSet& p) {
     fail("particle set: position, volume, diffusivity and kind must have the same length (" + std::to_string(n) +
          ", " + std::to_string(p.volume.size()) + ", " + std::to_string(p.diffusivity.size()) + ", " +
          std::to_string(p.kind.size()) + ")");
+  if (!p.aperture.empty() && p.aperture.size() != n * std::size_t(apertureSlots(p.dim)))
+    fail("particle set: " + std::to_string(p.aperture.size()) + " pair apertures for " + std::to_string(n) +
+         " particles, expected " + std::to_string(apertureSlots(p.dim)) + " each");
+  for (float c : p.aperture)
+    if (!(c >= 0.0f && c <= 1.0f)) fail("particle set: pair aperture " + num(c) + " is outside [0, 1]");
   std::size_t fluid = 0;
   for (std::size_t i = 0; i < n; ++i) {
     auto at = [i] { return " of particle " + std::to_string(i); };  // built only for a message

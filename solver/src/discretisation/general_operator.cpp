@@ -1,6 +1,8 @@
 #include "discretisation/general_operator.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <utility>
 
 #include <omp.h>
@@ -9,14 +11,22 @@
 #include "discretisation/neighbours.hpp"
 #include "linear/shifted_product.hpp"
 #include "poresph/kernel.hpp"
+#include "poresph/pair_aperture.hpp"
 
 namespace poresph::detail {
 
 namespace {
-/// V_j K_ij F(r_ij): the weight of neighbour j in particle i's row of A.
-inline double pairWeight(const ParticleSet& p, const CubicSpline& kernel, double Di, double D_e, std::size_t j,
-                         double dist) {
-  return p.volume[j] * pairDiffusivity(Di, D_e * p.diffusivity[j]) * kernel.F(dist);
+/// V_j K_ij F(r_ij): the weight of neighbour j (at d = x_j - x_i) in particle i's row of A. A set
+/// with sub-voxel pair apertures c_ij (pair_aperture.hpp) has the pair conductance
+/// c_ij dx^(2 dim) K_ij F in place of V_i V_j K_ij F.
+inline double pairWeight(const ParticleSet& p, const CubicSpline& kernel, double Di, double D_e, std::size_t i,
+                         std::size_t j, const Vec3& d, double dist) {
+  const double w = p.volume[j] * pairDiffusivity(Di, D_e * p.diffusivity[j]) * kernel.F(dist);
+  if (p.aperture.empty()) return w;
+  std::array<int, 3> o{0, 0, 0};
+  for (int a = 0; a < p.dim; ++a) o[std::size_t(a)] = int(std::lround(d[std::size_t(a)] / p.dx));
+  const double cell = std::pow(p.dx, p.dim);
+  return w * pairAperture(p, i, j, o) * cell * cell / (p.volume[i] * p.volume[j]);
 }
 }  // namespace
 
@@ -70,8 +80,8 @@ SphSystem buildSphSystem(const ParticleSet& p, const CellList& cells, const std:
       const double Di = D_e * p.diffusivity[i];
       double diag = 0.0, rhs = 0.0;
       row.clear();
-      cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double dist) {
-        const double w = pairWeight(p, kernel, Di, D_e, j, dist);
+      cells.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
+        const double w = pairWeight(p, kernel, Di, D_e, i, j, d, dist);
         diag -= w;
         if (dynamic[j])
           row.emplace_back(int(s.unknown[j]), w);
@@ -127,7 +137,7 @@ Eigen::VectorXd GeneralOperator::neighbourSums(Term&& term) const {
       const double Di = D_e_ * p.diffusivity[i];
       double sum = 0.0;
       cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
-        sum += term(j, d, pairWeight(p, kernel, Di, D_e_, j, dist));
+        sum += term(j, d, pairWeight(p, kernel, Di, D_e_, i, j, d, dist));
       });
       out[long(r)] = sum;
     }
@@ -144,7 +154,7 @@ std::array<double, 3> GeneralOperator::pairMoments(Weight&& weight) const {
     const std::size_t i = sys_.particle[r];
     const double Di = D_e_ * p.diffusivity[i];
     cells_.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double dist) {
-      const double u = weight(r, j, d, p.volume[i] * pairWeight(p, kernel, Di, D_e_, j, dist));
+      const double u = weight(r, j, d, p.volume[i] * pairWeight(p, kernel, Di, D_e_, i, j, d, dist));
       for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += u * d[std::size_t(b)];
     });
   }
@@ -166,8 +176,8 @@ double GeneralOperator::outletFlow(const Eigen::VectorXd& x) const {
   for (std::size_t o = 0; o < p.size(); ++o) {
     if (p.kind[o] != Kind::Outlet) continue;
     const double Do = D_e_ * p.diffusivity[o];
-    cells_.forEachNeighbour(o, [&](std::size_t j, const Vec3&, double dist) {
-      flow += p.volume[o] * pairWeight(p, kernel, Do, D_e_, j, dist) * (c[j] - c[o]);
+    cells_.forEachNeighbour(o, [&](std::size_t j, const Vec3& d, double dist) {
+      flow += p.volume[o] * pairWeight(p, kernel, Do, D_e_, o, j, d, dist) * (c[j] - c[o]);
     });
   }
   return flow;

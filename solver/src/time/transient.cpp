@@ -32,6 +32,9 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s) {
   }
   if (s.single_precision && p.dim == 3 && (s.wrap[2] || s.mirror[2]))
     throw std::invalid_argument("single-precision Heun is not available with z wrapped or mirrored");
+  if (s.integrator == Integrator::Heun && !p.aperture.empty())
+    throw std::invalid_argument("integrator heun: a medium with sub-voxel pair apertures has cut cells much smaller than "
+                                "dx^dim, which the explicit step cannot take; use bdf2 or cn (or the steady solve only)");
   if (s.integrator == Integrator::Heun && (s.dt != 0.0 || s.dt_factor != 0.0))
     throw std::invalid_argument(std::string(s.dt != 0.0 ? "dt" : "dt_factor") +
                                 " is for the implicit integrators; Heun's step is set by beta");
@@ -119,11 +122,13 @@ std::vector<int> sliceOf(const ParticleSet& p, int& slices) {
 
 Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& averaged, const std::vector<int>& slice,
                     int slices, const std::vector<double>& c) {
-  std::vector<double> sum(std::size_t(slices), 0.0);
+  // Volume-weighted: the pore-averaged concentration, also where cut cells carry part of dx^dim.
+  std::vector<double> sum(std::size_t(slices), 0.0), volume(std::size_t(slices), 0.0);
   std::vector<int> count(std::size_t(slices), 0);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (averaged[i]) {
-      sum[std::size_t(slice[i])] += c[i];
+      sum[std::size_t(slice[i])] += p.volume[i] * c[i];
+      volume[std::size_t(slice[i])] += p.volume[i];
       ++count[std::size_t(slice[i])];
     }
   Profile pr;
@@ -131,7 +136,7 @@ Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& av
   for (int k = 0; k < slices; ++k)
     if (count[std::size_t(k)] > 0) {
       pr.X.push_back((k + 0.5) * p.dx / p.length());
-      pr.C.push_back(sum[std::size_t(k)] / count[std::size_t(k)]);
+      pr.C.push_back(sum[std::size_t(k)] / volume[std::size_t(k)]);
       pr.count.push_back(count[std::size_t(k)]);
     }
   return pr;

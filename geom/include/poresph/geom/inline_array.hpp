@@ -37,6 +37,12 @@ std::vector<Sphere> inlineArray(const InlineSettings& s);
 /// Continuum porosity of an unbounded array: 1 - pi r^2 / p^2 (2-D), 1 - 4 pi r^3 / (3 p^3) (3-D).
 double inlinePorosity(int dim, double radius, double pitch);
 
+/// The exact tortuosity tau = n / sigma of the square array of insulating cylinders at continuum
+/// porosity n (Perrins, McKenzie & McPhedran, Proc. R. Soc. A 369, 207, 1979: sigma = 1 - 2f /
+/// (1 + f - 0.305828 f^4 / (1 - 1.402960 f^8) - 0.013362 f^8), f = 1 - n, accurate to 1e-6 for
+/// f <= 0.5): the value the 2-D array between no-flux walls (its symmetry planes) converges to.
+double squareArrayTortuosity(double n);
+
 /// The radius that gives continuum porosity n. Throws std::invalid_argument when n is outside
 /// (0, 1) or needs touching/overlapping bodies (2r > pitch: n < 1 - pi/4 in 2-D, 1 - pi/6 in 3-D),
 /// where the array stops being the one the references describe.

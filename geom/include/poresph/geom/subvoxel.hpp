@@ -1,0 +1,44 @@
+#pragma once
+/// \file subvoxel.hpp
+/// Sub-voxel geometry of circles and spheres (mkmedium --subvoxel on; docs/GEOMETRY.md): the
+/// fluid fraction phi of every lattice cell and, per particle, the pair apertures of
+/// poresph/pair_aperture.hpp, from the exact cut volumes of cut_cell.hpp. Fluid particles then get
+/// V = phi dx^dim and the solver gives every pair the conductance of the fluid in the box between
+/// the two sites, so a surface is where it is, not where the site centres put it (docs/RESULTS.md
+/// section 5.2: the 2-D circle array within 0.4 % of the exact value at dx = 0.1 mm, against 4-10 %
+/// for the staircase). Overlapping bodies (DEM contacts) are subtracted once each and the fraction
+/// clamped at 0: exact for disjoint bodies, an overlap's volume counted twice otherwise.
+///
+/// \code
+///   std::vector<double> phi = poresph::geom::cellFluidFractions(mask, 2, circles);
+///   poresph::SolidMask cut = poresph::geom::cutCellMask(mask, phi, 1e-3);   // flood-fill this
+///   poresph::Medium m = poresph::geom::makeMedium(cut, poresph::geom::floodFill(cut, 2, 1), e);
+///   poresph::geom::applySubvoxel(m.particles, mask, phi, circles);            // V and apertures
+/// \endcode
+#include <vector>
+
+#include "poresph/geom/shapes.hpp"
+#include "poresph/medium_file.hpp"
+
+namespace poresph::geom {
+
+/// Sites whose cell holds less fluid than this are solid in the sub-voxel medium: they would add
+/// unknowns of negligible volume (the 2-D array's tau moves by under 0.2 % between 0 and 1e-2).
+inline constexpr double kSubvoxelFloor = 1e-3;
+
+/// Fluid fraction of every cell of the lattice (index as mask.solid), the bodies cut exactly.
+/// In 2-D a Sphere is a circle. Bodies are clipped at the column faces (no periodic images).
+std::vector<double> cellFluidFractions(const SolidMask& mask, int dim, const std::vector<Sphere>& bodies);
+
+/// The mask of the sub-voxel medium: solid where phi < floor (so sites whose centre is solid but
+/// whose cell holds fluid become particles).
+SolidMask cutCellMask(const SolidMask& mask, const std::vector<double>& phi, double floor = kSubvoxelFloor);
+
+/// Turns a particle set emitted on cutCellMask(mask, phi) (geom/emit_particles.hpp) into the
+/// sub-voxel one: fluid particles get V = phi dx^dim, every particle its pair apertures (the
+/// boundary layers' cells are fluid; solid exists inside the column only). Throws
+/// std::invalid_argument when a fluid particle is not on a site of mask or phi has the wrong size.
+void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
+                   const std::vector<Sphere>& bodies);
+
+}  // namespace poresph::geom

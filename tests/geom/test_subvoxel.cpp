@@ -1,0 +1,148 @@
+// Sub-voxel geometry (geom/subvoxel.hpp, cut_cell.hpp): cut volumes that sum to the exact body,
+// and the exact references the treatment is for: the 2-D in-line circle array against Perrins,
+// McKenzie & McPhedran (1979) at dx = 0.1 mm, simple cubic spheres at radius / dx = 5 against the
+// converged cell value (docs/RESULTS.md section 5.2).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "poresph/geom/cut_cell.hpp"
+#include "poresph/geom/emit_particles.hpp"
+#include "poresph/geom/flood_fill.hpp"
+#include "poresph/geom/inline_array.hpp"
+#include "poresph/geom/subvoxel.hpp"
+#include "poresph/geom/voxelise.hpp"
+#include "poresph/pair_aperture.hpp"
+#include "poresph/steady.hpp"
+
+namespace g = poresph::geom;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+double solidVolume(const poresph::SolidMask& m, int dim, const std::vector<double>& phi) {
+  double s = 0.0;
+  for (double f : phi) s += 1.0 - f;
+  return s * std::pow(m.dx, dim);
+}
+
+/// The in-line array's steady tau between walls, sub-voxel (or staircase), as mkmedium makes it.
+double inlineTau(int dim, double n, double pitch, double dx, const poresph::Vec3& size, bool subvoxel,
+                 poresph::SteadyResult* out = nullptr) {
+  g::InlineSettings s;
+  s.dim = dim;
+  s.size = size;
+  s.pitch = pitch;
+  s.radius = g::inlineRadiusForPorosity(dim, pitch, n);
+  poresph::SolidMask mask = g::makeLattice(dim, size, dx);
+  const auto bodies = g::inlineArray(s);
+  g::addSpheres(mask, dim, bodies);
+  const std::vector<double> phi = g::cellFluidFractions(mask, dim, bodies);
+  const poresph::SolidMask sites = subvoxel ? g::cutCellMask(mask, phi) : mask;
+  g::EmitSettings e;
+  e.dim = dim;
+  e.axis = dim - 1;
+  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, dim, dim - 1), e);
+  if (subvoxel) g::applySubvoxel(m.particles, mask, phi, bodies);
+  poresph::SteadySettings st;
+  st.threads = 1;
+  const poresph::SteadyResult r = poresph::solveSteady(m.particles, st);
+  if (out) *out = r;
+  return r.tau;
+}
+}  // namespace
+
+TEST(CutCell, CircleAndSphereCutsSumToTheExactBody) {
+  // Off-lattice centres and radii: every kind of cut (edges, corners, chords) occurs.
+  poresph::SolidMask m2 = g::makeLattice(2, {2e-3, 2e-3, 0}, 1e-4);
+  const g::Sphere c{{1.0137e-3, 0.9721e-3, 0}, 0.6543e-3};
+  const std::vector<double> phi2 = g::cellFluidFractions(m2, 2, {c});
+  EXPECT_NEAR(solidVolume(m2, 2, phi2) / (kPi * c.radius * c.radius), 1.0, 1e-12);
+
+  poresph::SolidMask m3 = g::makeLattice(3, {2e-3, 2e-3, 2e-3}, 1e-4);
+  const g::Sphere s{{1.0137e-3, 0.9721e-3, 1.0411e-3}, 0.6543e-3};
+  const std::vector<double> phi3 = g::cellFluidFractions(m3, 3, {s});
+  EXPECT_NEAR(solidVolume(m3, 3, phi3) / (4.0 / 3.0 * kPi * std::pow(s.radius, 3)), 1.0, 1e-11);
+
+  // Clipped at a face: a sphere centred on the face z = 0 leaves half its volume in the column.
+  const g::Sphere h{{1.0137e-3, 0.9721e-3, 0.0}, 0.6543e-3};
+  const std::vector<double> phih = g::cellFluidFractions(m3, 3, {h});
+  EXPECT_NEAR(solidVolume(m3, 3, phih) / (2.0 / 3.0 * kPi * std::pow(h.radius, 3)), 1.0, 1e-11);
+  for (double f : phih) {
+    EXPECT_GE(f, 0.0);
+    EXPECT_LE(f, 1.0);
+  }
+}
+
+TEST(InlineArray, SquareArrayReferenceIsPerrinsMcKenzieMcPhedran) {
+  EXPECT_DOUBLE_EQ(g::squareArrayTortuosity(1.0), 1.0);
+  EXPECT_NEAR(g::squareArrayTortuosity(1.0 - kPi / 9.0), 1.353975, 1e-6);  // the paper's case (RESULTS.md 5.1: 1.3540)
+  // Dilute limit: Maxwell's 2 - n to first order in f.
+  EXPECT_NEAR(g::squareArrayTortuosity(0.999), 2.0 - 0.999, 1e-6);
+}
+
+TEST(CutCell, SingleBoxVolumesHaveTheirClosedForms) {
+  EXPECT_NEAR(g::circleBoxArea({0, 0, 0}, 1.0, {0, 0, 0}, {2, 2, 0}), kPi / 4, 1e-15);
+  EXPECT_NEAR(g::sphereBoxVolume({0, 0, 0}, 1.0, {0, 0, 0}, {1, 1, 1}), kPi / 6, 1e-14);
+  // A cap: the sphere above z = 0.5, volume pi h^2 (3r - h) / 3 with h = 0.5.
+  EXPECT_NEAR(g::sphereBoxVolume({0, 0, 0}, 1.0, {-2, -2, 0.5}, {2, 2, 2}), kPi * 0.25 * 2.5 / 3.0, 1e-14);
+  EXPECT_EQ(g::circleBoxArea({0, 0, 0}, 1.0, {1.5, 0, 0}, {2, 1, 0}), 0.0);
+}
+
+TEST(Subvoxel, ApertureOfAPairInsideTheFluidIsOneAndInsideASolidIsZero) {
+  poresph::SolidMask mask = g::makeLattice(2, {2e-3, 2e-3, 0}, 1e-4);
+  const std::vector<g::Sphere> body{{{1e-3, 1e-3, 0}, 0.55e-3}};
+  g::addSpheres(mask, 2, body);
+  const std::vector<double> phi = g::cellFluidFractions(mask, 2, body);
+  const poresph::SolidMask sites = g::cutCellMask(mask, phi);
+  g::EmitSettings e;
+  e.dim = 2;
+  e.axis = 1;
+  e.keep_closed = true;
+  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, 2, 1), e);
+  g::applySubvoxel(m.particles, mask, phi, body);
+  ASSERT_EQ(m.particles.aperture.size(), m.particles.size() * 4u);
+  double vmin = 1.0;
+  for (std::size_t i = 0; i < m.particles.size(); ++i) {
+    const auto& x = m.particles.position[i];
+    const double r = std::hypot(x[0] - 1e-3, x[1] - 1e-3);
+    for (int slot = 0; slot < 4; ++slot) {
+      const float c = m.particles.aperture[i * 4 + std::size_t(slot)];
+      if (r > 0.55e-3 + 3e-4) EXPECT_EQ(c, 1.0f);  // the pair's box is clear of the circle
+      EXPECT_GE(c, 0.0f);
+      EXPECT_LE(c, 1.0f);
+    }
+    if (m.particles.kind[i] == poresph::Kind::Fluid) vmin = std::min(vmin, m.particles.volume[i] / 1e-8);
+  }
+  EXPECT_GE(vmin, g::kSubvoxelFloor);
+  EXPECT_LT(vmin, 0.2);  // cut cells are there
+}
+
+// The targets: within 1 % of PMM at n = 0.649 (the paper's r = 1 mm) and 2 % at n = 0.45,
+// dx = 0.1 mm, 4 x 4 circles on the 3 mm pitch between walls.
+TEST(Subvoxel, CircleArrayMeetsTheExactReferenceAtThePapersResolution) {
+  for (const auto& [n, tolerance] : {std::pair{1.0 - kPi / 9.0, 0.01}, std::pair{0.45, 0.02}}) {
+    poresph::SteadyResult r;
+    const double tau = inlineTau(2, n, 3e-3, 1e-4, {12e-3, 12e-3, 0}, true, &r);
+    const double stair = inlineTau(2, n, 3e-3, 1e-4, {12e-3, 12e-3, 0}, false);
+    const double ref = g::squareArrayTortuosity(n);
+    std::printf("n = %.4f: sub-voxel tau_ss %.5f (%+.2f %% vs PMM %.5f, %d CG iterations), staircase %.5f (%+.2f %%)\n",
+                n, tau, 100 * (tau / ref - 1), ref, r.iterations, stair, 100 * (stair / ref - 1));
+    EXPECT_NEAR(r.porosity_open, n, 1e-6);  // the exact area fraction, not the voxel count
+    EXPECT_NEAR(tau / ref, 1.0, tolerance);
+    EXPECT_GT(stair / ref - 1.0, 2 * std::abs(tau / ref - 1.0));  // the staircase is the worse
+  }
+}
+
+// Simple cubic spheres, n = 0.697 (radius 5 dx on a 12 dx pitch), 2 x 2 x 4 cells between walls,
+// against tau = 1.1579: the periodic cell problem of the same treatment converged at radius / dx =
+// 10, 20, 40 (1.15727, 1.15786, 1.15785; examples/helpers/subvoxel_cell, RESULTS.md 5.2).
+TEST(Subvoxel, SimpleCubicSpheresAtFiveSpacingsPerRadius) {
+  const double n = 1.0 - 4.0 / 3.0 * kPi * std::pow(5.0 / 12.0, 3);
+  poresph::SteadyResult r;
+  const double tau = inlineTau(3, n, 12e-4, 1e-4, {24e-4, 24e-4, 48e-4}, true, &r);
+  std::printf("n = %.4f, r/dx = 5: sub-voxel tau_ss %.5f (%+.2f %% vs 1.1579), %d CG iterations\n", n, tau,
+              100 * (tau / 1.1579 - 1), r.iterations);
+  EXPECT_NEAR(tau / 1.1579, 1.0, 0.02);
+}
