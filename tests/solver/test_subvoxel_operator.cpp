@@ -12,6 +12,7 @@
 #include "poresph/discretisation.hpp"
 #include "poresph/pair_aperture.hpp"
 #include "poresph/steady.hpp"
+#include "poresph/transient.hpp"
 
 namespace {
 
@@ -83,4 +84,19 @@ TEST(SubvoxelOperator, WhatTheAperturesDoNotCoverIsRefused) {
   EXPECT_THROW(poresph::Discretisation(p, {}), std::invalid_argument);
   p.aperture.push_back(1.5f);
   EXPECT_THROW(poresph::Discretisation(p, {}), std::invalid_argument);
+}
+
+// The explicit step would have to shrink with the smallest cut cell: Heun is refused with the
+// reason, the implicit integrators run, and the steady-only path never meets the refusal.
+TEST(SubvoxelOperator, HeunIsRefusedTheImplicitIntegratorsRun) {
+  auto p = poresph::test::latticeColumn(2, {12, 20, 1}, 1e-4, 1, [](int i, int j, int) { return i > 3 && i < 8 && j > 6 && j < 12; });
+  p.aperture.assign(p.size() * 4, 1.0f);
+  poresph::TransientSettings t;
+  t.output_tv = {0.05};
+  EXPECT_THROW(poresph::runTransient(p, t), std::invalid_argument);
+  t.integrator = poresph::Integrator::BDF2;
+  const poresph::TransientResult r = poresph::runTransient(p, t);
+  EXPECT_FALSE(r.lattice_path);
+  ASSERT_EQ(r.profiles.size(), 1u);
+  for (double c : r.profiles[0].C) EXPECT_TRUE(c > 0.0 && c < 1.0);
 }

@@ -31,7 +31,7 @@ namespace poresph {
 struct Profile {
   double tv = 0.0;           ///< time factor reached
   std::vector<double> X;     ///< slice centre / L
-  std::vector<double> C;     ///< mean C / C_0 over the slice's open (profile_closed: all) fluid particles
+  std::vector<double> C;     ///< volume-weighted mean C / C_0 over the slice's open (profile_closed: all) fluid particles
   std::vector<int> count;    ///< particles averaged in each slice
 };
 

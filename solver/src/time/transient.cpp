@@ -32,9 +32,6 @@ void validateSettings(const ParticleSet& p, const TransientSettings& s) {
   }
   if (s.single_precision && p.dim == 3 && (s.wrap[2] || s.mirror[2]))
     throw std::invalid_argument("single-precision Heun is not available with z wrapped or mirrored");
-  if (s.integrator == Integrator::Heun && !p.aperture.empty())
-    throw std::invalid_argument("integrator heun: a medium with sub-voxel pair apertures has cut cells much smaller than "
-                                "dx^dim, which the explicit step cannot take; use bdf2 or cn (or the steady solve only)");
   if (s.integrator == Integrator::Heun && (s.dt != 0.0 || s.dt_factor != 0.0))
     throw std::invalid_argument(std::string(s.dt != 0.0 ? "dt" : "dt_factor") +
                                 " is for the implicit integrators; Heun's step is set by beta");
@@ -158,6 +155,10 @@ TransientResult runTransient(const Discretisation& d, const TransientSettings& s
   const auto start = std::chrono::steady_clock::now();
   const ParticleSet& p = d.particles();
   validateSettings(p, s);
+  // Checked here, not in validateSettings: a steady-only analysis of such a medium is fine.
+  if (s.integrator == Integrator::Heun && !p.aperture.empty())
+    throw std::invalid_argument("integrator heun: a medium with sub-voxel pair apertures has cut cells much smaller than "
+                                "dx^dim, which the explicit step cannot take; use bdf2 or cn (or the steady solve only)");
   detail::requireSameDiscretisation(d.settings(), s);
   const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
 
