@@ -13,6 +13,7 @@
 #include "poresph/geom/emit_particles.hpp"
 #include "poresph/geom/inline_array.hpp"
 #include "poresph/geom/memory_budget.hpp"
+#include "poresph/geom/subvoxel.hpp"
 #include "poresph/geom/tiff_io.hpp"
 #include "poresph/geom/voxelise.hpp"
 #include "poresph/version.hpp"
@@ -142,6 +143,7 @@ void spheres(Options& o, Built& b) {
   for (auto& sp : moved)
     for (int a = 0; a < 3; ++a) sp.centre[a] -= r.column_lo[a];  // column lo -> lattice origin
   g::addSpheres(b.mask, 3, moved, o.periodic_axes);
+  b.bodies = moved;
   const double nvox = g::porosity(b.mask);
   b.params["spheres"] = {
       {"count", s.count}, {"count_automatic", o.auto_sphere_count}, {"d_min", s.d_min}, {"d_max", s.d_max}, {"distribution", s.distribution},
@@ -195,6 +197,7 @@ void inlineArray(Options& o, Built& b) {
   }
   const auto bodies = g::inlineArray(s);
   g::addSpheres(b.mask, o.dim, bodies, s.periodic);
+  b.bodies = bodies;
   const double n_cont = g::inlinePorosity(o.dim, r, o.pitch);
   b.params["inline"] = {{"dim", o.dim},
                         {"radius", r},
@@ -312,6 +315,7 @@ Built buildColumn(Options& o, std::optional<poresph::geom::PoreImage> image) {
   b.params["porosity_target"] = o.porosity ? json(*o.porosity) : json(nullptr);
   b.params["h_factor"] = o.h_factor;
   b.params["keep_closed"] = o.keep_closed;
+  b.params["subvoxel"] = o.subvoxel ? "on" : "off";
   b.params["boundary_layers"] = 3;
   b.params["gradient_axis"] = o.dim - 1;
   const char* periodic_names[] = {"none", "lateral", "all"};
@@ -329,7 +333,15 @@ namespace mkmedium {
 
 ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::string& generator) {
   ColumnMedium c;
-  c.fill = g::floodFill(b.mask, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
+  // Sub-voxel: every cell holding fluid is a site of the medium (cutCellMask), its particle then
+  // takes the cell's fluid volume and its pairs the apertures of the exact geometry.
+  std::vector<double> phi;
+  if (o.subvoxel) {
+    phi = g::cellFluidFractions(b.mask, o.dim, b.bodies);
+    c.cut_sites = g::cutCellMask(b.mask, phi);
+  }
+  const poresph::SolidMask& sites = c.sites(b);
+  c.fill = g::floodFill(sites, o.dim, o.dim - 1, o.h_factor, o.periodic_axes);
   if (c.fill.pore_sites == 0) throw std::invalid_argument("porosity: the voxelised column has no pore space at all");
   if (c.fill.open_sites == 0 && !o.keep_closed)
     throw std::invalid_argument(
@@ -339,7 +351,17 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   es.axis = o.dim - 1;
   es.keep_closed = o.keep_closed;
   es.periodic = o.periodic_axes;
-  c.medium = g::makeMedium(b.mask, c.fill, es);
+  c.medium = g::makeMedium(sites, c.fill, es);
+  if (o.subvoxel) {
+    g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies);
+    // Porosities are the exact fluid volumes: every cell's, and the open particles'.
+    double total = 0.0, open = 0.0;
+    for (double f : phi) total += f;
+    for (std::size_t i = 0; i < c.medium.particles.size(); ++i)
+      if (c.medium.particles.kind[i] == poresph::Kind::Fluid) open += c.medium.particles.volume[i];
+    c.medium.info.porosity = total / double(b.mask.sites());
+    c.medium.info.porosity_open = open / c.medium.particles.columnVolume();
+  }
   c.medium.info.generator = generator;
   c.medium.info.generator_version = poresph::kVersion;
   c.medium.info.generator_params = b.params.dump();

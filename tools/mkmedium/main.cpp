@@ -166,7 +166,7 @@ int run(int argc, char** argv) {
   bool pore_below = false, pore_above = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
               pthk = "0.4mm:0.8mm", diameter = "1mm:2.5mm", column_z0 = "0", radius = "", pitch = "3mm",
-              centres = "dilated", periodic = "none";
+              centres = "dilated", periodic = "none", subvoxel = "off";
   double porosity = 0.0;
   app.add_flag("--spheres", spheres, "DEM gravity-packed, plate-compressed sphere column");
   app.add_flag("--plates", plates, "Monte-Carlo oriented cuboid plates (Boolean model)");
@@ -184,6 +184,10 @@ int run(int argc, char** argv) {
                  "or all (plates, inline)")
       ->capture_default_str();
   app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
+  app.add_option("--subvoxel", subvoxel,
+                 "on: cut cells (particle volume = the cell's fluid fraction, pair apertures from the exact geometry; "
+                 "--inline and --spheres); off: the staircase (a site is pore when its centre is)")
+      ->capture_default_str();
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
   app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
   app.add_option("--preview", o.preview, "also write three orthogonal mid-slices as PNG");
@@ -255,6 +259,14 @@ int run(int argc, char** argv) {
   if (o.mode == Mode::Spheres && o.periodic == mkmedium::Periodic::All)
     throw BadInput("--periodic all is not available for --spheres (the DEM column has a floor and a plate): use lateral");
 
+  if (subvoxel != "on" && subvoxel != "off") throw BadInput("--subvoxel: '" + subvoxel + "' is not one of on, off");
+  o.subvoxel = subvoxel == "on";
+  if (o.subvoxel && o.mode != Mode::Inline && o.mode != Mode::Spheres)
+    throw BadInput("--subvoxel on: available for --inline and --spheres (exact cut cells of circles and spheres); "
+                   "plates and images are voxelised as a staircase only");
+  if (o.subvoxel && o.periodic != mkmedium::Periodic::None)
+    throw BadInput("--subvoxel on: not with --periodic (the pair apertures are not computed across periodic faces)");
+
   o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");
   if (!size.empty()) o.size = parseSize(size);
@@ -323,7 +335,7 @@ int run(int argc, char** argv) {
     extras += ", " + o.export_image;
   }
   if (!o.preview.empty()) {
-    const g::RgbImage img = g::renderMidSlices(b.mask, &fill, 3);
+    const g::RgbImage img = g::renderMidSlices(column.sites(b), &fill, 3);
     mkmedium::writePng(o.preview, img.width, img.height, img.rgb);
     extras += ", " + o.preview;
   }

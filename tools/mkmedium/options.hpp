@@ -39,6 +39,7 @@ struct Options {
   Mode mode = Mode::Plates;
   std::string output, stl, preview, export_image;
   bool stl_ascii = false, keep_closed = false, quiet = false;
+  bool subvoxel = false;                 ///< --subvoxel on: cut cells (inline, spheres)
   std::uint64_t seed = 1;
   int dim = 2;                           ///< inline only (--dim); the other modes are 3-D
   double dx = 0.0;                       ///< 0 until defaulted by the mode
@@ -62,6 +63,7 @@ struct Built {
   std::string summary;     ///< the generator's part of the closing paragraph
   std::vector<std::string> warnings;
   std::optional<poresph::geom::PackResult> pack;  ///< --spheres: for the CSV beside the output
+  std::vector<poresph::geom::Sphere> bodies;      ///< --inline, --spheres: the bodies, lattice coordinates
 };
 
 /// Builds the column of `o` (o is completed with the mode's defaults first). Mode::Image reads
@@ -74,6 +76,10 @@ Built buildColumn(Options& o, std::optional<poresph::geom::PoreImage> image = st
 struct ColumnMedium {
   poresph::Medium medium;
   poresph::geom::FloodFill fill;
+  /// --subvoxel on: every cell holding fluid (geom::cutCellMask); empty otherwise.
+  poresph::SolidMask cut_sites;
+  /// The sites the medium was emitted from: the cut cells, or the column's own mask.
+  const poresph::SolidMask& sites(const Built& b) const { return cut_sites.dims[0] > 0 ? cut_sites : b.mask; }
 };
 /// Throws std::invalid_argument when the column has no pore space, or none open and closed
 /// pores are not kept. A column whose pore space does not span is returned (fill.spans false).

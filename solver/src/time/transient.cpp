@@ -119,11 +119,13 @@ std::vector<int> sliceOf(const ParticleSet& p, int& slices) {
 
 Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& averaged, const std::vector<int>& slice,
                     int slices, const std::vector<double>& c) {
-  std::vector<double> sum(std::size_t(slices), 0.0);
+  // Volume-weighted: the pore-averaged concentration, also where cut cells carry part of dx^dim.
+  std::vector<double> sum(std::size_t(slices), 0.0), volume(std::size_t(slices), 0.0);
   std::vector<int> count(std::size_t(slices), 0);
   for (std::size_t i = 0; i < p.size(); ++i)
     if (averaged[i]) {
-      sum[std::size_t(slice[i])] += c[i];
+      sum[std::size_t(slice[i])] += p.volume[i] * c[i];
+      volume[std::size_t(slice[i])] += p.volume[i];
       ++count[std::size_t(slice[i])];
     }
   Profile pr;
@@ -131,7 +133,7 @@ Profile makeProfile(double tv, const ParticleSet& p, const std::vector<bool>& av
   for (int k = 0; k < slices; ++k)
     if (count[std::size_t(k)] > 0) {
       pr.X.push_back((k + 0.5) * p.dx / p.length());
-      pr.C.push_back(sum[std::size_t(k)] / count[std::size_t(k)]);
+      pr.C.push_back(sum[std::size_t(k)] / volume[std::size_t(k)]);
       pr.count.push_back(count[std::size_t(k)]);
     }
   return pr;
@@ -153,6 +155,10 @@ TransientResult runTransient(const Discretisation& d, const TransientSettings& s
   const auto start = std::chrono::steady_clock::now();
   const ParticleSet& p = d.particles();
   validateSettings(p, s);
+  // Checked here, not in validateSettings: a steady-only analysis of such a medium is fine.
+  if (s.integrator == Integrator::Heun && !p.aperture.empty())
+    throw std::invalid_argument("integrator heun: a medium with sub-voxel pair apertures has cut cells much smaller than "
+                                "dx^dim, which the explicit step cannot take; use bdf2 or cn (or the steady solve only)");
   detail::requireSameDiscretisation(d.settings(), s);
   const double beta = s.beta == 0.0 ? defaultBeta(p.dim) : s.beta;
 
