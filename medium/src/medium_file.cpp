@@ -27,6 +27,7 @@
 #include <fstream>
 #include <mutex>
 #include <new>
+#include <optional>
 
 namespace poresph {
 namespace {
@@ -36,6 +37,9 @@ namespace vp = openvdb::points;
 
 constexpr const char* kSolidGrid = "solid";
 constexpr const char* kParticleGrid = "particles";
+constexpr const char* kFluidGrid = "fluid";
+// The boundary layers a lattice medium's `fluid` grid implies at each end (docs/MEDIUM_FORMAT.md).
+constexpr int kImpliedLayers = 3;
 
 void initialiseOpenVdb() {
   static std::once_flag once;
@@ -122,6 +126,54 @@ vp::PointDataGrid::Ptr particleGrid(const ParticleSet& set, const vdb::math::Tra
       addAttribute(*grid, *index, apertureName(s).c_str(), values);
     }
   return grid;
+}
+
+// Site index of a coordinate along one axis when it lies within 1e-6 dx of a site centre.
+std::optional<long> siteIndex(double x, double lo, double dx) {
+  const double u = (x - lo) / dx - 0.5;
+  const double i = std::round(u);
+  if (!(std::abs(u - i) <= 1e-6) || !(std::abs(i) < 1e15)) return std::nullopt;
+  return long(i);
+}
+
+// The `fluid` grid of a lattice medium, or null when the particle set is not one: every particle
+// within 1e-6 dx of a site centre, V = dx^dim within 1e-12, D = 1, no pair apertures, fluid particles inside the lattice, and
+// the boundary particles exactly kImpliedLayers full layers beyond each end face.
+vdb::BoolGrid::Ptr impliedFluidGrid(const Medium& m, const vdb::math::Transform::Ptr& transform) {
+  const ParticleSet& p = m.particles;
+  if (!p.aperture.empty() || !allEqual(p.diffusivity, 1.0)) return nullptr;
+  const double volume = std::pow(p.dx, p.dim);  // dx * dx * dx may differ in the last bit
+  for (double v : p.volume)
+    if (!(std::abs(v - volume) <= 1e-12 * volume)) return nullptr;
+  const std::array<int, 3>& dims = m.solid.dims;
+  auto all = vdb::BoolGrid::create(false);  // every particle's site, to find two on one site
+  auto fluid = vdb::BoolGrid::create(false);
+  fluid->setName(kFluidGrid);
+  fluid->setTransform(transform);
+  auto allAcc = all->getAccessor();
+  auto fluidAcc = fluid->getAccessor();
+  std::size_t boundary = 0;
+  for (std::size_t n = 0; n < p.size(); ++n) {
+    int c[3] = {0, 0, 0};
+    for (int a = 0; a < p.dim; ++a) {
+      const std::optional<long> i = siteIndex(p.position[n][std::size_t(a)], p.lo[std::size_t(a)], p.dx);
+      long from = 0, to = dims[std::size_t(a)] - 1;
+      if (a == p.axis && p.kind[n] == Kind::Inlet) from = -kImpliedLayers, to = -1;
+      if (a == p.axis && p.kind[n] == Kind::Outlet) from = to + 1, to += kImpliedLayers;
+      if (!i || *i < from || *i > to) return nullptr;
+      c[a] = int(*i);
+    }
+    if (p.dim == 2 && p.position[n][2] != 0.0) return nullptr;
+    const vdb::Coord xyz(c[0], c[1], c[2]);
+    if (allAcc.isValueOn(xyz)) return nullptr;  // two particles on one site: only a point list says that
+    allAcc.setValueOn(xyz, true);
+    if (p.kind[n] == Kind::Fluid)
+      fluidAcc.setValueOn(xyz, true);
+    else
+      ++boundary;
+  }
+  const std::size_t cross = m.solid.sites() / std::size_t(dims[std::size_t(p.axis)]);
+  return boundary == 2 * std::size_t(kImpliedLayers) * cross ? fluid : nullptr;
 }
 
 vdb::MetaMap fileMetadata(const Medium& m) {
@@ -221,6 +273,42 @@ SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const Par
   return mask;
 }
 
+// The particles a `fluid` grid implies, in the order a point list of the same sites has (by leaf,
+// then by voxel), so the solver gets the same set whichever way a lattice medium was stored.
+void readFluid(const vdb::BoolGrid& fluid, const vdb::Vec3i& dims, ParticleSet& p, const std::string& path) {
+  vdb::BoolTree sites(false);
+  auto acc = vdb::tree::ValueAccessor<vdb::BoolTree>(sites);
+  for (auto it = fluid.cbeginValueOn(); it; ++it) {
+    if (!it.isVoxelValue()) fail(path, "grid 'fluid' has tile values; expected voxels only");
+    const vdb::Coord c = it.getCoord();
+    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
+      fail(path, "grid 'fluid' has a voxel outside lattice_dims");
+    acc.setValueOn(c, true);
+  }
+  const int n = dims[p.axis], u = (p.axis + 1) % 3, v = (p.axis + 2) % 3;  // the lateral axes
+  for (int i = 0; i < dims[u]; ++i)
+    for (int j = 0; j < dims[v]; ++j)
+      for (int l = 1; l <= kImpliedLayers; ++l) {
+        vdb::Coord in, out;
+        in[u] = out[u] = i;
+        in[v] = out[v] = j;
+        in[p.axis] = -l;
+        out[p.axis] = n - 1 + l;
+        acc.setValueOn(in, true);
+        acc.setValueOn(out, true);
+      }
+  p.reserve(sites.activeVoxelCount());
+  const double volume = std::pow(p.dx, p.dim);
+  for (auto leaf = sites.cbeginLeaf(); leaf; ++leaf)
+    for (auto it = leaf->cbeginValueOn(); it; ++it) {
+      const vdb::Coord s = it.getCoord();
+      const Kind kind = s[p.axis] < 0 ? Kind::Inlet : s[p.axis] >= n ? Kind::Outlet : Kind::Fluid;
+      Vec3 x{};
+      for (int a = 0; a < p.dim; ++a) x[std::size_t(a)] = p.lo[std::size_t(a)] + (s[a] + 0.5) * p.dx;
+      p.add(x, volume, 1.0, kind);
+    }
+}
+
 void requireAttributeType(const vp::AttributeSet::Descriptor& d, const std::string& path, const char* name,
                           const std::string& expected, bool required) {
   const std::size_t pos = d.find(name);
@@ -289,7 +377,8 @@ void writeMedium(const std::string& path, const Medium& m) {
   if (m.particles.size() == 0) fail(path, "refusing to write a medium with no particles");
 
   const auto transform = latticeTransform(m.particles.dx, m.particles.lo);
-  vdb::GridPtrVec grids{solidGrid(m.solid, transform), particleGrid(m.particles, transform)};
+  vdb::GridBase::Ptr fluid = impliedFluidGrid(m, transform);
+  vdb::GridPtrVec grids{solidGrid(m.solid, transform), fluid ? fluid : particleGrid(m.particles, transform)};
 
   namespace fs = std::filesystem;
   const OutputTarget out = resolveOutput(path);
@@ -573,8 +662,8 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
 
   Medium m;
   m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
-  if (m.info.schema_version != 1 && m.info.schema_version != kMediumSchemaVersion)
-    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 and " +
+  if (m.info.schema_version < 1 || m.info.schema_version > kMediumSchemaVersion)
+    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 to " +
                    std::to_string(kMediumSchemaVersion) + ")");
   ParticleSet& p = m.particles;
   if (m.info.schema_version == 1) {
@@ -615,16 +704,26 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   if (inChild) limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * std::size_t(dims[0]) * dims[1] * dims[2]);
 
   if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
-  if (!file.hasGrid(kParticleGrid)) fail(path, "grid 'particles' is missing");
+  const bool points = file.hasGrid(kParticleGrid), lattice = file.hasGrid(kFluidGrid);
+  if (lattice && m.info.schema_version < 3)
+    fail(path, "grid 'fluid' is not part of schema version " + std::to_string(m.info.schema_version));
+  if (points && lattice) fail(path, "has both grid 'particles' and grid 'fluid'; a medium stores its particles one way");
+  if (!points && !lattice) fail(path, "grid 'particles' (or 'fluid') is missing");
   const auto solid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kSolidGrid));
   if (!solid) fail(path, "grid 'solid' is not a BoolGrid");
-  const auto particles = vdb::gridPtrCast<vp::PointDataGrid>(file.readGrid(kParticleGrid));
-  if (!particles) fail(path, "grid 'particles' is not a PointDataGrid");
-  file.close();
   if (std::abs(solid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'solid' voxel size disagrees with dx");
-
   m.solid = readSolid(*solid, dims, p, path);
-  readParticles(*particles, p, path);
+  if (lattice) {
+    const auto fluid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kFluidGrid));
+    if (!fluid) fail(path, "grid 'fluid' is not a BoolGrid");
+    if (std::abs(fluid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'fluid' voxel size disagrees with dx");
+    readFluid(*fluid, dims, p, path);
+  } else {
+    const auto particles = vdb::gridPtrCast<vp::PointDataGrid>(file.readGrid(kParticleGrid));
+    if (!particles) fail(path, "grid 'particles' is not a PointDataGrid");
+    readParticles(*particles, p, path);
+  }
+  file.close();
   return m;
 }
 

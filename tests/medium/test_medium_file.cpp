@@ -91,6 +91,23 @@ std::string tampered(const std::string& name, Edit edit, const Medium& medium = 
   return bad;
 }
 
+// smallMedium with one particle a hundredth of a site off its centre: stored as a point list.
+Medium pointListMedium() {
+  Medium m = smallMedium(false);
+  m.particles.position[0][0] += 0.01 * m.particles.dx;
+  return m;
+}
+
+std::vector<std::string> gridNames(const std::string& path) {
+  openvdb::io::File f(path);
+  f.open();
+  std::vector<std::string> names;
+  for (auto it = f.beginName(); it != f.endName(); ++it) names.push_back(*it);
+  f.close();
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
 void dropGrid(openvdb::GridPtrVec& grids, const std::string& name) {
   grids.erase(std::remove_if(grids.begin(), grids.end(), [&](const auto& g) { return g->getName() == name; }), grids.end());
 }
@@ -185,7 +202,10 @@ TEST(MediumFile, RefusesSchemaViolations) {
                   m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(99));
                 }), "schema version 99");
   expectRefused(tampered("no_solid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "solid"); }), "grid 'solid' is missing");
-  expectRefused(tampered("no_particles_grid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "particles"); }), "grid 'particles' is missing");
+  expectRefused(tampered("no_particles_grid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "particles"); }, pointListMedium()),
+                "grid 'particles' (or 'fluid') is missing");
+  expectRefused(tampered("no_fluid_grid", [](openvdb::GridPtrVec& g, auto&) { dropGrid(g, "fluid"); }),
+                "grid 'particles' (or 'fluid') is missing");
   expectRefused(tampered("no_dx", [](auto&, openvdb::MetaMap& m) { m.removeMeta("dx"); }), "'dx' is missing");
   expectRefused(tampered("dx_string", [](auto&, openvdb::MetaMap& m) {
                   m.removeMeta("dx");
@@ -204,22 +224,22 @@ TEST(MediumFile, RefusesBadParticleAttributes) {
                   auto grid = particles(g);
                   vp::dropAttribute(grid->tree(), "kind");
                   vp::appendAttribute<float>(grid->tree(), "kind");
-                }), "'kind' has type float, expected int32");
+                }, pointListMedium()), "'kind' has type float, expected int32");
   expectRefused(tampered("bad_kind", [&](openvdb::GridPtrVec& g, auto&) {
                   vp::appendAttribute<float>(particles(g)->tree(), "D", 1.0f);
                   vp::dropAttribute(particles(g)->tree(), "kind");
                   vp::appendAttribute<int32_t>(particles(g)->tree(), "kind", 7);
-                }), "kind 7");
+                }, pointListMedium()), "kind 7");
   expectRefused(tampered("nan_d", [&](openvdb::GridPtrVec& g, auto&) {
                   vp::appendAttribute<float>(particles(g)->tree(), "D", std::nanf(""));
-                }), "diffusivity");
+                }, pointListMedium()), "diffusivity");
   expectRefused(tampered("negative_d", [&](openvdb::GridPtrVec& g, auto&) {
                   vp::appendAttribute<float>(particles(g)->tree(), "D", -1.0f);
-                }), "diffusivity");
+                }, pointListMedium()), "diffusivity");
   expectRefused(tampered("zero_points", [&](openvdb::GridPtrVec& g, auto&) {
                   auto grid = particles(g);
                   grid->tree().clear();
-                }), "no particles");
+                }, pointListMedium()), "no particles");
 }
 
 namespace {
@@ -250,7 +270,7 @@ TEST(MediumFile, PeriodicAxesRoundTripAsZeroOneVector) {
     writeMedium(path, m);
     const Medium r = readMedium(path);
     EXPECT_EQ(r.particles.periodic, axes);
-    EXPECT_EQ(r.info.schema_version, 2);
+    EXPECT_EQ(r.info.schema_version, 3);
     expectSameParticles(m.particles, r.particles);
     openvdb::io::File f(path);
     f.open();
@@ -278,17 +298,17 @@ TEST(MediumFile, SchemaOneFilesStillReadAsNotPeriodic) {
   EXPECT_EQ(r.solid.solid, periodic.solid.solid);
   EXPECT_EQ(r.info.generator_params, periodic.info.generator_params);
   expectSameParticles(periodic.particles, r.particles);
-  // Rewritten, it becomes a schema-2 file.
+  // Rewritten, it becomes a schema-3 file.
   writeMedium(tmpPath("schema1_rewritten.vdb"), r);
-  EXPECT_EQ(readMedium(tmpPath("schema1_rewritten.vdb")).info.schema_version, 2);
+  EXPECT_EQ(readMedium(tmpPath("schema1_rewritten.vdb")).info.schema_version, 3);
   expectRefused(tampered("schema1_with_axes", [](auto&, openvdb::MetaMap& m) {
                   m.removeMeta("poresph_schema_version");
                   m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(1));
                 }), "'periodic_axes' is not part of schema version 1");
-  expectRefused(tampered("schema3", [](auto&, openvdb::MetaMap& m) {
+  expectRefused(tampered("schema4", [](auto&, openvdb::MetaMap& m) {
                   m.removeMeta("poresph_schema_version");
-                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(3));
-                }), "schema version 3 is not supported");
+                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(4));
+                }), "schema version 4 is not supported");
 }
 
 TEST(MediumFile, RefusesBadPeriodicAxes) {
@@ -344,4 +364,96 @@ TEST(MediumFile, PairAperturesRoundTripWithTheirParticles) {
   EXPECT_THROW(writeMedium(tmpPath("bad_aperture.vdb"), m), MediumError);
   m.particles.aperture.pop_back();
   EXPECT_THROW(writeMedium(tmpPath("bad_aperture.vdb"), m), MediumError);
+}
+
+// A lattice medium is stored as the mask of its fluid sites (schema 3) and reads back as the same
+// particles, in the same order as the point list of the same sites: the solver cannot tell.
+TEST(MediumFile, LatticeMediumIsStoredAsFluidMaskAndReadsBackTheSameSet) {
+  const Medium m = smallMedium(false);
+  const std::string path = tmpPath("lattice.vdb");
+  writeMedium(path, m);
+  EXPECT_EQ(gridNames(path), (std::vector<std::string>{"fluid", "solid"}));
+  const Medium r = readMedium(path);
+  EXPECT_EQ(r.info.schema_version, 3);
+  expectSameParticles(m.particles, r.particles);
+  auto sortedPositions = [](std::vector<Vec3> x) { return std::sort(x.begin(), x.end()), x; };
+  EXPECT_EQ(sortedPositions(r.particles.position), sortedPositions(m.particles.position));  // exact: site centres
+  EXPECT_TRUE(r.particles.aperture.empty());
+
+  Medium points = m;  // the same sites, but volumes the mask cannot imply: a point list
+  for (double& v : points.particles.volume) v *= 1.5;
+  const std::string listed = tmpPath("lattice_as_points.vdb");
+  writeMedium(listed, points);
+  EXPECT_EQ(gridNames(listed), (std::vector<std::string>{"particles", "solid"}));
+  const Medium q = readMedium(listed);
+  ASSERT_EQ(q.particles.size(), r.particles.size());
+  for (std::size_t i = 0; i < q.particles.size(); ++i) {
+    EXPECT_EQ(q.particles.kind[i], r.particles.kind[i]) << i;
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(q.particles.position[i][c], r.particles.position[i][c], 1e-12) << i;
+  }
+
+  const Medium flat = twoDimensional();
+  writeMedium(tmpPath("lattice_2d.vdb"), flat);
+  EXPECT_EQ(gridNames(tmpPath("lattice_2d.vdb")), (std::vector<std::string>{"fluid", "solid"}));
+  const Medium f = readMedium(tmpPath("lattice_2d.vdb"));
+  expectSameParticles(flat.particles, f.particles);
+}
+
+// Whatever the mask cannot say goes into a point list: an off-centre particle, two boundary layers,
+// a fluid particle beyond the lattice, a diffusivity other than 1.
+TEST(MediumFile, SetsTheMaskCannotImplyAreStoredAsPointLists) {
+  std::vector<std::pair<std::string, Medium>> cases;
+  cases.emplace_back("off_centre", pointListMedium());
+  Medium twoLayers = smallMedium(false);
+  for (std::size_t i = twoLayers.particles.size(); i-- > 0;) {
+    const double z = twoLayers.particles.position[i][2] / twoLayers.particles.dx;
+    if (z < -2 || z > 7) {
+      ParticleSet& p = twoLayers.particles;
+      p.position.erase(p.position.begin() + long(i)), p.volume.erase(p.volume.begin() + long(i));
+      p.diffusivity.erase(p.diffusivity.begin() + long(i)), p.kind.erase(p.kind.begin() + long(i));
+    }
+  }
+  cases.emplace_back("two_layers", twoLayers);
+  Medium beyond = smallMedium(false);
+  beyond.particles.add({(4 + 0.5) * beyond.particles.dx, 0.5 * beyond.particles.dx, 0.5 * beyond.particles.dx},
+                       std::pow(beyond.particles.dx, 3), 1.0, Kind::Fluid);
+  cases.emplace_back("beyond_lattice", beyond);
+  cases.emplace_back("varied_d", smallMedium(true));
+  for (const auto& [name, m] : cases) {
+    const std::string path = tmpPath("points_" + name + ".vdb");
+    writeMedium(path, m);
+    EXPECT_EQ(gridNames(path), (std::vector<std::string>{"particles", "solid"})) << name;
+    expectSameParticles(m.particles, readMedium(path).particles);
+  }
+}
+
+TEST(MediumFile, RefusesBadFluidMasks) {
+  auto fluidGrid = [](openvdb::GridPtrVec& g) {
+    for (auto& grid : g)
+      if (grid->getName() == "fluid") return openvdb::gridPtrCast<openvdb::BoolGrid>(grid);
+    return openvdb::BoolGrid::Ptr();
+  };
+  expectRefused(tampered("fluid_and_points", [&](openvdb::GridPtrVec& g, auto&) {
+                  auto points = openvdb::points::PointDataGrid::create();
+                  points->setName("particles");
+                  g.push_back(points);
+                }), "both grid 'particles' and grid 'fluid'");
+  expectRefused(tampered("fluid_in_schema2", [](auto&, openvdb::MetaMap& m) {
+                  m.removeMeta("poresph_schema_version");
+                  m.insertMeta("poresph_schema_version", openvdb::Int32Metadata(2));
+                }), "grid 'fluid' is not part of schema version 2");
+  expectRefused(tampered("fluid_outside", [&](openvdb::GridPtrVec& g, auto&) {
+                  fluidGrid(g)->tree().setValueOn(openvdb::Coord(1, 1, 5), true);
+                }), "grid 'fluid' has a voxel outside lattice_dims");
+  expectRefused(tampered("fluid_tile", [&](openvdb::GridPtrVec& g, auto&) {
+                  fluidGrid(g)->tree().addTile(1, openvdb::Coord(0, 0, 0), true, true);
+                }), "grid 'fluid' has tile values");
+  expectRefused(tampered("fluid_float", [&](openvdb::GridPtrVec& g, auto&) {
+                  for (auto& grid : g)
+                    if (grid->getName() == "fluid") {
+                      auto f = openvdb::FloatGrid::create();
+                      f->setName("fluid");
+                      grid = f;
+                    }
+                }), "grid 'fluid' is not a BoolGrid");
 }

@@ -1,7 +1,7 @@
 # Benchmarks: `bench` times the SPH operator and full transient runs (docs/PERFORMANCE.md);
 # bench_pack (pack.cmake) times the DEM packing.
 if(PORESPH_BUILD_BENCHMARKS)
-add_executable(poresph_bench bench.cpp bench_common.cpp bench_heun.cpp bench_linear.cpp)
+add_executable(poresph_bench bench.cpp bench_common.cpp bench_heun.cpp bench_image.cpp bench_linear.cpp)
 set_target_properties(poresph_bench PROPERTIES OUTPUT_NAME bench)
 # bench.cpp times the operator directly through the solver's internal stepper interface.
 target_include_directories(poresph_bench PRIVATE ${PROJECT_SOURCE_DIR}/solver/src)

@@ -12,6 +12,9 @@
 //   bench tensor sites=0 threads=2 general=0|1 tol=1e-10
 //       solveTensor (three periodic cell problems) on the paper's column (sites=N: an N^3 one),
 //       timed, with peak memory per fluid particle.
+//   bench image sites=512 porosity=0.45 seed=7 out=image.npy
+//       writes the steady mode's porous column as a segmented sites^3 uint8 image (1 = pore,
+//       Fortran order), the input of `mkmedium --image out --pore-value 1 --dx 2e-4`.
 //   bench stream threads=2 mb=256
 //       memory bandwidth ceiling: a STREAM-style triad a = b + s c over three arrays of `mb` MB each.
 //   bench paper threads=2 path=lattice tv=0.2 float=0|1 runs=1 lateral=walls|periodic
@@ -50,6 +53,7 @@ int main(int argc, char** argv) {
     if (mode == "steady") return runSteady(args);
     if (mode == "implicit") return runImplicit(args);
     if (mode == "tensor") return runTensor(args);
+    if (mode == "image") return runImage(args);
     std::fprintf(stderr, "usage: bench ops [particles=1e5] [path=lattice|general|implicit] [threads=2] [steps=200] [float=0|1]\n"
                          "                  [factor=50] [general=0|1] [tol=1e-6]\n"
                          "       bench implicit [threads=1] [integrator=bdf2|cn] [factors=10,50,200 | spt=50,100,200] [tol=1e-6]\n"
@@ -58,6 +62,7 @@ int main(int argc, char** argv) {
                          "       bench stream [threads=2] [mb=256]\n"
                          "       bench steady [sites=100] [threads=2] [general=0|1] [tol=1e-10]\n"
                          "       bench tensor [sites=0] [threads=2] [general=0|1] [tol=1e-10]\n"
+                         "       bench image [sites=512] [porosity=0.45] [seed=7] [out=image.npy]\n"
                          "(see the comment at the top of tools/bench/bench.cpp)\n");
     return 2;
   } catch (const std::exception& e) {

@@ -9,11 +9,7 @@
 
 namespace bench {
 
-/// Column of nx x ny x nz sites of dx with random overlapping spheres (Boolean model, radii
-/// 2.5 - 6.25 sites, the paper's 1.0 - 2.5 mm at 0.2 mm) until the solid fraction reaches 1 - n,
-/// plus three boundary layers at each end of z. Solid sites are dropped.
-poresph::ParticleSet porousColumn(int nx, int ny, int nz, double porosity, unsigned long seed) {
-  const double dx = 2e-4;
+std::vector<char> porousMask(int nx, int ny, int nz, double porosity, unsigned long seed) {
   std::vector<char> solid(std::size_t(nx) * ny * nz, 0);
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, seed);
@@ -33,6 +29,12 @@ poresph::ParticleSet porousColumn(int nx, int ny, int nz, double porosity, unsig
         }
   }
   gsl_rng_free(rng);
+  return solid;
+}
+
+poresph::ParticleSet porousColumn(int nx, int ny, int nz, double porosity, unsigned long seed) {
+  const double dx = 2e-4;
+  const std::vector<char> solid = porousMask(nx, ny, nz, porosity, seed);
   poresph::ParticleSet p;
   p.dim = 3;
   p.axis = 2;

@@ -46,6 +46,10 @@ inline double get(const std::map<std::string, std::string>& a, const std::string
   return it == a.end() ? fallback : std::stod(it->second);
 }
 
+/// The solid sites (1) of an nx x ny x nz lattice, x fastest: random overlapping spheres (Boolean
+/// model, radii 2.5 - 6.25 sites) until the solid fraction reaches 1 - porosity.
+std::vector<char> porousMask(int nx, int ny, int nz, double porosity, unsigned long seed);
+
 /// Column of nx x ny x nz sites of dx with random overlapping spheres (Boolean model, radii
 /// 2.5 - 6.25 sites, the paper's 1.0 - 2.5 mm at 0.2 mm) until the solid fraction reaches 1 - n,
 /// plus three boundary layers at each end of z. Solid sites are dropped.
@@ -72,6 +76,7 @@ int runStream(const Args& a);    // bench_heun.cpp
 int runSteady(const Args& a);    // bench_linear.cpp
 int runImplicit(const Args& a);  // bench_linear.cpp
 int runTensor(const Args& a);    // bench_linear.cpp
+int runImage(const Args& a);     // bench_image.cpp
 /// ops path=implicit: BDF2 steps on the ops column (bench_linear.cpp).
 int runOpsImplicit(const Args& a);
 

@@ -16,9 +16,9 @@
 
 namespace poresph {
 
-/// The version writeMedium() writes. readMedium() also reads version 1 (no `periodic_axes`: a
-/// version-1 medium is periodic along no axis).
-inline constexpr int kMediumSchemaVersion = 2;
+/// The version writeMedium() writes. readMedium() also reads versions 2 (particles always as a
+/// point list) and 1 (no `periodic_axes`: periodic along no axis).
+inline constexpr int kMediumSchemaVersion = 3;
 
 /// Any problem with a medium file; what() is one line naming the file and the fault.
 struct MediumError : std::runtime_error {
@@ -60,7 +60,10 @@ struct Medium {
 };
 
 /// Writes `m` to `path` through a temporary file in the same directory, renamed on success,
-/// so a failure never leaves a half-written file. Throws MediumError.
+/// so a failure never leaves a half-written file. A lattice medium (every particle on a site
+/// centre, V = dx^dim, D = 1, no pair apertures, three full boundary layers at each end) is
+/// stored as a mask of its fluid sites, anything else as a point list (docs/MEDIUM_FORMAT.md);
+/// readMedium() gives the same particle set back either way. Throws MediumError.
 void writeMedium(const std::string& path, const Medium& m);
 
 /// Reads and validates `path`. Throws MediumError naming the file and the first fault found.
