@@ -52,10 +52,28 @@ if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   add_test(NAME examples.converge.bad_options
     COMMAND sh -c [=[out=$1; script=$2; rm -rf "$out"
                  for args in "--levels 1 -- --plates" "--levels 6 -- --plates" "--dx abc -- --plates" "--dx 0.2 -- --plates" \
-                             "" "--" "-- --angle 45" "-- --plates --dx 0.1mm" "--lateral sides -- --plates" "--plates"; do
+                             "" "--" "-- --angle 45" "-- --plates --dx 0.1mm" "--lateral sides -- --plates" "--plates" \
+                             "--dx 0.1mm -- --image none.npy --pore-value 1" "-- --image none.npy --coarsen 2"; do
                    err=$("$script" --out "$out" $args 2>&1 >/dev/null); rc=$?
                    [ "$rc" -eq 2 ] && [ "$(printf '%s\n' "$err" | wc -l)" -eq 1 ] && [ ! -e "$out" ] || { echo "converge.sh $args: rc $rc: $err"; exit 1; }
                  done]=]
             sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_bad ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh)
   set_tests_properties(examples.converge.bad_options PROPERTIES LABELS examples TIMEOUT 60)
+  # An image is only coarsened: a 2-D circle array exported at 0.05 mm, then the ladder of that
+  # image at 4x, 2x and 1x its voxel size, reported as coarsenings; --dx with an image is refused
+  # with the reason.
+  add_test(NAME examples.converge.image_coarsening
+    COMMAND sh -c [=[out=$1; script=$2; mk=$3; shift 3; rm -rf "$out"; mkdir -p "$out"
+                 "$mk" --inline --dim 2 --size 6mm,6mm --dx 0.05mm -q -o "$out/ref.vdb" --export-image "$out/image.npy" || exit 1
+                 "$script" --fresh --out "$out/ladder" --mkmedium "$mk" "$@" -- --image "$out/image.npy" --dx 0.05mm --pore-value 1 >/dev/null || exit 1
+                 grep -q '"ladder_kind": "coarsening"' "$out/ladder/converge.json" &&
+                 grep -q 'successive 2x coarsenings' "$out/ladder/converge.md" &&
+                 [ "$(cut -d, -f2 "$out/ladder/converge.csv" | tr '
+' ' ')" = "dx_mm 0.2 0.1 0.05 " ] &&
+                 [ -s "$out/ladder/figures/converge.png" ] || { echo "no coarsening ladder in $out/ladder"; exit 1; }
+                 err=$("$script" --out "$out/bad" --dx 0.1mm -- --image "$out/image.npy" --dx 0.05mm --pore-value 1 2>&1 >/dev/null)
+                 [ $? -eq 2 ] && [ ! -e "$out/bad" ] && echo "$err" | grep -q "only coarsening applies" || { echo "--dx with an image: $err"; exit 1; }]=]
+            sh ${CMAKE_CURRENT_BINARY_DIR}/quick/converge_image ${CMAKE_CURRENT_SOURCE_DIR}/converge.sh $<TARGET_FILE:mkmedium>
+            --sphdiff $<TARGET_FILE:sphdiff> --report-field $<TARGET_FILE:report_field> --powerfit $<TARGET_FILE:tau_powerfit>)
+  set_tests_properties(examples.converge.image_coarsening PROPERTIES LABELS examples TIMEOUT 300)
 endif()

@@ -6,14 +6,20 @@
 # Plates: the coarsest level draws to the target porosity; every finer level re-draws the same
 # plates (same seed, `--count` fixed at the number drawn), so only the voxelisation changes.
 # Spheres: the DEM packing does not depend on dx (same seed). Inline arrays are analytic.
+# Images (--image) have no geometry beyond their voxels, so only coarsening applies: the finest
+# level is the image itself, level k the image coarsened by 2^(levels-1-k) (mkmedium --coarsen).
 # Writes DIR/converge.csv, DIR/converge.json, DIR/converge.md (also printed), DIR/figures/converge.*.
 usage() {
   cat <<EOF
 usage: converge.sh [--quick] [--out DIR] [--dx 0.2mm] [--levels 3] [--lateral walls|periodic|mirror]
-       [common options] -- <mkmedium generator args: --plates ... | --inline ... | --spheres ...>
+       [common options] -- <mkmedium generator args: --plates ... | --inline ... | --spheres ... | --image ...>
 Level k is solved at dx / 2^k (k = 0 .. levels-1, levels 2 to 5). Each level: mkmedium <args>
 --size <the coarsest lattice's column> --dx D, then sphdiff --steady-only --lateral L, plus --tensor
 when the args include --periodic all.
+An image (--image F, with mkmedium's --dx for its voxel size when the file states none) is
+refined by nothing: level levels-1 is the image itself and level k the image coarsened by
+2^(levels-1-k) (mkmedium --coarsen: each block's majority, ties pore); --dx does not apply, and the
+image's extents must be multiples of 2^(levels-1) (crop with mkmedium's --crop).
 --dx: the coarsest spacing, in mm or um (default 0.2mm).
 --lateral: default periodic when the args include --periodic lateral|all, else walls.
 --quick: a 2-D in-line circle array (2 x 2 circles, 6 mm square) at 0.2/0.1/0.05 mm, seconds;
@@ -46,11 +52,12 @@ done
 # options, the help, and the tool lookup for the probe.
 PROBE_MKMEDIUM=""
 JOBS_PRE=""
+DX_GIVEN=0
 for ((i = 0; i < ${#PRE[@]}; i++)); do
   case "${PRE[i]}" in
     -h|--help) usage; common_usage; exit 0 ;;
     --quick) QUICK=1 ;;
-    --dx) DX=${PRE[i + 1]-}; i=$((i + 1)) ;;
+    --dx) DX=${PRE[i + 1]-}; DX_GIVEN=1; i=$((i + 1)) ;;
     --levels) LEVELS=${PRE[i + 1]-}; i=$((i + 1)) ;;
     --lateral) LATERAL=${PRE[i + 1]-}; i=$((i + 1)) ;;
     --build) BUILD_DIR=${PRE[i + 1]-}; i=$((i + 1)) ;;
@@ -86,10 +93,14 @@ for ((i = 0; i < ${#GEN[@]}; i++)); do
   a=${GEN[i]}
   [[ $a != *[[:space:]\|\']* ]] || die "generator argument '$a' contains a space, a quote or '|'"
   case "$a" in
-    --plates|--inline|--spheres)
+    --plates|--inline|--spheres|--image|--image=*)
+      a=${a%%=*}
       [[ -z $GENERATOR ]] || die "generator arguments name two generators ($GENERATOR and ${a#--})"
       GENERATOR=${a#--} ;;
-    --dx|--dx=*|-o|--output|--output=*|-q|--quiet|--preview|--preview=*|--stl|--stl=*)
+    --dx|--dx=*)
+      [[ " ${GEN[*]} " == *" --image "* || " ${GEN[*]} " == *" --image="* ]] ||
+        die "generator argument '$a' is set by $PIPELINE itself (or would write outside DIR); leave it out" ;;
+    --coarsen|--coarsen=*|-o|--output|--output=*|-q|--quiet|--preview|--preview=*|--stl|--stl=*)
       die "generator argument '$a' is set by $PIPELINE itself (or would write outside DIR); leave it out" ;;
     --seed) SEED=${GEN[i + 1]-} ;;
     --seed=*) SEED=${a#--seed=} ;;
@@ -98,7 +109,17 @@ for ((i = 0; i < ${#GEN[@]}; i++)); do
     --count|--count=*) HAS_COUNT=1 ;;
   esac
 done
-[[ -n $GENERATOR ]] || die "generator arguments name no generator (--plates, --inline or --spheres)"
+[[ -n $GENERATOR ]] || die "generator arguments name no generator (--plates, --inline, --spheres or --image)"
+IMAGE=0
+[[ $GENERATOR == image ]] && IMAGE=1
+if ((IMAGE && DX_GIVEN)); then
+  die "--dx: an image has no geometry finer than its voxels, so only coarsening applies (the finest level is the image itself); leave --dx out (the image's voxel size goes to mkmedium after '--')"
+fi
+COARSEST=$((1 << (LEVELS - 1)))  # an image's coarsening at level 0
+# mkmedium's arguments of level k.
+level_args() {
+  if ((IMAGE)); then echo "${LADDER_GEN[*]} --coarsen $((COARSEST >> $1))"; else echo "${LADDER_GEN[*]} --dx $(level_dx "$1")mm"; fi
+}
 [[ -n $LATERAL ]] || { [[ $PERIODIC == lateral || $PERIODIC == all ]] && LATERAL=periodic || LATERAL=walls; }
 TENSOR=0
 [[ $PERIODIC == all ]] && TENSOR=1
@@ -112,8 +133,14 @@ level_dx() { awk -v d="$DX_MM" -v k="$1" 'BEGIN { printf "%.10g", d / 2 ^ k }'; 
 PROBE_MKMEDIUM=$(find_tool mkmedium "$PROBE_MKMEDIUM" "$BUILD_DIR/tools/mkmedium/mkmedium")
 PROBE_DIR=$(mktemp -d)
 trap 'rm -rf -- "$PROBE_DIR"' EXIT
-if ! "$PROBE_MKMEDIUM" "${GEN[@]}" --dx "${DX_MM}mm" -o "$PROBE_DIR/medium.vdb" >"$PROBE_DIR/log" 2>&1; then
+PROBE_ARGS=(--dx "${DX_MM}mm")
+((IMAGE)) && PROBE_ARGS=(--coarsen "$COARSEST")
+if ! "$PROBE_MKMEDIUM" "${GEN[@]}" "${PROBE_ARGS[@]}" -o "$PROBE_DIR/medium.vdb" >"$PROBE_DIR/log" 2>&1; then
   die "mkmedium refused the coarsest level: $(grep -v '^\s*$' "$PROBE_DIR/log" | tail -1)"
+fi
+if ((IMAGE)); then  # the coarsest spacing is the image's voxel size x 2^(levels-1)
+  DX_MM=$(sed -n 's/.*sites at dx = \([0-9.eE+-]*\) mm.*/\1/p' "$PROBE_DIR/log" | head -1)
+  [[ -n $DX_MM ]] || die "could not read the coarsest level's dx from mkmedium's summary ($PROBE_DIR/log)"
 fi
 read -r PROBE_SITES PROBE_DIM PROBE_NOPEN PROBE_COLUMN < <(sed -n 's/.*Lattice \([0-9 x]*\) sites at dx.*open porosity \([0-9.]*\).*/\1 \2/p' "$PROBE_DIR/log" |
   awk -v dx="$DX_MM" '{ s = 1; d = 0; col = ""
@@ -132,7 +159,7 @@ drop_option() {
   done
   echo "${out[*]}"
 }
-read -ra LADDER_GEN <<<"$(drop_option --size "${GEN[@]}") --size $PROBE_COLUMN"
+if ((IMAGE)); then LADDER_GEN=("${GEN[@]}"); else read -ra LADDER_GEN <<<"$(drop_option --size "${GEN[@]}") --size $PROBE_COLUMN"; fi
 # Peak bytes per open particle (docs/SPHDIFF.md): a run needs the largest path it takes, here the
 # BDF2 transient (372; steady 305, tensor 368). With --jobs above 1 the levels run side by side
 # (finest first), so the estimate sums the JOBS finest levels; mkmedium's 24 bytes a site is
@@ -147,7 +174,9 @@ ESTIMATE="finest level dx = $(level_dx $((LEVELS - 1))) mm: $FINE_SITES sites, a
 echo "$PIPELINE: $ESTIMATE" >&2
 
 parse_common "${PRE[@]}"
-echo "generator: ${GEN[*]}; seed $SEED; dx $DX_MM mm, $LEVELS levels (ratio 2); lateral $LATERAL; tensor $( ((TENSOR)) && echo yes || echo no)" >>"$OUT/provenance.txt"
+LADDER_KIND=refinement
+((IMAGE)) && LADDER_KIND="coarsening (the image at 1x to ${COARSEST}x its voxel size; the finest level is the image itself)"
+echo "generator: ${GEN[*]}; seed $SEED; dx $DX_MM mm, $LEVELS levels (ratio 2, $LADDER_KIND); lateral $LATERAL; tensor $( ((TENSOR)) && echo yes || echo no)" >>"$OUT/provenance.txt"
 echo "memory estimate: $ESTIMATE" >>"$OUT/provenance.txt"
 echo "column: $PROBE_COLUMN at every level (the coarsest lattice's); ladder generator args: ${LADDER_GEN[*]}" >>"$OUT/provenance.txt"
 
@@ -167,7 +196,7 @@ if [[ $GENERATOR == plates ]] && ((!HAS_COUNT)); then
   done
 else
   for ((k = LEVELS - 1; k >= 0; k--)); do
-    add_case "$(case_id $k)" "$k,$(level_dx $k)" "${LADDER_GEN[*]} --dx $(level_dx $k)mm" "$SPH_ARGS"
+    add_case "$(case_id $k)" "$k,$(level_dx $k)" "$(level_args $k)" "$SPH_ARGS"
   done
 fi
 run_cases || true
@@ -219,7 +248,7 @@ json_num() { [[ $1 =~ ^[-+]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][-+]?[0-9]+)?$ ]] && 
   echo "  \"sphdiff\": {\"path\": $(json_str "$SPHDIFF"), \"version\": $(json_str "$SPHDIFF_VERSION")},"
   echo "  \"generator_args\": $(json_str "${GEN[*]}"), \"generator\": \"$GENERATOR\", \"seed\": $(json_num "$SEED"),"
   echo "  \"column\": \"$PROBE_COLUMN\", \"ladder_generator_args\": $(json_str "${LADDER_GEN[*]}"),"
-  echo "  \"dx_mm\": $DX_MM, \"levels\": $LEVELS, \"ratio\": 2, \"lateral\": \"$LATERAL\", \"tensor\": $( ((TENSOR)) && echo true || echo false),"
+  echo "  \"dx_mm\": $DX_MM, \"levels\": $LEVELS, \"ratio\": 2, \"ladder_kind\": \"$( ((IMAGE)) && echo coarsening || echo refinement)\", \"lateral\": \"$LATERAL\", \"tensor\": $( ((TENSOR)) && echo true || echo false),"
   echo "  \"plate_count\": $( [[ -n ${COUNT:-} ]] && echo "$COUNT" || echo null),"
   echo "  \"memory_estimate\": $(json_str "$ESTIMATE"),"
   echo "  \"uncertainty\": \"Roache's grid convergence index on the finest level, GCI = Fs |t3 - t2| / (2^p - 1): Fs = 1.25 with the observed order when the three finest levels converge monotonically with 0.5 <= p <= 4, else (and with two levels) p = 1 assumed and Fs = 3\","
@@ -255,6 +284,7 @@ plot converge.gp "$OUT" "$OUT/figures" \
   echo "## Converged tau: ${GEN[*]}"
   echo
   echo "mkmedium: $MKMEDIUM_VERSION; sphdiff: $SPHDIFF_VERSION; seed $SEED; lateral $LATERAL; ratio 2; $(date -u +%Y-%m-%d)"
+  ((IMAGE)) && echo && echo "From successive 2x coarsenings of the image, not refinements: the finest level is the image itself, and t0 estimates what the image's tau would converge to were its voxels the geometry; it cannot see structure finer than a voxel."
   echo
   awk -F, -v cols=level,dx_mm,sites,n_open,porosity_open,tau_steady,steady_iterations,sphdiff_wall_s -v digits=5 -f "$EXAMPLES_DIR/lib/md_table.awk" "$OUT/converge.csv"
   echo

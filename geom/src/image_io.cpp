@@ -162,6 +162,33 @@ PoreImage crop(const PoreImage& im, const std::array<long, 3>& lo, const std::ar
   return out;
 }
 
+PoreImage coarsen(const PoreImage& im, int factor) {
+  if (factor < 1) throw std::invalid_argument("coarsen: the factor must be a whole number >= 1, got " + std::to_string(factor));
+  PoreImage out;
+  out.dim = im.dim;
+  for (std::size_t a = 0; a < std::size_t(im.dim); ++a) {
+    if (im.dims[a] % factor != 0)
+      throw std::invalid_argument(std::string("coarsen: the image's ") + "xyz"[a] + " extent " + std::to_string(im.dims[a]) +
+                                  " is not a multiple of " + std::to_string(factor) + " (crop it to one)");
+    out.dims[a] = im.dims[a] / factor;
+  }
+  if (im.dx) out.dx = *im.dx * factor;
+  const long fz = im.dim == 3 ? factor : 1;
+  const long block = long(factor) * factor * fz;
+  out.pore.resize(std::size_t(out.dims[0] * out.dims[1] * out.dims[2]));
+  for (long z = 0; z < out.dims[2]; ++z)
+    for (long y = 0; y < out.dims[1]; ++y)
+      for (long x = 0; x < out.dims[0]; ++x) {
+        long pore = 0;
+        for (long k = 0; k < fz; ++k)
+          for (long j = 0; j < factor; ++j)
+            for (long i = 0; i < factor; ++i)
+              pore += im.pore[std::size_t(x * factor + i + im.dims[0] * (y * factor + j + im.dims[1] * (z * fz + k)))] != 0;
+        out.pore[std::size_t(x + out.dims[0] * (y + out.dims[1] * z))] = 2 * pore >= block;
+      }
+  return out;
+}
+
 SolidMask columnMask(const PoreImage& im, double dx, int axis) {
   if (axis < 0 || axis >= im.dim)
     throw std::invalid_argument("axis: a " + std::to_string(im.dim) + "-D image has no axis " + "xyz"[axis < 0 ? 0 : axis]);

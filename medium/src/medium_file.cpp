@@ -176,10 +176,14 @@ vdb::BoolGrid::Ptr impliedFluidGrid(const Medium& m, const vdb::math::Transform:
   return boundary == 2 * std::size_t(kImpliedLayers) * cross ? fluid : nullptr;
 }
 
-vdb::MetaMap fileMetadata(const Medium& m) {
+// The active voxel counts of the grids go into the metadata: OpenVDB reads a truncated BoolGrid
+// without an error (the missing bytes become whatever the stream left), so the reader compares.
+vdb::MetaMap fileMetadata(const Medium& m, const vdb::GridPtrVec& grids) {
   const ParticleSet& p = m.particles;
   const MediumInfo& info = m.info;
   vdb::MetaMap meta;
+  for (const auto& g : grids)
+    if (g->isType<vdb::BoolGrid>()) meta.insertMeta(g->getName() + "_site_count", vdb::Int64Metadata(std::int64_t(g->activeVoxelCount())));
   meta.insertMeta("poresph_schema_version", vdb::Int32Metadata(kMediumSchemaVersion));
   meta.insertMeta("dimension", vdb::Int32Metadata(p.dim));
   meta.insertMeta("gradient_axis", vdb::Int32Metadata(p.axis));
@@ -384,7 +388,7 @@ void writeMedium(const std::string& path, const Medium& m) {
   const OutputTarget out = resolveOutput(path);
   if (!out.via_temp) {  // /dev/null or a FIFO: written through, as there is no file to read back
     try {
-      vdb::io::File(out.path).write(grids, fileMetadata(m));
+      vdb::io::File(out.path).write(grids, fileMetadata(m, grids));
     } catch (const std::exception& e) {
       fail(path, std::string("cannot write: ") + e.what());
     }
@@ -395,7 +399,7 @@ void writeMedium(const std::string& path, const Medium& m) {
   TempFileGuard guard(temp.string());
   try {
     vdb::io::File file(temp.string());
-    file.write(grids, fileMetadata(m));
+    file.write(grids, fileMetadata(m, grids));
     file.close();
   } catch (const std::exception& e) {
     std::error_code ignored;
@@ -412,7 +416,9 @@ void writeMedium(const std::string& path, const Medium& m) {
     try {
       vdb::io::File check(temp.string());
       check.open();
-      for (const auto& g : grids) check.readGrid(g->getName());
+      for (const auto& g : grids)
+        if (check.readGrid(g->getName())->activeVoxelCount() != g->activeVoxelCount())
+          throw std::runtime_error("grid " + g->getName() + " reads back with other voxels");
       check.close();
     } catch (const std::exception&) {
       problem = "the written file reads back incomplete (is the disk full?)";
@@ -709,15 +715,27 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
     fail(path, "grid 'fluid' is not part of schema version " + std::to_string(m.info.schema_version));
   if (points && lattice) fail(path, "has both grid 'particles' and grid 'fluid'; a medium stores its particles one way");
   if (!points && !lattice) fail(path, "grid 'particles' (or 'fluid') is missing");
+  // What the writer counted in each mask grid (schema 3): a truncated or damaged grid reads back
+  // with another count rather than an error.
+  auto expectSites = [&](const vdb::BoolGrid& grid) {
+    if (m.info.schema_version < 3) return;
+    const std::string key = grid.getName() + "_site_count";
+    const std::int64_t want = requireMeta<vdb::Int64Metadata>(*meta, path, key);
+    if (std::int64_t(grid.activeVoxelCount()) != want)
+      fail(path, "damaged or truncated: grid '" + grid.getName() + "' holds " + std::to_string(grid.activeVoxelCount()) +
+                     " sites, metadata '" + key + "' says " + std::to_string(want));
+  };
   const auto solid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kSolidGrid));
   if (!solid) fail(path, "grid 'solid' is not a BoolGrid");
   if (std::abs(solid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'solid' voxel size disagrees with dx");
   m.solid = readSolid(*solid, dims, p, path);
+  expectSites(*solid);
   if (lattice) {
     const auto fluid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(kFluidGrid));
     if (!fluid) fail(path, "grid 'fluid' is not a BoolGrid");
     if (std::abs(fluid->voxelSize()[0] - p.dx) > 1e-9 * p.dx) fail(path, "grid 'fluid' voxel size disagrees with dx");
     readFluid(*fluid, dims, p, path);
+    expectSites(*fluid);
   } else {
     const auto particles = vdb::gridPtrCast<vp::PointDataGrid>(file.readGrid(kParticleGrid));
     if (!particles) fail(path, "grid 'particles' is not a PointDataGrid");

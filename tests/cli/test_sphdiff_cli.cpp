@@ -219,7 +219,7 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
          });
        }},
       {"kindfloat", "", "kind", [&](const fs::path& p) {
-         good(p);
+         heterogeneous(p);
          tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) {
            auto grid = particleGrid(g);
            openvdb::points::dropAttribute(grid->tree(), "kind");
@@ -227,7 +227,7 @@ TEST(SphdiffCli, BadInputGivesOneLineExitTwoAndWritesNothing) {
          });
        }},
       {"noparticles", "", "particles", [&](const fs::path& p) {
-         good(p);
+         heterogeneous(p);
          tamper(p, [](openvdb::GridPtrVec& g, openvdb::MetaMap&) {
            auto old = particleGrid(g);
            auto empty = openvdb::points::PointDataGrid::create();
@@ -334,17 +334,31 @@ TEST(SphdiffCli, ReportThroughSymlinkAndToDevNull) {
 TEST(SphdiffCli, DamagedMediumIsRefusedInOneLineWithinSeconds) {
   const fs::path dir = freshDir("damaged");
   const fs::path medium = dir / "medium.vdb";
-  poresph::writeMedium(medium.string(), smallMedium());
-  const std::string good = slurp(medium);
+  // Both ways of storing the particles: the lattice medium's fluid mask, and a point list (D varies).
+  poresph::Medium listed = smallMedium();
+  listed.particles.diffusivity[5] = 0.5;
   std::vector<std::string> cases;
-  for (double keep : {0.1, 0.5, 0.9, 0.999}) cases.push_back(good.substr(0, std::size_t(keep * good.size())));
-  for (const char* field : {"generator_params", "lattice_dims", "particles", "kind"}) {
-    std::string bad = good;
-    const std::size_t at = bad.find(field);
-    ASSERT_NE(at, std::string::npos);
-    const std::uint32_t huge = 0x7ffffff0u;
-    std::memcpy(&bad[at - 4], &huge, 4);  // the length field before the name
-    cases.push_back(bad);
+  struct Stored {
+    poresph::Medium medium;
+    std::vector<const char*> fields;  // names whose length field is overwritten
+    bool lattice;
+  };
+  for (const auto& [m, fields, lattice] : {Stored{smallMedium(), {"generator_params", "lattice_dims", "fluid"}, true},
+                                           Stored{listed, {"particles", "kind"}, false}}) {
+    poresph::writeMedium(medium.string(), m);
+    const std::string good = slurp(medium);
+    // The last bytes of a lattice file hold no site (test_medium_file: such a cut reads as the same
+    // medium), so its cuts stop at 90 %.
+    for (double keep : {0.1, 0.5, 0.9, 0.999})
+      if (keep < 0.95 || !lattice) cases.push_back(good.substr(0, std::size_t(keep * good.size())));
+    for (const char* field : fields) {
+      std::string bad = good;
+      const std::size_t at = bad.find(field);
+      ASSERT_NE(at, std::string::npos) << field;
+      const std::uint32_t huge = 0x7ffffff0u;
+      std::memcpy(&bad[at - 4], &huge, 4);  // the length field before the name
+      cases.push_back(bad);
+    }
   }
   for (std::size_t c = 0; c < cases.size(); ++c) {
     { std::ofstream(medium, std::ios::binary | std::ios::trunc) << cases[c]; }

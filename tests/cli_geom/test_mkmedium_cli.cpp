@@ -403,6 +403,26 @@ TEST(MkmediumCli, ImageOfAGeneratedMediumGivesTheSameMedium) {
         ASSERT_EQ(c.solid.solid[c.solid.index(x, y, z)], m.solid.solid[m.solid.index(x + 2, y, z + 5)]);
 }
 
+// --coarsen 2 gives the 2 x 2 x 2 block majority (ties pore) at twice the voxel size, recorded.
+TEST(MkmediumCli, CoarsenedImageIsTheBlockMajorityAtTwiceTheSpacing) {
+  const std::string image = tmp("coarsen.npy"), out = tmp("coarsen.vdb");
+  auto pore = [](int x, int y, int z) { return (x * 7 + y * 3 + z * 5) % 4 != 0 || x == 0; };
+  writeNpy(image, "|u1", true, {8, 6, 10}, [&](int x, int y, int z) { return u8(pore(x, y, z)); });
+  const Result r = mkmedium("--image " + image + " --pore-value 1 --dx 0.1mm --coarsen 2 -q -o " + out);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium m = poresph::readMedium(out);
+  ASSERT_EQ(m.solid.dims, (std::array<int, 3>{4, 3, 5}));
+  EXPECT_DOUBLE_EQ(m.particles.dx, 2e-4);
+  for (int z = 0; z < 5; ++z)
+    for (int y = 0; y < 3; ++y)
+      for (int x = 0; x < 4; ++x) {
+        int n = 0;
+        for (int k = 0; k < 8; ++k) n += pore(2 * x + (k & 1), 2 * y + ((k >> 1) & 1), 2 * z + (k >> 2));
+        EXPECT_EQ(m.solid.solid[m.solid.index(x, y, z)], n >= 4 ? 0 : 1) << x << "," << y << "," << z;
+      }
+  EXPECT_NE(m.info.generator_params.find("\"coarsen\":2"), std::string::npos) << m.info.generator_params;
+}
+
 TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
   const std::string good = tmp("bad_good.npy");
   writeNpy(good, "|u1", false, {6, 6, 8}, [](int x, int, int) { return u8(x % 2); });
@@ -467,6 +487,10 @@ TEST(MkmediumCli, BadImageInputGivesOneLineAndWritesNothing) {
       {"--image " + short_raw + " --raw-dims 4,4,4 --dx 0.1mm --pore-value 1", "bytes"},
       {"--image " + short_raw + " --raw-dims 4,4,4 --raw-type u12 --dx 0.1mm --pore-value 1", "--raw-type"},
       {"--plates --pore-value 1", "--pore-value"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --coarsen 4", "not a multiple of 4"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --coarsen 0", "--coarsen"},
+      {"--image " + good + " --dx 0.1mm --pore-value 1 --coarsen 2x", "--coarsen"},
+      {"--plates --coarsen 2", "--coarsen"},
   };
   for (const auto& [args, expect] : cases) {
     const std::string out = tmp("bad_image_out.vdb");

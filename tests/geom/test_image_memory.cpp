@@ -80,3 +80,33 @@ TEST(PoreImage, RefusesNaNsShapesMissingRulesAndNoPoreNamingTheArgument) {
   EXPECT_NE(message([&] { g::poreImage(grey.data(), {'f', 8}, {2, 4}, {32, 8}, threshold, "img"); }).find("img: no voxel is pore"),
             std::string::npos);
 }
+
+// Each block of factor^dim voxels becomes one site, pore when at least half of it is pore; the
+// stated voxel size scales with it; a factor that does not divide an extent is refused.
+TEST(PoreImage, CoarsenTakesTheMajorityOfEachBlockTiesToPore) {
+  g::PoreImage im;
+  im.dim = 3;
+  im.dims = {4, 2, 2};
+  im.dx = 1e-5;
+  im.pore.assign(16, 0);
+  auto at = [&](long x, long y, long z) -> std::uint8_t& { return im.pore[std::size_t(x + 4 * (y + 2 * z))]; };
+  for (long i = 0; i < 4; ++i) at(i & 1, (i >> 1) & 1, 0) = 1;  // left block: 4 of 8 pore (a tie)
+  at(2, 0, 0) = at(3, 1, 1) = at(2, 1, 0) = 1;                     // right block: 3 of 8
+  const g::PoreImage c = g::coarsen(im, 2);
+  EXPECT_EQ(c.dims, (std::array<long, 3>{2, 1, 1}));
+  EXPECT_EQ(c.pore, (std::vector<std::uint8_t>{1, 0}));
+  ASSERT_TRUE(c.dx);
+  EXPECT_DOUBLE_EQ(*c.dx, 2e-5);
+  at(3, 0, 1) = 1;  // 4 of 8: a tie, pore
+  EXPECT_EQ(g::coarsen(im, 2).pore, (std::vector<std::uint8_t>{1, 1}));
+  EXPECT_EQ(g::coarsen(im, 1).pore, im.pore);
+  g::PoreImage flat;  // 2-D: blocks of factor^2
+  flat.dim = 2;
+  flat.dims = {3, 3, 1};
+  flat.pore = {1, 1, 0, 1, 0, 0, 0, 0, 1};
+  EXPECT_EQ(g::coarsen(flat, 3).pore, (std::vector<std::uint8_t>{0}));  // 4 of 9
+  flat.pore[8] = 0, flat.pore[5] = 1, flat.pore[4] = 1;
+  EXPECT_EQ(g::coarsen(flat, 3).pore, (std::vector<std::uint8_t>{1}));  // 5 of 9
+  EXPECT_THROW(g::coarsen(im, 3), std::invalid_argument);               // 4 is not a multiple of 3
+  EXPECT_THROW(g::coarsen(im, 0), std::invalid_argument);
+}

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <tuple>
 
 namespace fs = std::filesystem;
@@ -456,4 +457,35 @@ TEST(MediumFile, RefusesBadFluidMasks) {
                       grid = f;
                     }
                 }), "grid 'fluid' is not a BoolGrid");
+}
+
+// OpenVDB reads a truncated BoolGrid without an error; the site counts in the metadata make every
+// cut of a lattice medium's file either refused or (when only bytes past the grids' voxels are
+// lost) read as the very same medium.
+TEST(MediumFile, TruncatedLatticeFileIsRefusedOrReadsTheSameMedium) {
+  const Medium m = smallMedium(false);
+  const std::string path = tmpPath("truncate_good.vdb");
+  writeMedium(path, m);
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const Medium whole = readMedium(path);
+  const std::string cut = tmpPath("truncated.vdb");
+  int refused = 0, same = 0;
+  for (std::size_t keep = bytes.size() / 2; keep < bytes.size(); keep += 1 + (keep < bytes.size() - 200 ? 30 : 0)) {
+    std::ofstream(cut, std::ios::binary | std::ios::trunc).write(bytes.data(), std::streamsize(keep));
+    try {
+      const Medium r = readMedium(cut);
+      EXPECT_EQ(r.solid.solid, whole.solid.solid) << keep << " of " << bytes.size() << " bytes";
+      EXPECT_EQ(r.particles.position, whole.particles.position) << keep << " of " << bytes.size() << " bytes";
+      EXPECT_EQ(r.particles.kind, whole.particles.kind) << keep << " of " << bytes.size() << " bytes";
+      ++same;
+    } catch (const MediumError&) {
+      ++refused;
+    }
+  }
+  EXPECT_GT(refused, 0);
+  std::printf("truncations: %d refused, %d read as the same medium\n", refused, same);
 }

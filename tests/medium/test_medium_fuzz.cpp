@@ -26,9 +26,10 @@ namespace {
 
 constexpr std::size_t kMaxMessage = 300;
 
-// A 6x5x8 column with a few solid sites, varying D and three boundary layers at each end: every
-// grid, attribute and metadata kind of the schema is present, so damage can hit each of them.
-Medium fuzzMedium() {
+// A 6x5x8 column with a few solid sites and three boundary layers at each end; with varying D it
+// is stored as a point list (every attribute kind present), without as a lattice medium's fluid
+// mask, so damage can hit every grid, attribute and metadata kind of the schema.
+Medium fuzzMedium(bool varyD) {
   Medium m;
   ParticleSet& p = m.particles;
   p.dx = 1e-4;
@@ -42,7 +43,7 @@ Medium fuzzMedium() {
       for (int i = 0; i < 6; ++i) {
         if (k >= 0 && k < 8 && m.solid.solid[m.solid.index(i, j, k)]) continue;
         const Kind kind = k < 0 ? Kind::Inlet : k >= 8 ? Kind::Outlet : Kind::Fluid;
-        p.add({(i + 0.5) * p.dx, (j + 0.5) * p.dx, (k + 0.5) * p.dx}, 1e-12, kind == Kind::Fluid && i < 2 ? 0.5 : 1.0, kind);
+        p.add({(i + 0.5) * p.dx, (j + 0.5) * p.dx, (k + 0.5) * p.dx}, 1e-12, varyD && kind == Kind::Fluid && i < 2 ? 0.5 : 1.0, kind);
       }
   m.info.porosity = 235.0 / 240.0;
   m.info.porosity_open = m.info.porosity;
@@ -67,7 +68,7 @@ std::vector<std::string> damages(const std::string& good, unsigned seed, int cou
   std::mt19937 rng(seed);
   auto below = [&](std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng); };
   std::vector<std::size_t> lengthFields;
-  for (const char* name : {"generator_params", "lattice_dims", "porosity", "solid", "particles", "kind", "bool",
+  for (const char* name : {"generator_params", "lattice_dims", "porosity", "solid", "fluid", "particles", "kind", "bool",
                            "ptdataidx32_ptdataidx32", "vec3i", "string"})
     for (std::size_t at = good.find(name); at != std::string::npos; at = good.find(name, at + 1))
       if (at >= 4) lengthFields.push_back(at - 4);
@@ -115,13 +116,17 @@ TEST(MediumFuzz, RandomDamageIsReadOrRefusedInOneBoundedLine) {
   fs::remove_all(dir);
   fs::create_directories(dir);
   const std::string goodPath = (dir / "good.vdb").string();
-  writeMedium(goodPath, fuzzMedium());
-  const std::string good = readAll(goodPath);
-  fs::remove(goodPath);
-  ASSERT_GT(good.size(), 1000u);
+  std::vector<std::string> cases;
+  for (bool varyD : {true, false}) {
+    writeMedium(goodPath, fuzzMedium(varyD));
+    const std::string good = readAll(goodPath);
+    fs::remove(goodPath);
+    ASSERT_GT(good.size(), 1000u);
+    ASSERT_EQ(good.find("fluid") == std::string::npos, varyD) << "the lattice medium is stored as its fluid mask";
+    for (std::string& bad : damages(good, varyD ? 12 : 13, 150)) cases.push_back(std::move(bad));
+  }
 
   const std::string path = (dir / "damaged.vdb").string();
-  const auto cases = damages(good, 12, 300);
   int read = 0, refused = 0;
   for (std::size_t c = 0; c < cases.size(); ++c) {
     writeAll(path, cases[c]);

@@ -234,6 +234,10 @@ poresph::geom::PoreImage readImage(Options& o, std::optional<poresph::geom::Pore
     for (std::size_t a = 0; a < std::size_t(im.dim); ++a) lo[a] = (*io.crop)[a][0], hi[a] = (*io.crop)[a][1];
     im = poresph::geom::crop(im, lo, hi);
   }
+  if (io.coarsen > 1) {
+    im = poresph::geom::coarsen(im, io.coarsen);
+    o.dx *= io.coarsen;
+  }
   o.dim = im.dim;
   const int axis = io.axis < 0 ? im.dim - 1 : io.axis;
   if (axis >= im.dim) throw std::invalid_argument(std::string("axis: the image is 2-D and has no axis ") + "xyz"[axis]);
@@ -263,7 +267,9 @@ void imageColumn(const Options& o, const poresph::geom::PoreImage& im, bool dx_g
                        {"raw_type", io.format == "raw" ? json(io.raw_type_name) : json(nullptr)},
                        {"raw_endian", io.format == "raw" ? json(io.big_endian ? "big" : "little") : json(nullptr)},
                        {"rule", rule},
-                       {"dx_in_file", im.dx ? json(*im.dx) : json(nullptr)},
+                       {"dx_in_file", im.dx ? json(*im.dx / io.coarsen) : json(nullptr)},
+                       {"coarsen", io.coarsen},
+                       {"voxel_size", o.dx / io.coarsen},
                        {"dx_from", dx_given ? "--dx" : "the file's resolution tags"},
                        {"gradient_axis_of_image", std::string(1, "xyz"[axis])},
                        {"crop", crop},
@@ -272,7 +278,9 @@ void imageColumn(const Options& o, const poresph::geom::PoreImage& im, bool dx_g
   std::ostringstream t;
   t << "image " << io.path << " (" << io.format << ", " << im.dims[0] << " x " << im.dims[1];
   if (im.dim == 3) t << " x " << im.dims[2];
-  t << " voxels, gradient along its " << "xyz"[axis] << " axis)";
+  t << " voxels";
+  if (io.coarsen > 1) t << " after coarsening by " << io.coarsen;
+  t << ", gradient along its " << "xyz"[axis] << " axis)";
   b.summary = t.str();
 }
 

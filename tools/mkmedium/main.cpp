@@ -95,8 +95,8 @@ long parseCount(const std::string& text, const std::string& flag) {
 
 void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const std::string& image,
                        const std::string& raw_dims, const std::string& raw_type, const std::string& raw_endian,
-                       const std::string& axis, const std::string& crop, double pore_value, double threshold,
-                       bool pore_below, bool pore_above) {
+                       const std::string& axis, const std::string& crop, const std::string& coarsen,
+                       double pore_value, double threshold, bool pore_below, bool pore_above) {
   for (const char* flag : {"--size", "--porosity", "--periodic", "--seed"})
     if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": does not apply to --image (the image defines the medium)");
   if (image.empty()) throw BadInput("--image: give the image file");
@@ -153,6 +153,11 @@ void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const st
     io.crop = c;
     io.crop_axes = int(parts.size());
   }
+  if (!coarsen.empty()) {
+    const long f = parseCount(coarsen, "--coarsen");
+    if (f < 1 || f > 1024) throw BadInput("--coarsen: '" + coarsen + "' must be a whole number from 1 to 1024");
+    io.coarsen = int(f);
+  }
 }
 
 int run(int argc, char** argv) {
@@ -161,7 +166,7 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string(poresph::kVersion));
   Options o;
   bool spheres = false, plates = false, inline_ = false;
-  std::string image, raw_dims, raw_type = "u8", raw_endian = "little", axis, crop;
+  std::string image, raw_dims, raw_type = "u8", raw_endian = "little", axis, crop, coarsen;
   double pore_value = 0.0, threshold = 0.0;
   bool pore_below = false, pore_above = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
@@ -224,6 +229,9 @@ int run(int argc, char** argv) {
       app.add_flag("--pore-above", pore_above, "image: values above --threshold are pore"),
       app.add_option("--axis", axis, "image: the gradient axis x, y or z (default: the image's last axis)"),
       app.add_option("--crop", crop, "image: keep voxels X0:X1,Y0:Y1[,Z0:Z1] (end exclusive)"),
+      app.add_option("--coarsen", coarsen,
+                     "image: merge each block of N^dim voxels (after --crop) into one site of N voxel sizes, pore when at "
+                     "least half the block is (default 1)"),
       app.add_option("--raw-dims", raw_dims, "raw image: voxels X,Y[,Z] (x fastest in the file)"),
       app.add_option("--raw-type", raw_type, "raw image: u8, u16, i16, u32, i32, f32 or f64"),
       app.add_option("--raw-endian", raw_endian, "raw image: little or big")};
@@ -250,7 +258,7 @@ int run(int argc, char** argv) {
   only(inline_opts, Mode::Inline, "--inline");
   only(image_opts, Mode::Image, "--image");
   if (o.mode == Mode::Image) parseImageOptions(app, o.image, image, raw_dims, raw_type, raw_endian, axis, crop,
-                                               pore_value, threshold, pore_below, pore_above);
+                                               coarsen, pore_value, threshold, pore_below, pore_above);
 
   if (periodic == "none") o.periodic = mkmedium::Periodic::None;
   else if (periodic == "lateral") o.periodic = mkmedium::Periodic::Lateral;

@@ -30,6 +30,7 @@ struct ImageOptions {
   int axis = -1;                           ///< gradient axis of the image; -1: its last axis
   std::optional<std::array<std::array<long, 2>, 3>> crop;
   int crop_axes = 0;                       ///< ranges given in --crop (must match the image's dimension)
+  int coarsen = 1;                         ///< --coarsen: voxels per site along each axis
 };
 
 /// --periodic: which faces the shapes wrap across. Lateral: every axis but the gradient axis.

@@ -74,6 +74,16 @@ PoreImage readRaw(const std::string& path, const std::array<long, 3>& dims, RawT
 /// Keeps voxels [lo[a], hi[a]) of each axis (std::invalid_argument when outside the image or empty).
 PoreImage crop(const PoreImage& image, const std::array<long, 3>& lo, const std::array<long, 3>& hi);
 
+/// The image at `factor` times its voxel size: each block of factor^dim voxels becomes one, pore
+/// when at least half of the block is pore (a tie keeps a one-voxel throat open rather than
+/// closing it). A stated voxel size is multiplied by factor. std::invalid_argument when factor
+/// < 1 or does not divide every extent.
+///
+/// \code
+///   PoreImage half = coarsen(image, 2);   // 256^3 voxels of 10 um -> 128^3 of 20 um
+/// \endcode
+PoreImage coarsen(const PoreImage& image, int factor);
+
 /// The column's solid mask at spacing dx with the gradient along `axis`: the image's axes are
 /// permuted so that `axis` becomes the last one (mkmedium's gradient axis), the others keeping
 /// their order.
