@@ -217,7 +217,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--spheres --sphere-count 100000000",                      // months of DEM: refused up front
                       "--spheres --porosity 0.15",                               // below random close packing
                       "--inline --subvoxel maybe",                               // not on or off
-                      "--plates --size 4mm,4mm,6mm --subvoxel on",               // cut cells of circles and spheres only
+                      "--plates --size 4mm,4mm,6mm --periodic all --subvoxel on", // no apertures across the wrap
                       "--inline --periodic lateral --subvoxel on"));             // no apertures across the wrap
 
 // Hopeless or unreachable sphere columns are refused before the DEM runs, saying what is accepted.

@@ -85,6 +85,7 @@ void plates(Options& o, Built& b) {
   g::PlateMedium m = g::makePlateMedium(s);
   if (!m.warning.empty()) b.warnings.push_back(m.warning);
   b.mask = std::move(m.mask);
+  b.plates = std::move(m.plates);
   b.params["plates"] = {
       {"angle_deg", s.angle_deg},
       {"azimuth_deg", s.random_azimuth ? json("random") : json(s.azimuth_deg)},
@@ -96,11 +97,11 @@ void plates(Options& o, Built& b) {
       {"target_porosity", s.count > 0 ? json(nullptr) : json(s.target_porosity)},
       {"count_requested", s.count},
       {"max_count", s.max_count},
-      {"plates_drawn", m.plates.size()},
+      {"plates_drawn", b.plates.size()},
       {"plates_in_column", m.plates_in_column},
       {"porosity_voxel", m.porosity}};
   std::ostringstream t;
-  t << m.plates.size() << " plates drawn (" << m.plates_in_column << " reach into the column), tilt "
+  t << b.plates.size() << " plates drawn (" << m.plates_in_column << " reach into the column), tilt "
     << s.angle_deg << " deg, centres ";
   // Along periodic axes the centres fill exactly one period whatever --centres says.
   if (o.periodic == Periodic::All) t << "uniform in the periodic cell";
@@ -337,7 +338,7 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   // takes the cell's fluid volume and its pairs the apertures of the exact geometry.
   std::vector<double> phi;
   if (o.subvoxel) {
-    phi = g::cellFluidFractions(b.mask, o.dim, b.bodies);
+    phi = o.mode == Mode::Plates ? g::cellFluidFractions(b.mask, b.plates) : g::cellFluidFractions(b.mask, o.dim, b.bodies);
     c.cut_sites = g::cutCellMask(b.mask, phi);
   }
   const poresph::SolidMask& sites = c.sites(b);
@@ -353,7 +354,8 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   es.periodic = o.periodic_axes;
   c.medium = g::makeMedium(sites, c.fill, es);
   if (o.subvoxel) {
-    g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies);
+    if (o.mode == Mode::Plates) g::applySubvoxel(c.medium.particles, b.mask, phi, b.plates);
+    else g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies);
     // Porosities are the exact fluid volumes: every cell's, and the open particles'.
     double total = 0.0, open = 0.0;
     for (double f : phi) total += f;

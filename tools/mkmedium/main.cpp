@@ -186,7 +186,7 @@ int run(int argc, char** argv) {
   app.add_flag("--keep-closed", o.keep_closed, "keep closed pores in the particle set");
   app.add_option("--subvoxel", subvoxel,
                  "on: cut cells (particle volume = the cell's fluid fraction, pair apertures from the exact geometry; "
-                 "--inline and --spheres); off: the staircase (a site is pore when its centre is)")
+                 "--inline, --spheres and --plates); off: the staircase (a site is pore when its centre is)")
       ->capture_default_str();
   app.add_option("--stl", o.stl, "also write the solid surface as STL (millimetres)");
   app.add_flag("--stl-ascii", o.stl_ascii, "write the STL as text rather than binary");
@@ -261,9 +261,9 @@ int run(int argc, char** argv) {
 
   if (subvoxel != "on" && subvoxel != "off") throw BadInput("--subvoxel: '" + subvoxel + "' is not one of on, off");
   o.subvoxel = subvoxel == "on";
-  if (o.subvoxel && o.mode != Mode::Inline && o.mode != Mode::Spheres)
-    throw BadInput("--subvoxel on: available for --inline and --spheres (exact cut cells of circles and spheres); "
-                   "plates and images are voxelised as a staircase only");
+  if (o.subvoxel && o.mode == Mode::Image)
+    throw BadInput("--subvoxel on: available for --inline, --spheres and --plates (exact cut cells of the shapes); "
+                   "an image is voxelised as a staircase only");
   if (o.subvoxel && o.periodic != mkmedium::Periodic::None)
     throw BadInput("--subvoxel on: not with --periodic (the pair apertures are not computed across periodic faces)");
 

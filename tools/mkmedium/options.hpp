@@ -39,7 +39,7 @@ struct Options {
   Mode mode = Mode::Plates;
   std::string output, stl, preview, export_image;
   bool stl_ascii = false, keep_closed = false, quiet = false;
-  bool subvoxel = false;                 ///< --subvoxel on: cut cells (inline, spheres)
+  bool subvoxel = false;                 ///< --subvoxel on: cut cells (inline, spheres, plates)
   std::uint64_t seed = 1;
   int dim = 2;                           ///< inline only (--dim); the other modes are 3-D
   double dx = 0.0;                       ///< 0 until defaulted by the mode
@@ -64,6 +64,7 @@ struct Built {
   std::vector<std::string> warnings;
   std::optional<poresph::geom::PackResult> pack;  ///< --spheres: for the CSV beside the output
   std::vector<poresph::geom::Sphere> bodies;      ///< --inline, --spheres: the bodies, lattice coordinates
+  std::vector<poresph::geom::Cuboid> plates;      ///< --plates: every plate drawn, lattice coordinates
 };
 
 /// Builds the column of `o` (o is completed with the mode's defaults first). Mode::Image reads

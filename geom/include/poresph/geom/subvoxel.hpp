@@ -1,19 +1,22 @@
 #pragma once
 /// \file subvoxel.hpp
-/// Sub-voxel geometry of circles and spheres (mkmedium --subvoxel on; docs/GEOMETRY.md): the
-/// fluid fraction phi of every lattice cell and, per particle, the pair apertures of
-/// poresph/pair_aperture.hpp, from the exact cut volumes of cut_cell.hpp. Fluid particles then get
+/// Sub-voxel geometry of circles, spheres and plates (mkmedium --subvoxel on; docs/GEOMETRY.md):
+/// the fluid fraction phi of every lattice cell and, per particle, the pair apertures of
+/// poresph/pair_aperture.hpp, from the exact cut volumes of cut_cell.hpp (circles, spheres) and
+/// cuboid_union_volume.hpp (plates). Fluid particles then get
 /// V = phi dx^dim and the solver gives every pair the conductance of the fluid in the box between
 /// the two sites, so a surface is where it is, not where the site centres put it (docs/RESULTS.md
 /// section 5.2: the 2-D circle array within 0.4 % of the exact value at dx = 0.1 mm, against 4-10 %
-/// for the staircase). Overlapping bodies (DEM contacts) are subtracted once each and the fraction
-/// clamped at 0: exact for disjoint bodies, an overlap's volume counted twice otherwise.
+/// for the staircase). Overlapping spheres (DEM contacts) are subtracted once each and the fraction
+/// clamped at 0: exact for disjoint bodies, an overlap's volume counted twice otherwise. Plates
+/// are cut as a union: their overlaps count once.
 ///
 /// \code
 ///   std::vector<double> phi = poresph::geom::cellFluidFractions(mask, 2, circles);
 ///   poresph::SolidMask cut = poresph::geom::cutCellMask(mask, phi, 1e-3);   // flood-fill this
 ///   poresph::Medium m = poresph::geom::makeMedium(cut, poresph::geom::floodFill(cut, 2, 1), e);
 ///   poresph::geom::applySubvoxel(m.particles, mask, phi, circles);            // V and apertures
+///   // plates: cellFluidFractions(mask, plates), applySubvoxel(m.particles, mask, phi, plates)
 /// \endcode
 #include <vector>
 
@@ -40,5 +43,13 @@ SolidMask cutCellMask(const SolidMask& mask, const std::vector<double>& phi, dou
 /// std::invalid_argument when a fluid particle is not on a site of mask or phi has the wrong size.
 void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
                    const std::vector<Sphere>& bodies);
+
+/// The same for plates (3-D, gradient along z): each cell's and each pair box's solid is the
+/// volume of the union of the plates inside it (cuboidUnionBoxVolume), so overlaps count once.
+/// Plates are clipped at the column faces (no periodic images). Runs on the OpenMP threads.
+/// Throws std::invalid_argument when too many plates cut one box (kMaxCuboidsPerBox).
+std::vector<double> cellFluidFractions(const SolidMask& mask, const std::vector<Cuboid>& plates);
+void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
+                   const std::vector<Cuboid>& plates);
 
 }  // namespace poresph::geom
