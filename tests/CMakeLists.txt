@@ -22,7 +22,8 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 poresph_add_tests(medium poresph::medium OpenVDB::openvdb)
 poresph_add_tests(solver poresph::solver Eigen3::Eigen GSL::gsl)
 find_package(TIFF REQUIRED)  # the geom suites write their TIFF inputs with libtiff
-poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb TIFF::TIFF Eigen3::Eigen)
+find_package(CGAL REQUIRED)  # the plate cut cells are checked against CGAL's exact kernel
+poresph_add_tests(geom poresph::geom poresph::solver OpenVDB::openvdb TIFF::TIFF Eigen3::Eigen CGAL::CGAL)
 # Command-line suites drive the built tools; each folder has its own CMakeLists.txt.
 foreach(dir cli cli_geom install petsc python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
