@@ -68,6 +68,13 @@ Side side(const Polyhedron& p, const Halfspace& h) {
   return !outside ? Side::Inside : !inside ? Side::Outside : Side::Cut;
 }
 
+/// A monotone stand-in for atan2(y, x) over [0, 2 pi) (in [0, 4)): enough to sort by angle.
+double pseudoAngle(double x, double y) {
+  const double sum = std::abs(x) + std::abs(y);
+  const double r = sum > 0.0 ? x / sum : 1.0;
+  return y >= 0.0 ? 1.0 - r : 3.0 + r;
+}
+
 /// out = the part of p with h.n . x <= h.d, p being cut by the plane (Sutherland-Hodgman on
 /// every face, the cut closed by a new face). `cap` is scratch.
 void clip(const Polyhedron& p, const Halfspace& h, Polyhedron& out, std::vector<std::pair<double, Vec3>>& cap) {
@@ -109,7 +116,7 @@ void clip(const Polyhedron& p, const Halfspace& h, Polyhedron& out, std::vector<
   const Vec3 w = cross(h.n, u);
   for (auto& x : cap) {
     const Vec3 r{x.second[0] - c[0], x.second[1] - c[1], x.second[2] - c[2]};
-    x.first = std::atan2(dot(r, w), dot(r, u));
+    x.first = pseudoAngle(dot(r, u), dot(r, w));
   }
   std::sort(cap.begin(), cap.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   out.faces.push_back({h.n, h.d, out.verts.size(), cap.size()});
