@@ -13,6 +13,8 @@ add_executable(subvoxel_study helpers/subvoxel_study.cpp)
 target_link_libraries(subvoxel_study PRIVATE poresph::solver poresph::geom CLI11::CLI11)
 add_executable(subvoxel_cell helpers/subvoxel_cell.cpp)
 target_link_libraries(subvoxel_cell PRIVATE poresph::solver poresph::geom Eigen3::Eigen CLI11::CLI11)
+add_executable(plate_laminate helpers/plate_laminate.cpp)
+target_link_libraries(plate_laminate PRIVATE poresph::solver poresph::geom Eigen3::Eigen CLI11::CLI11)
 
 if(PORESPH_BUILD_TESTS AND TARGET mkmedium AND TARGET sphdiff)
   # The top level enables testing after this directory is added; enable it here too so these count.

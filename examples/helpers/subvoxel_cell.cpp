@@ -19,12 +19,10 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/Sparse>
 
 #include "poresph/geom/cut_cell.hpp"
 #include "poresph/geom/inline_array.hpp"
-#include "poresph/kernel.hpp"
+#include "cell_problem.hpp"
 
 namespace {
 using poresph::Vec3;
@@ -85,72 +83,26 @@ int main(int argc, char** argv) {
             const Vec3 x{(i + 0.5) * dx, (j + 0.5) * dx, dim == 3 ? (k + 0.5) * dx : 0.0};
             phi[at(i, j, k)] = t == "staircase" ? (cell.centreSolid(x) ? 0.0 : 1.0) : cell.fluid({i * dx, j * dx, k * dx});
           }
-      std::vector<long> unknown(sites, -1);
-      long nu = 0;
-      double vsum = 0.0;
-      for (std::size_t s = 0; s < sites; ++s)
-        if (phi[s] > floor_phi) unknown[s] = nu++, vsum += phi[s];
-      const poresph::CubicSpline kernel(dim, dx);
-      std::vector<Eigen::Triplet<double>> trip;
-      Eigen::VectorXd f = Eigen::VectorXd::Zero(nu);
-      struct Pair {
-        long a, b;
-        double g, dz;
-      };
-      std::vector<Pair> pairs;
-      double open = 0.0;  // sum over ordered pairs of G_open dz^2, G in units of dx^2d
-      for (int k = 0; k < nz; ++k)
-        for (int j = 0; j < N; ++j)
-          for (int i = 0; i < N; ++i)
-            for (int c = -1; c <= (dim == 3 ? 1 : 0); ++c)
-              for (int b = -1; b <= 1; ++b)
-                for (int a = -1; a <= 1; ++a) {
-                  if (dim == 2 && c != -1) continue;
-                  const int o[3] = {a, b, dim == 3 ? c : 0};
-                  if (o[0] == 0 && o[1] == 0 && o[2] == 0) continue;
-                  const double rr = dx * std::sqrt(double(o[0] * o[0] + o[1] * o[1] + o[2] * o[2]));
-                  const double F = kernel.F(rr), dz = o[dim - 1] * dx;
-                  open += 2.0 * F * dz * dz;
-                  const std::size_t si = at(i, j, k), sj = at(i + o[0], j + o[1], k + o[2]);
-                  const long ui = unknown[si], uj = unknown[sj];
-                  if (ui < 0 || uj < 0) continue;
-                  const double pi = phi[si], pj = phi[sj];
-                  double g = 0.0;
-                  if (t == "staircase" || t == "volume") g = pi * pj * 2.0 * F;
-                  else if (t == "volume_D") g = pi * pj * 4.0 * pi * pj / (pi + pj) * F;
-                  else if (t == "volume_invD") g = pi * pj * 4.0 / (pi + pj) * F;
-                  else if (t == "pairbox") {
-                    const int ij[3] = {i, j, k};
-                    Vec3 lo{0, 0, 0};
-                    for (int e = 0; e < dim; ++e) lo[e] = (o[e] == 0 ? ij[e] : std::min(ij[e], ij[e] + o[e]) + 0.5) * dx;
-                    g = cell.fluid(lo) * 2.0 * F;
-                  } else {
-                    std::fprintf(stderr, "treatment: unknown %s\n", t.c_str());
-                    return 2;
-                  }
-                  trip.emplace_back(ui, uj, -g);
-                  trip.emplace_back(ui, ui, g);
-                  f[ui] += g * dz;
-                  pairs.push_back({ui, uj, g, dz});
-                }
-      Eigen::SparseMatrix<double> K(nu, nu);
-      K.setFromTriplets(trip.begin(), trip.end());
-      // The constant is K's null space: f sums to zero, CG stays in its complement.
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower | Eigen::Upper> cg;
-      cg.setTolerance(1e-11);
-      cg.setMaxIterations(100000);
-      cg.compute(K);
-      Eigen::VectorXd chi = cg.solve(f);
-      // D_eff: sum over ordered pairs of G dz (dz + chi_j - chi_i) against the open sum.
-      double eff = 0.0;
-      for (const Pair& q : pairs) eff += q.g * q.dz * (q.dz + chi[q.b] - chi[q.a]);
-      // Sign: K chi = f with K = sum G (e_i - e_j) means chi_i - chi_j ~ -(x_i - x_j): chi = -x + ...
-      const double sigma = eff / open;
-      const double nm = vsum / double(sites), tau = nm / sigma;
+      if (t != "staircase" && t != "volume" && t != "volume_D" && t != "volume_invD" && t != "pairbox") {
+        std::fprintf(stderr, "treatment: unknown %s\n", t.c_str());
+        return 2;
+      }
+      const cell_problem::CellResult res = cell_problem::solveCell(
+          dim, {N, N, N}, phi, floor_phi, dim - 1,
+          [&](std::size_t si, std::size_t sj, const std::array<int, 3>& ijk, const std::array<int, 3>& o) {
+            const double pi = phi[si], pj = phi[sj];
+            if (t == "staircase" || t == "volume") return pi * pj;
+            if (t == "volume_D") return pi * pj * 2.0 * pi * pj / (pi + pj);
+            if (t == "volume_invD") return pi * pj * 2.0 / (pi + pj);
+            Vec3 lo{0, 0, 0};
+            for (int e = 0; e < dim; ++e) lo[e] = (o[e] == 0 ? ijk[e] : std::min(ijk[e], ijk[e] + o[e]) + 0.5) * dx;
+            return cell.fluid(lo);
+          });
+      const double sigma = res.sigma, nm = res.porosity, tau = res.tau;
       const double ref = dim == 2 ? poresph::geom::squareArrayTortuosity(n) : 0.0;
       const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::printf("%d,%s,%.4f,%d,%.2f,%.5f,%.5f,%.5f,%.5f,%.3f,%ld,%ld,%.2f\n", dim, t.c_str(), n, N, r / dx, nm, sigma,
-                  tau, ref, ref > 0 ? 100 * (tau / ref - 1) : 0.0, long(cg.iterations()), nu, secs);
+                  tau, ref, ref > 0 ? 100 * (tau / ref - 1) : 0.0, res.iterations, res.unknowns, secs);
       std::fflush(stdout);
     }
 }
