@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <string>
 
 #include "poresph/geom/cut_cell.hpp"
 #include "poresph/geom/cuboid_union_volume.hpp"
