@@ -244,17 +244,28 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
 
 template <class Weight>
 std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
+  // Each plane's sum over its sites in order, in any thread, then the planes in order: the same
+  // value whatever the thread count.
   const double dx = particles_->dx;
-  std::array<double, 3> sum{0, 0, 0};
-  for (long s = long(begin_); s < long(end_); ++s) {
-    if (diag_[s] < 0.0) continue;
-    const bool face = grid_->imagesAny() && grid_->onImageFace(s);
-    for (std::size_t k = 0; k < nbr_.size(); ++k) {
-      const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
-      const double u = weight(s, j, k);
-      for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+  const long plane = dims_[0] * dims_[1], nz = dims_[2];
+  std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
+#pragma omp parallel for num_threads(threadsFor(end_ - begin_, threads_)) schedule(static)
+  for (long z = 0; z < nz; ++z) {
+    std::array<double, 3>& sum = part[std::size_t(z)];
+    const long s0 = std::max(long(begin_), z * plane), s1 = std::min(long(end_), (z + 1) * plane);
+    for (long s = s0; s < s1; ++s) {
+      if (diag_[s] < 0.0) continue;
+      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+      for (std::size_t k = 0; k < nbr_.size(); ++k) {
+        const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
+        const double u = weight(s, j, k);
+        for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+      }
     }
   }
+  std::array<double, 3> sum{0, 0, 0};
+  for (const auto& p : part)
+    for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += p[std::size_t(b)];
   for (double& v : sum) v *= grid_->volume;
   return sum;
 }

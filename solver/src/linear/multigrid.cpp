@@ -256,7 +256,7 @@ void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, V
 
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
 /// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch (float:
-/// an estimate needs no more).
+/// an estimate needs no more). Each iterate is D-normalised, so x^T D x = 1 after the first.
 template <class Apply, class Diag, class Active>
 double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXf& x, Eigen::VectorXf& y, std::size_t lo,
                     std::size_t hi, int threads) {
@@ -269,19 +269,23 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXf& x,
   double lambda = 0.0;
   Team(threads).run([&](const Member& m) {
     const auto [i0, i1] = m.range(lo, hi);
+    double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; });
     for (int it = 0; it < 12; ++it) {
       A(m, x, y);  // y = K x (0 off the active entries)
       const double xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
-      const double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; });
       if (m.leader()) lambda = xKx / xDx;
-      for (std::size_t i = i0; i < i1; ++i)
-        if (active(i)) y[long(i)] = float(double(y[long(i)]) / diag(i));
-      m.sync();
-      const double yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(y[long(i)]) * double(y[long(i)]) : 0.0; });
+      // y <- D^{-1} y and its D-norm in one pass (each entry is written by the one member that sums it).
+      const double yDy = m.sum(lo, hi, [&](std::size_t i) {
+        if (!active(i)) return 0.0;
+        const double yi = double(y[long(i)]) / diag(i);
+        y[long(i)] = float(yi);
+        return diag(i) * yi * yi;
+      });
       if (!(yDy > 0.0)) break;
-      const double scale = 1.0 / std::sqrt(yDy);
-      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = float(scale * double(y[long(i)]));
+      const float scale = float(1.0 / std::sqrt(yDy));
+      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
       m.sync();
+      xDx = 1.0;
     }
   });
   return std::min(2.0, 1.1 * lambda);
