@@ -18,7 +18,7 @@
 
 #include "common/parallel.hpp"
 #include "common/team.hpp"
-#include "linear/shifted_product.hpp"
+#include "linear/sliced_matrix.hpp"
 
 namespace poresph::detail {
 
@@ -170,7 +170,7 @@ std::array<long, 3> coarser(const std::array<long, 3>& g) { return {(g[0] + 1) /
 }  // namespace
 
 struct LatticeMultigrid::Level {
-  FloatMatrix K;                      // Galerkin P^T K P, stored in float
+  SlicedMatrix K;                     // Galerkin P^T K P, stored in float
   RowMatrix K_direct;                 // the same in double, kept on the coarsest level only (its direct solve)
   Eigen::VectorXf mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
   std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
@@ -184,7 +184,10 @@ struct LatticeMultigrid::Level {
   /// y = gamma base + delta (a mass + s K) x, base = y when null; every team member its piece, then a sync.
   void apply(const Member& m, const Eigen::VectorXf& x, Eigen::VectorXf& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXf* base = nullptr) const {
-    shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
+    const auto [c0, c1] = m.range(0, K.slices(), SlicedMatrix::kLanes);
+    slicedProduct(K, mass.data(), x.data(), y.data(), base ? base->data() : y.data(), float(a), float(s), float(gamma),
+                  float(delta), c0, c1);
+    m.sync();
   }
 };
 
@@ -333,7 +336,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
   RowMatrix finer;
   auto store = [&](Level& L, RowMatrix& K, bool coarsest) {
     L.kdiag = K.diagonal().cast<float>();
-    L.K = K.cast<float>();
+    L.K = SlicedMatrix(K);
     if (coarsest)
       L.K_direct = std::move(K);
     else

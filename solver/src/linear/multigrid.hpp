@@ -6,7 +6,7 @@
 //    inside a block never shares a coarse unknown with the pore beyond it).
 //  - Coarse operators: Galerkin P^T K P and P^T P (the mass, diagonal) with P piecewise
 //    constant, built straight from the fine couplings, so the fine matrix is never assembled;
-//    stored as Eigen sparse matrices in float. The shift (a, s) only combines them, so changing the step
+//    stored in float in sliced ELLPACK (sliced_matrix.hpp). The shift (a, s) only combines them, so changing the step
 //    size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
 //    from 12 power iterations times 1.1 on the fine level, the Gershgorin bound 2 below; the same
