@@ -127,6 +127,10 @@ RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
     const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
     std::vector<int> pos(nc, -1);
     std::vector<std::pair<int, double>> row;
+    // A coarse row couples to at most the 27 blocks around its own, more only where blocks split
+    // into pieces: reserving that saves the copies of growing (untouched capacity costs no memory).
+    cols[id].reserve(27 * (nc * (id + 1) / n - nc * id / n));
+    vals[id].reserve(cols[id].capacity());
     for (std::size_t I = nc * id / n; I < nc * (id + 1) / n; ++I) {
       row.clear();
       for (std::int64_t q = ag.start[I]; q < ag.start[I + 1]; ++q)
