@@ -33,27 +33,17 @@ struct Coef {
   T a, s, gamma, delta, w1, w2, w3;
 };
 
-// 3-D: c = row (y, z); n/s = y -+ 1; b/t = z -+ 1; nb, nt, sb, st the four diagonal rows.
-// T: the state, diagonal and arithmetic (double for CG, float for the multigrid's smoother); B: base.
-template <class T, class B>
-PORESPH_OP_CLONES void row3(const T* __restrict c, const T* __restrict n, const T* __restrict s,
-                            const T* __restrict b, const T* __restrict t, const T* __restrict nb,
-                            const T* __restrict nt, const T* __restrict sb, const T* __restrict st,
-                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
-  // base is read only when gamma != 0, decided outside the loop: a load under a condition
-  // would keep the loop scalar on AVX2 (so does a select under -ftrapping-math: solver/CMakeLists.txt).
-  auto ax = [&](long x) {
-    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
-    const T edge = ((n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1])) + ((b[x - 1] + b[x + 1]) + (t[x - 1] + t[x + 1])) +
-                   ((nb[x] + nt[x]) + (sb[x] + st[x]));
-    const T corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
-    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
-    return k.delta * (k.a * c[x] + k.s * kx);
-  };
-  if (k.gamma != T(0)) {
+// y[x] = gamma base[x] + ax(x) on the dynamic sites of [x0, x1), 0 elsewhere. base is read only
+// when gamma != 0, decided outside the loop: a load under a condition would keep the loop scalar
+// on AVX2 (so does the select under -ftrapping-math: solver/CMakeLists.txt). Inlined into each
+// clone, so it vectorises for the clone's target.
+template <class T, class B, class Ax>
+[[gnu::always_inline]] inline void storeRow(const T* __restrict dg, const B* base, T* y, T gamma, long x0, long x1,
+                                            Ax&& ax) {
+  if (gamma != T(0)) {
 #pragma omp simd
     for (long x = x0; x < x1; ++x) {
-      const T v = k.gamma * T(base[x]) + ax(x);
+      const T v = gamma * T(base[x]) + ax(x);
       y[x] = dg[x] < T(0) ? T(0) : v;
     }
   } else {
@@ -65,6 +55,24 @@ PORESPH_OP_CLONES void row3(const T* __restrict c, const T* __restrict n, const 
   }
 }
 
+// 3-D: c = row (y, z); n/s = y -+ 1; b/t = z -+ 1; nb, nt, sb, st the four diagonal rows.
+// T: the state, diagonal and arithmetic (double for CG, float for the multigrid's smoother); B: base.
+template <class T, class B>
+PORESPH_OP_CLONES void row3(const T* __restrict c, const T* __restrict n, const T* __restrict s,
+                            const T* __restrict b, const T* __restrict t, const T* __restrict nb,
+                            const T* __restrict nt, const T* __restrict sb, const T* __restrict st,
+                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
+  auto ax = [&](long x) {
+    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
+    const T edge = ((n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1])) + ((b[x - 1] + b[x + 1]) + (t[x - 1] + t[x + 1])) +
+                   ((nb[x] + nt[x]) + (sb[x] + st[x]));
+    const T corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
+    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
+    return k.delta * (k.a * c[x] + k.s * kx);
+  };
+  storeRow(dg, base, y, k.gamma, x0, x1, ax);
+}
+
 template <class T, class B>
 PORESPH_OP_CLONES void row2(const T* __restrict c, const T* __restrict n, const T* __restrict s,
                             const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
@@ -74,19 +82,7 @@ PORESPH_OP_CLONES void row2(const T* __restrict c, const T* __restrict n, const 
     const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * diagonal);
     return k.delta * (k.a * c[x] + k.s * kx);
   };
-  if (k.gamma != T(0)) {
-#pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const T v = k.gamma * T(base[x]) + ax(x);
-      y[x] = dg[x] < T(0) ? T(0) : v;
-    }
-  } else {
-#pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const T v = ax(x);
-      y[x] = dg[x] < T(0) ? T(0) : v;
-    }
-  }
+  storeRow(dg, base, y, k.gamma, x0, x1, ax);
 }
 
 }  // namespace
