@@ -437,8 +437,19 @@ void LatticeMultigrid::setShift(double a, double s) {
   }
   if (coarse_.empty()) return;
   Level& C = *coarse_.back();
+  // A tiny positive a only pins the constants of a singular K (the tensor's periodic cell): there
+  // the exact coarse solve would multiply the null-space part of its right-hand side, float
+  // rounding from the finer levels, by 1 / a, and the cycle's float sweeps would drown in it.
+  // The coarsest shift is kept at least 1e-3 of K's mean diagonal per mass, which moves only modes
+  // far below its smallest nonzero eigenvalue; a = 0 (a nonsingular K) is left alone.
+  double kd = 0.0, mass = 0.0;
+  for (long i = 0; i < C.kdiag.size(); ++i) {
+    kd += double(C.kdiag[i]);
+    mass += double(C.mass[i]);
+  }
+  const double coarsest_a = a > 0.0 ? std::max(a, 1e-3 * s * kd / mass) : 0.0;
   Eigen::SparseMatrix<double> A = s * C.K_direct;
-  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * double(C.mass[i]);
+  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += coarsest_a * double(C.mass[i]);
   C.direct = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(A);
   if (C.direct->info() != Eigen::Success)
     throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
