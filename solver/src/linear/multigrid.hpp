@@ -17,7 +17,8 @@
 //    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
 //    Measured on porous columns: a V-cycle needs 31 CG iterations at 100^3 sites and grows with
 //    size; this W-cycle 15.
-//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT.
+//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT in double; a tiny positive
+//    a (pinning a singular K's constants) is raised there to 1e-3 of the mean diagonal per mass.
 // Precision: the cycle runs in float (a float copy of the fine diagonal, float vectors, float coarse
 // operators; the coarsest factorisation in double), which halves its memory traffic; CG around it
 // stays in double, so the solution converges to the same tolerance. The cycle is therefore
