@@ -366,7 +366,7 @@ TEST(SphdiffCli, DamagedMediumIsRefusedInOneLineWithinSeconds) {
                                 "timeout -s KILL 30");
     EXPECT_EQ(r.status, 2) << "case " << c << ": " << r.err;
     EXPECT_EQ(lines(r.err), 1) << "case " << c << ": " << r.err;
-    EXPECT_LE(r.err.size(), 330u) << "case " << c;
+    EXPECT_LE(r.err.size(), medium.string().size() + 290u) << "case " << c;  // the path, then at most about 270
     EXPECT_NE(r.err.find(medium.string()), std::string::npos) << "case " << c << ": " << r.err;
     EXPECT_TRUE(otherFiles(dir, {"medium.vdb"}).empty()) << "case " << c << ": wrote output";
   }

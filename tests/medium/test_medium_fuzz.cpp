@@ -24,7 +24,9 @@ using namespace poresph;
 
 namespace {
 
-constexpr std::size_t kMaxMessage = 300;
+// Beyond the path it names: the reader cuts what follows to 240 characters, plus ": damaged: "
+// and "...". (A fixed total would depend on where the build tree lives.)
+constexpr std::size_t kMaxAfterPath = 260;
 
 // A 6x5x8 column with a few solid sites and three boundary layers at each end; with varying D it
 // is stored as a point list (every attribute kind present), without as a lattice medium's fluid
@@ -100,7 +102,7 @@ int readInChild(const std::string& path) {
     const std::string msg = e.what();
     bool printable = true;
     for (unsigned char ch : msg) printable = printable && ch >= 0x20 && ch < 0x7f;
-    if (msg.size() <= kMaxMessage && printable && msg.rfind(path, 0) == 0) return 1;
+    if (msg.size() <= path.size() + kMaxAfterPath && printable && msg.rfind(path, 0) == 0) return 1;
     std::fprintf(stderr, "bad message (%zu chars): %.400s\n", msg.size(), msg.c_str());
     return 2;
   } catch (const std::exception& e) {
