@@ -89,6 +89,16 @@ void expectSameTau(const ParticleSet& p, const poresph::SteadySettings& s, const
   EXPECT_EQ(r.stats.split[0] * r.stats.split[1] * r.stats.split[2], session->size());
   EXPECT_EQ(r.stats.ksp_type, "cg");
   EXPECT_EQ(r.stats.pc_type, "hypre");  // Debian's PETSc has hypre: BoomerAMG
+  EXPECT_NE(r.stats.engine_options.find("-pc_hypre_boomeramg_coarsen_type HMIS"), std::string::npos);
+  // Rows for the unknowns alone: fewer than the box's sites (solid and held sites have none).
+  EXPECT_GT(r.stats.unknowns, 0);
+  EXPECT_LT(r.stats.unknowns, r.stats.grid[0] * r.stats.grid[1] * r.stats.grid[2]) << what;
+}
+
+bool optionSet(const char* name) {
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, nullptr, name, &set);
+  return set == PETSC_TRUE;
 }
 
 TEST(PetscSteady, DeadEndsAndClosedPoresBetweenWalls) {
@@ -147,7 +157,29 @@ TEST(PetscSteady, GamgGivesTheSameTau) {
   const poresph::SteadyResult petsc = poresph::solveSteady(p, s);
   PetscOptionsClearValue(nullptr, "-pc_type");
   EXPECT_EQ(solver.stats().pc_type, "gamg");
+  EXPECT_EQ(solver.stats().engine_options, "") << "BoomerAMG's settings are not set for GAMG";
+  EXPECT_FALSE(optionSet("-pc_hypre_boomeramg_agg_nl"));
   EXPECT_NEAR(petsc.tau / builtin.tau - 1.0, 0.0, kAgree);
+}
+
+TEST(PetscSteady, GivenBoomerAmgOptionsWinAndTheEnginesAreCleared) {
+  const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, speckle);
+  poresph::SteadySettings s = steady({false, false, false}, {false, false, false});
+  const poresph::SteadyResult builtin = poresph::solveSteady(p, s);
+  PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_coarsen_type", "PMIS");
+  {
+    poresph::petsc::PetscSolver solver;
+    s.solver = &solver;
+    const poresph::SteadyResult petsc = poresph::solveSteady(p, s);
+    const std::string& engine = solver.stats().engine_options;
+    EXPECT_EQ(engine.find("coarsen_type"), std::string::npos) << engine;
+    EXPECT_NE(engine.find("-pc_hypre_boomeramg_agg_nl 1"), std::string::npos) << engine;
+    EXPECT_TRUE(optionSet("-pc_hypre_boomeramg_agg_nl")) << "in force while the solver lives";
+    EXPECT_NEAR(petsc.tau / builtin.tau - 1.0, 0.0, kAgree);
+  }
+  EXPECT_FALSE(optionSet("-pc_hypre_boomeramg_agg_nl")) << "the engine's settings go with its solver";
+  EXPECT_TRUE(optionSet("-pc_hypre_boomeramg_coarsen_type")) << "a given option stays";
+  PetscOptionsClearValue(nullptr, "-pc_hypre_boomeramg_coarsen_type");
 }
 
 TEST(PetscSteady, OffLatticeSetsAreRefused) {

@@ -2,9 +2,9 @@
 // (docs/PERFORMANCE.md, "PETSc engine"), run under mpirun; every rank builds the column.
 //
 //   mpirun -np 2 bench_petsc sites=128 threads=1 tol=1e-10 builtin=0|1
-//       solveSteady with poresph::petsc::PetscSolver (CG + GAMG unless PETSC_OPTIONS says other),
+//       solveSteady with poresph::petsc::PetscSolver (CG + BoomerAMG unless PETSC_OPTIONS says other),
 //       timed; builtin=1 first runs the built-in solver in the same process (on one rank) for the
-//       wall-time ratio and the tau difference. Prints iterations, the phases' wall times, peak
+//       wall and CPU time ratios and the tau difference. Prints iterations, the phases' wall times, CPU time, peak
 //       resident memory per rank (max over ranks) and per open particle per rank.
 #include <mpi.h>
 
@@ -39,21 +39,28 @@ int run(const Args& a, const poresph::petsc::Session& session) {
   s.threads = int(get(a, "threads", 1));
   s.tolerance = get(a, "tol", s.tolerance);
   poresph::SteadyResult builtin;
+  double builtin_cpu = 0.0;
   if (get(a, "builtin", 0) != 0) {
     if (session.size() != 1) throw std::invalid_argument("builtin=1 compares on one rank: run with -np 1");
+    const double c0 = cpuSeconds();
     builtin = poresph::solveSteady(set, s);
-    std::printf("builtin %d^3 threads=%d: tau_ss = %.9f, %d CG iterations, wall %.3f s (connectivity %.3f, set-up "
-                "%.3f, solve %.3f, flux %.3f), peak RSS %.1f MB\n",
-                n, s.threads, builtin.tau, builtin.iterations, builtin.wall_seconds, builtin.connectivity_seconds,
-                builtin.setup_seconds, builtin.solve_seconds, builtin.flux_seconds, peakRssBytes() / 1e6);
+    builtin_cpu = cpuSeconds() - c0;
+    std::printf("builtin %d^3 threads=%d: tau_ss = %.9f, %d CG iterations, wall %.3f s, CPU %.3f s (connectivity "
+                "%.3f, set-up %.3f, solve %.3f, flux %.3f), peak RSS %.1f MB\n",
+                n, s.threads, builtin.tau, builtin.iterations, builtin.wall_seconds, builtin_cpu,
+                builtin.connectivity_seconds, builtin.setup_seconds, builtin.solve_seconds, builtin.flux_seconds,
+                peakRssBytes() / 1e6);
   }
   const double rss_set = maxOverRanks(peakRssBytes());
   poresph::petsc::PetscSolver solver;
   s.solver = &solver;
   MPI_Barrier(MPI_COMM_WORLD);
   const auto t0 = Clock::now();
+  const double c0 = cpuSeconds();
   const poresph::SteadyResult r = poresph::solveSteady(set, s);
-  const double wall = maxOverRanks(seconds(t0));
+  const double cpu = cpuSeconds() - c0, wall = maxOverRanks(seconds(t0)), cpu_max = maxOverRanks(cpu);
+  double cpu_sum = cpu;
+  MPI_Allreduce(&cpu, &cpu_sum, 1, MPI_DOUBLE, MPI_SUM, MPI_COMM_WORLD);
   const double rss = maxOverRanks(peakRssBytes());
   const poresph::petsc::PetscSolveStats& st = solver.stats();
   if (lead) {
@@ -61,14 +68,17 @@ int run(const Args& a, const poresph::petsc::Session& session) {
                 "iterations (%s), residual %.2e\n",
                 n, st.ranks, st.split[0], st.split[1], st.split[2], s.threads, st.ksp_type.c_str(), st.pc_type.c_str(),
                 s.tolerance, r.tau, r.porosity_open, r.iterations, st.converged_reason.c_str(), r.residual);
-    std::printf("  wall %.3f s: connectivity %.3f, assembly %.3f, PETSc set-up %.3f, solve %.3f, flux %.3f\n", wall,
-                r.connectivity_seconds, st.assembly_seconds, st.setup_seconds, st.solve_seconds, r.flux_seconds);
+    std::printf("  wall %.3f s: connectivity %.3f, assembly %.3f, PETSc set-up %.3f, solve %.3f, flux %.3f; CPU %.3f s "
+                "on the busiest rank, %.3f s over all ranks\n",
+                wall, r.connectivity_seconds, st.assembly_seconds, st.setup_seconds, st.solve_seconds, r.flux_seconds,
+                cpu_max, cpu_sum);
+    std::printf("  unknowns %lld; engine options: %s\n", st.unknowns, st.engine_options.c_str());
     std::printf("  peak RSS per rank %.1f MB (%.1f MB before the PETSc solve); %.0f bytes per open particle per rank, "
                 "%.0f of them PETSc's\n",
                 rss / 1e6, rss_set / 1e6, rss / (double(open) / st.ranks), (rss - rss_set) / (double(open) / st.ranks));
     if (builtin.iterations > 0)
-      std::printf("  builtin / petsc wall %.3f; tau relative difference %.2e\n", builtin.wall_seconds / wall,
-                  r.tau / builtin.tau - 1.0);
+      std::printf("  petsc / builtin wall %.2f, CPU %.2f; tau relative difference %.2e\n", wall / builtin.wall_seconds,
+                  cpu / builtin_cpu, r.tau / builtin.tau - 1.0);
   }
   return 0;
 }

@@ -86,6 +86,7 @@ nlohmann::json Engine::report() const {
     j["petsc_options"] = petsc_options_;
     j["ksp_type"] = s.ksp_type;
     j["pc_type"] = s.pc_type;
+    j["engine_options"] = s.engine_options;
     j["grid"] = s.grid;
     j["ranks_per_axis"] = s.split;
     j["unknowns"] = s.unknowns;

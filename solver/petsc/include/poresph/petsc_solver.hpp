@@ -1,15 +1,17 @@
 #pragma once
 /// \file petsc_solver.hpp
 /// The lattice operator's systems (shift I + K) x = f (poresph/system_solver.hpp) on PETSc,
-/// distributed over the ranks of PETSC_COMM_WORLD: a DMDA over the lattice box (one site per grid
-/// point, box stencil of width 1, periodic along the wrapped axes), the matrix assembled row by
-/// row from the lattice operator's own couplings (MatSetValuesStencil; sites that are not
-/// unknowns get an identity row and a zero right-hand side), CG with hypre's BoomerAMG by default
-/// (GAMG when PETSc has no hypre), stopping at
-/// the built-in rule ||f - A x|| <= tolerance ||f|| on the unpreconditioned residual. PETSc
-/// options (-ksp_type, -pc_type gamg, -ksp_rtol, ...) override those defaults. Every rank holds
-/// the whole discretisation and gets the whole solution back, so what follows the solve (fluxes,
-/// tau) is the built-in code on every rank. Collective: every rank calls solve() alike.
+/// distributed over the ranks of PETSC_COMM_WORLD. The unknowns (the operator's dynamic sites)
+/// are the matrix's rows: a DMDA's split of the lattice box says which rank owns which sites, and
+/// each rank's rows are the unknowns in its box. The rows are the lattice operator's own couplings
+/// (across wrapped and mirrored faces too), handed to PETSc as CSR arrays without a copy
+/// (MatCreateMPIAIJWithSplitArrays). CG with hypre's BoomerAMG by default (HMIS, one aggressive
+/// level, ext+i interpolation: PetscSolveStats::engine_options; GAMG when PETSc has no hypre),
+/// stopping at the built-in rule ||f - A x|| <= tolerance ||f|| on the unpreconditioned residual.
+/// PETSc options (-ksp_type, -pc_type gamg, -ksp_rtol, -pc_hypre_boomeramg_*, ...) override those
+/// defaults. Every rank holds the whole discretisation and gets the whole solution back, so what
+/// follows the solve (fluxes, tau) is the built-in code on every rank. Collective: every rank
+/// calls solve() alike.
 ///
 /// \code
 ///   poresph::petsc::Session session;                 // petsc_session.hpp
@@ -32,8 +34,9 @@ struct PetscSolveStats {
   int ranks = 1;
   std::array<long long, 3> grid{1, 1, 1};   ///< DMDA points per axis (the lattice box without padding)
   std::array<int, 3> split{1, 1, 1};        ///< ranks per axis
-  long long unknowns = 0;                   ///< open fluid sites (the rest are identity rows)
+  long long unknowns = 0;                   ///< the matrix's rows: the open fluid sites
   std::string ksp_type, pc_type;
+  std::string engine_options;               ///< the engine's BoomerAMG settings in force ("-name value ..."; given options win)
   int iterations = 0;                       ///< of the last solve
   int total_iterations = 0;                 ///< over every solve since construction
   std::string converged_reason;             ///< PETSc's KSPConvergedReason, e.g. CONVERGED_RTOL
