@@ -117,12 +117,35 @@ TEST(SphdiffEngine, BadPetscInputExitsTwoOnEveryRankWithOneLineAndNoReport) {
     EXPECT_NE(r.err.find("sphdiff: error:"), std::string::npos) << opts;
     EXPECT_FALSE(fs::exists(report)) << opts;
   }
+  // -options_left: PETSc lists the unused options at the end instead of a refusal.
+  const RunResult left = sphdiff(dir, 2, m + " --steady-only --engine petsc --report " + report +
+                                             " --petsc-options '-options_left -ksp_rtoll 1e-8'");
+  EXPECT_EQ(left.status, 0) << left.err;
+  EXPECT_NE(left.out.find("ksp_rtoll"), std::string::npos) << "PETSc names the unused option:\n" << left.out;
+  EXPECT_TRUE(fs::exists(report));
+  fs::remove(report);
   const RunResult t = sphdiff(dir, 2, m + " --engine petsc --report " + report);  // the transient
   EXPECT_EQ(t.status, 2);
   EXPECT_NE(t.err.find("--steady-only"), std::string::npos) << t.err;
   EXPECT_FALSE(fs::exists(report));
 }
-#else
+#endif
+
+TEST(SphdiffEngine, BuiltInEngineUnderMpirunIsRefusedWithOneLine) {
+  if (!haveMpirun()) GTEST_SKIP() << "no mpirun";
+  const fs::path dir = freshDir("builtin_mpi");
+  writeSpeckle(dir / "m.vdb");
+  for (const std::string engine : {"", " --engine builtin"}) {
+    const RunResult r = sphdiff(dir, 2, (dir / "m.vdb").string() + " --steady-only --report " +
+                                            (dir / "r.json").string() + engine);
+    EXPECT_EQ(r.status, 2) << engine << ": " << r.err;
+    EXPECT_EQ(sphdiffLines(r.err), 1) << engine << ":\n" << r.err;
+    EXPECT_NE(r.err.find("--engine builtin runs in one process"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(dir / "r.json"));
+  }
+}
+
+#ifndef PORESPH_WITH_PETSC
 TEST(SphdiffEngine, PetscIsRefusedInABuildWithoutIt) {
   const fs::path dir = freshDir("absent");
   writeSpeckle(dir / "m.vdb");

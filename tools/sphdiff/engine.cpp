@@ -19,6 +19,12 @@ bool leadProcess() {
   return true;
 }
 
+int jobSize() {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+    if (const char* v = std::getenv(var)) return std::max(1, std::atoi(v));
+  return 1;
+}
+
 #ifdef PORESPH_WITH_PETSC
 struct Engine::Petsc {
   explicit Petsc(const std::string& options) : session(options) {}
@@ -69,7 +75,7 @@ int Engine::threads(int threads) const {
 
 void Engine::requireOptionsUsed() const {
 #ifdef PORESPH_WITH_PETSC
-  if (!petsc_) return;
+  if (!petsc_ || petsc_->session.listsUnusedOptionsAtExit()) return;
   const std::string unused = petsc_->session.unusedOptions();
   if (!unused.empty())
     throw std::invalid_argument("PETSc options not used by the solve (misspelt, or not for CG/" +

@@ -19,6 +19,8 @@ namespace poresph::sphdiff {
 /// False on every MPI rank but 0 of a job started by mpirun (Open MPI, MPICH and PMIx say which
 /// rank a process is in its environment), whatever the engine: the rank that prints.
 bool leadProcess();
+/// The number of processes in the MPI job this one was started in (1 outside mpirun).
+int jobSize();
 
 class Engine {
  public:

@@ -277,6 +277,9 @@ int main(int argc, char** argv) {
     if (tau_at != 0.0) s.tau_at = mergeSnapshots(s.transient.output_tv, {tau_at}).front();
     if (s.transient.threads < 0) throw std::invalid_argument("--threads must be >= 0");
     installProgress(o);
+    if (o.engine == "builtin" && jobSize() > 1)
+      throw std::invalid_argument("--engine builtin runs in one process, not on each of " + std::to_string(jobSize()) +
+                                  " MPI ranks: run sphdiff without mpirun, or with --engine petsc --steady-only");
     if (app.count("--engine") > 0 && o.n1_check)
       throw std::invalid_argument("--engine applies to a medium file, not to --n1-check");
     if (o.engine == "petsc" && s.transient_estimate)

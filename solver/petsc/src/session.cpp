@@ -93,6 +93,12 @@ std::string Session::unusedOptions() const {
   return out;
 }
 
+bool Session::listsUnusedOptionsAtExit() const {
+  PetscBool list = PETSC_FALSE, set = PETSC_FALSE;
+  PetscOptionsGetBool(nullptr, nullptr, "-options_left", &list, &set);
+  return set && list;
+}
+
 bool Session::allOk(bool ok) const {
   int mine = ok ? 1 : 0, all = 0;
   MPI_Allreduce(&mine, &all, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);

@@ -30,6 +30,9 @@ class Session {
   /// Options given but never read so far (misspelt, or not for the solver that ran), as
   /// "-name value ...", or "".
   std::string unusedOptions() const;
+  /// -options_left was given (and not false): PETSc itself lists the unused options when the
+  /// session ends, from rank 0, so a caller need not refuse them.
+  bool listsUnusedOptionsAtExit() const;
   /// Logical AND of `ok` over every rank (collective): to agree on failing together.
   bool allOk(bool ok) const;
 
