@@ -89,7 +89,7 @@ void expectSameTau(const ParticleSet& p, const poresph::SteadySettings& s, const
   EXPECT_EQ(r.stats.split[0] * r.stats.split[1] * r.stats.split[2], session->size());
   EXPECT_EQ(r.stats.ksp_type, "cg");
   EXPECT_EQ(r.stats.pc_type, "hypre");  // Debian's PETSc has hypre: BoomerAMG
-  EXPECT_NE(r.stats.engine_options.find("-pc_hypre_boomeramg_coarsen_type HMIS"), std::string::npos);
+  EXPECT_NE(r.stats.engine_options.find("-pc_hypre_boomeramg_coarsen_type PMIS"), std::string::npos);
   // Rows for the unknowns alone: fewer than the box's sites (solid and held sites have none).
   EXPECT_GT(r.stats.unknowns, 0);
   EXPECT_LT(r.stats.unknowns, r.stats.grid[0] * r.stats.grid[1] * r.stats.grid[2]) << what;
@@ -166,7 +166,7 @@ TEST(PetscSteady, GivenBoomerAmgOptionsWinAndTheEnginesAreCleared) {
   const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, speckle);
   poresph::SteadySettings s = steady({false, false, false}, {false, false, false});
   const poresph::SteadyResult builtin = poresph::solveSteady(p, s);
-  PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_coarsen_type", "PMIS");
+  PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_coarsen_type", "HMIS");
   {
     poresph::petsc::PetscSolver solver;
     s.solver = &solver;

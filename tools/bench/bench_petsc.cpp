@@ -1,8 +1,8 @@
 // bench_petsc: the PETSc engine's steady solve on the steady mode's porous N^3 column
 // (docs/PERFORMANCE.md, "PETSc engine"), run under mpirun; every rank builds the column.
 //
-//   mpirun -np 2 bench_petsc sites=128 threads=1 tol=1e-10 builtin=0|1
-//       solveSteady with poresph::petsc::PetscSolver (CG + BoomerAMG unless PETSC_OPTIONS says other),
+//   mpirun -np 2 bench_petsc sites=128 [sites_z=256] threads=1 tol=1e-10 builtin=0|1
+//       (sites^2 x sites_z, default sites^3) solveSteady with poresph::petsc::PetscSolver (CG + BoomerAMG unless PETSC_OPTIONS says other),
 //       timed; builtin=1 first runs the built-in solver in the same process (on one rank) for the
 //       wall and CPU time ratios and the tau difference. Prints iterations, the phases' wall times, CPU time, peak
 //       resident memory per rank (max over ranks) and per open particle per rank.
@@ -30,9 +30,9 @@ double maxOverRanks(double v) {
 }
 
 int run(const Args& a, const poresph::petsc::Session& session) {
-  const int n = int(get(a, "sites", 128));
+  const int n = int(get(a, "sites", 128)), nz = int(get(a, "sites_z", n));
   const bool lead = session.rank() == 0;
-  const auto set = porousColumn(n, n, n, 0.45, 7);
+  const auto set = porousColumn(n, n, nz, 0.45, 7);
   std::size_t open = 0;
   for (std::size_t i = 0; i < set.size(); ++i) open += set.kind[i] == poresph::Kind::Fluid ? 1 : 0;
   poresph::SteadySettings s;
@@ -45,9 +45,9 @@ int run(const Args& a, const poresph::petsc::Session& session) {
     const double c0 = cpuSeconds();
     builtin = poresph::solveSteady(set, s);
     builtin_cpu = cpuSeconds() - c0;
-    std::printf("builtin %d^3 threads=%d: tau_ss = %.9f, %d CG iterations, wall %.3f s, CPU %.3f s (connectivity "
+    std::printf("builtin %d^2 x %d threads=%d: tau_ss = %.9f, %d CG iterations, wall %.3f s, CPU %.3f s (connectivity "
                 "%.3f, set-up %.3f, solve %.3f, flux %.3f), peak RSS %.1f MB\n",
-                n, s.threads, builtin.tau, builtin.iterations, builtin.wall_seconds, builtin_cpu,
+                n, nz, s.threads, builtin.tau, builtin.iterations, builtin.wall_seconds, builtin_cpu,
                 builtin.connectivity_seconds, builtin.setup_seconds, builtin.solve_seconds, builtin.flux_seconds,
                 peakRssBytes() / 1e6);
   }
@@ -64,9 +64,9 @@ int run(const Args& a, const poresph::petsc::Session& session) {
   const double rss = maxOverRanks(peakRssBytes());
   const poresph::petsc::PetscSolveStats& st = solver.stats();
   if (lead) {
-    std::printf("petsc %d^3 ranks=%d (%d x %d x %d) threads=%d %s/%s tol %g: tau_ss = %.9f, n_open = %.4f, %d "
+    std::printf("petsc %d^2 x %d ranks=%d (%d x %d x %d) threads=%d %s/%s tol %g: tau_ss = %.9f, n_open = %.4f, %d "
                 "iterations (%s), residual %.2e\n",
-                n, st.ranks, st.split[0], st.split[1], st.split[2], s.threads, st.ksp_type.c_str(), st.pc_type.c_str(),
+                n, nz, st.ranks, st.split[0], st.split[1], st.split[2], s.threads, st.ksp_type.c_str(), st.pc_type.c_str(),
                 s.tolerance, r.tau, r.porosity_open, r.iterations, st.converged_reason.c_str(), r.residual);
     std::printf("  wall %.3f s: connectivity %.3f, assembly %.3f, PETSc set-up %.3f, solve %.3f, flux %.3f; CPU %.3f s "
                 "on the busiest rank, %.3f s over all ranks\n",

@@ -28,12 +28,14 @@ using Clock = std::chrono::steady_clock;
 namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-// BoomerAMG's settings for this operator, where the options do not say otherwise: HMIS coarsening
+// BoomerAMG's settings for this operator, where the options do not say otherwise: PMIS coarsening
 // with one level of aggressive coarsening (two paths), extended+i interpolation of at most 4
-// entries a row, and relaxation in the natural order; 11 to 12 CG iterations from 64^3 to 128^3
-// (hypre's defaults: 8 to 9, each iteration and the set-up several times dearer; docs/PERFORMANCE.md).
+// entries a row, and relaxation in the natural order: 16 to 17 CG iterations from 64^3 to 256^3
+// on porous columns. hypre's defaults take 8 to 9 at 64^3 to 128^3 with each iteration and the
+// set-up several times dearer; HMIS instead of PMIS 11 to 14, with a set-up twice as long
+// (docs/PERFORMANCE.md, PETSc engine).
 constexpr std::pair<const char*, const char*> kBoomerAmgSettings[] = {
-    {"-pc_hypre_boomeramg_coarsen_type", "HMIS"}, {"-pc_hypre_boomeramg_agg_nl", "1"},
+    {"-pc_hypre_boomeramg_coarsen_type", "PMIS"}, {"-pc_hypre_boomeramg_agg_nl", "1"},
     {"-pc_hypre_boomeramg_agg_num_paths", "2"},   {"-pc_hypre_boomeramg_interp_type", "ext+i"},
     {"-pc_hypre_boomeramg_P_max", "4"},           {"-pc_hypre_boomeramg_no_CF", "true"}};
 

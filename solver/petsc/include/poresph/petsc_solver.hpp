@@ -5,7 +5,7 @@
 /// are the matrix's rows: a DMDA's split of the lattice box says which rank owns which sites, and
 /// each rank's rows are the unknowns in its box. The rows are the lattice operator's own couplings
 /// (across wrapped and mirrored faces too), handed to PETSc as CSR arrays without a copy
-/// (MatCreateMPIAIJWithSplitArrays). CG with hypre's BoomerAMG by default (HMIS, one aggressive
+/// (MatCreateMPIAIJWithSplitArrays). CG with hypre's BoomerAMG by default (PMIS, one aggressive
 /// level, ext+i interpolation: PetscSolveStats::engine_options; GAMG when PETSc has no hypre),
 /// stopping at the built-in rule ||f - A x|| <= tolerance ||f|| on the unpreconditioned residual.
 /// PETSc options (-ksp_type, -pc_type gamg, -ksp_rtol, -pc_hypre_boomeramg_*, ...) override those
