@@ -139,6 +139,23 @@ TEST(PetscSteady, OneVoxelThroat) {
   expectSameTau(p, steady({true, true, false}, {false, false, false}), "throat, periodic");
 }
 
+TEST(PetscSteady, ARankWithoutUnknowns) {
+  // Solid at x >= 5 and the box split across x on two ranks: the second owns no row.
+  const auto half = [](int i, int j, int k) { return i >= 5 || speckle(i, j, k); };
+  const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, half);
+  if (session->size() == 2) {
+    PetscOptionsSetValue(nullptr, "-da_processors_x", "2");
+    PetscOptionsSetValue(nullptr, "-da_processors_y", "1");
+    PetscOptionsSetValue(nullptr, "-da_processors_z", "1");
+  }
+  const Pair r = both(p, steady({false, false, false}, {false, false, false}));
+  for (const char* name : {"-da_processors_x", "-da_processors_y", "-da_processors_z"})
+    PetscOptionsClearValue(nullptr, name);
+  ASSERT_TRUE(r.builtin.connected);
+  EXPECT_EQ(r.stats.split[0], session->size());
+  EXPECT_NEAR(r.petsc.tau / r.builtin.tau - 1.0, 0.0, kAgree) << "petsc " << r.petsc.tau << " builtin " << r.builtin.tau;
+}
+
 TEST(PetscSteady, TwoDimensionsAndOtherGradientAxis) {
   const ParticleSet p2 = latticeColumn(2, {24, 30, 1}, kDx, 1, speckle);
   expectSameTau(p2, steady({true, false, false}, {false, false, false}), "2-D speckle, periodic x");

@@ -89,19 +89,16 @@ struct PetscSolver::State {
   void assemble(const poresph::detail::LatticeOperator& lop, double s);
 };
 
-// The ranks' boxes are a DMDA's split of the lattice box (without the padding); each rank's rows
-// are the unknowns in its box, in the box's x-fastest order, after those of the ranks before it.
-// Every rank holds the whole operator, so every rank numbers every site alike, without messages.
+// The ranks' boxes are a DMDA's split of the lattice box (without the padding; the DMDA only
+// splits, so it needs no stencil and no periodic faces); each rank's rows are the unknowns in its
+// box, in the box's x-fastest order, after those of the ranks before it. Every rank holds the
+// whole operator, so every rank numbers every site alike, without messages.
 void PetscSolver::State::number(const poresph::detail::LatticeOperator& lop) {
   const std::array<long, 3>& dims = lop.dims();
   const int dim = dims[2] > 1 ? 3 : 2;
   const std::array<long, 3> pad{1, 1, dim == 3 ? 1 : 0};
   std::array<PetscInt, 3> n{1, 1, 1};
-  std::array<DMBoundaryType, 3> bt{DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE};
-  for (int a = 0; a < dim; ++a) {
-    n[std::size_t(a)] = PetscInt(dims[std::size_t(a)] - 2 * pad[std::size_t(a)]);
-    if (lop.grid().wrap[std::size_t(a)]) bt[std::size_t(a)] = DM_BOUNDARY_PERIODIC;
-  }
+  for (int a = 0; a < dim; ++a) n[std::size_t(a)] = PetscInt(dims[std::size_t(a)] - 2 * pad[std::size_t(a)]);
   int ranks = 1, rank = 0;
   MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
@@ -109,13 +106,13 @@ void PetscSolver::State::number(const poresph::detail::LatticeOperator& lop) {
   const std::string split_what = "the lattice box " + box + " cannot be split over " + std::to_string(ranks) + " ranks";
   DM da = nullptr;
   if (dim == 3)
-    check<std::invalid_argument>(DMDACreate3d(PETSC_COMM_WORLD, bt[0], bt[1], bt[2], DMDA_STENCIL_BOX, n[0], n[1], n[2],
-                                              PETSC_DECIDE, PETSC_DECIDE, PETSC_DECIDE, 1, 1, nullptr, nullptr, nullptr,
-                                              &da),
+    check<std::invalid_argument>(DMDACreate3d(PETSC_COMM_WORLD, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
+                                              DMDA_STENCIL_STAR, n[0], n[1], n[2], PETSC_DECIDE, PETSC_DECIDE,
+                                              PETSC_DECIDE, 1, 0, nullptr, nullptr, nullptr, &da),
                                  split_what);
   else
-    check<std::invalid_argument>(DMDACreate2d(PETSC_COMM_WORLD, bt[0], bt[1], DMDA_STENCIL_BOX, n[0], n[1],
-                                              PETSC_DECIDE, PETSC_DECIDE, 1, 1, nullptr, nullptr, &da),
+    check<std::invalid_argument>(DMDACreate2d(PETSC_COMM_WORLD, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR,
+                                              n[0], n[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, nullptr, nullptr, &da),
                                  split_what);
   check<std::invalid_argument>(DMSetFromOptions(da), "DMDA options");
   check<std::invalid_argument>(DMSetUp(da), split_what);
@@ -180,10 +177,10 @@ void PetscSolver::State::assemble(const poresph::detail::LatticeOperator& lop, d
     c->column.clear();
     c->value.clear();
   }
-  own.column.reserve(most);
-  own.value.reserve(most);
-  other.column.reserve(std::min<std::size_t>(most, 4 * (rows.size() + 64)));  // rows on the box's faces
-  other.value.reserve(other.column.capacity());
+  own.column.reserve(most + 1);  // never a null array, also for a rank without unknowns
+  own.value.reserve(most + 1);
+  other.column.reserve(1);
+  other.value.reserve(1);
   std::vector<std::pair<PetscInt, double>> row;
   for (long site : rows) {
     row.assign(1, {unknown[std::size_t(site)], diag_k[site] + s});
