@@ -1,7 +1,8 @@
 // sphdiff --engine petsc end to end, under mpirun -np 1 and 2 (a PETSc build): the report's tau
 // equals the built-in engine's within 1e-6 and records the engine; bad PETSc options, a box that
-// cannot be split and a build without PETSc each give exit 2 on every rank, one "sphdiff:" line
-// (from rank 0) and no report.
+// cannot be split, a build without PETSc and the built-in engine under mpirun -np 2 each give
+// exit 2 on every rank, one "sphdiff:" line (from rank 0) and no report; -options_left turns the
+// refusal of an unused option into PETSc's list of it.
 #include <gtest/gtest.h>
 
 #include <cmath>
