@@ -89,6 +89,16 @@ void expectSameTau(const ParticleSet& p, const poresph::SteadySettings& s, const
   EXPECT_EQ(r.stats.split[0] * r.stats.split[1] * r.stats.split[2], session->size());
   EXPECT_EQ(r.stats.ksp_type, "cg");
   EXPECT_EQ(r.stats.pc_type, "hypre");  // Debian's PETSc has hypre: BoomerAMG
+  EXPECT_NE(r.stats.engine_options.find("-pc_hypre_boomeramg_coarsen_type PMIS"), std::string::npos);
+  // Rows for the unknowns alone: fewer than the box's sites (solid and held sites have none).
+  EXPECT_GT(r.stats.unknowns, 0);
+  EXPECT_LT(r.stats.unknowns, r.stats.grid[0] * r.stats.grid[1] * r.stats.grid[2]) << what;
+}
+
+bool optionSet(const char* name) {
+  PetscBool set = PETSC_FALSE;
+  PetscOptionsHasName(nullptr, nullptr, name, &set);
+  return set == PETSC_TRUE;
 }
 
 TEST(PetscSteady, DeadEndsAndClosedPoresBetweenWalls) {
@@ -129,6 +139,23 @@ TEST(PetscSteady, OneVoxelThroat) {
   expectSameTau(p, steady({true, true, false}, {false, false, false}), "throat, periodic");
 }
 
+TEST(PetscSteady, ARankWithoutUnknowns) {
+  // Solid at x >= 5 and the box split across x on two ranks: the second owns no row.
+  const auto half = [](int i, int j, int k) { return i >= 5 || speckle(i, j, k); };
+  const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, half);
+  if (session->size() == 2) {
+    PetscOptionsSetValue(nullptr, "-da_processors_x", "2");
+    PetscOptionsSetValue(nullptr, "-da_processors_y", "1");
+    PetscOptionsSetValue(nullptr, "-da_processors_z", "1");
+  }
+  const Pair r = both(p, steady({false, false, false}, {false, false, false}));
+  for (const char* name : {"-da_processors_x", "-da_processors_y", "-da_processors_z"})
+    PetscOptionsClearValue(nullptr, name);
+  ASSERT_TRUE(r.builtin.connected);
+  EXPECT_EQ(r.stats.split[0], session->size());
+  EXPECT_NEAR(r.petsc.tau / r.builtin.tau - 1.0, 0.0, kAgree) << "petsc " << r.petsc.tau << " builtin " << r.builtin.tau;
+}
+
 TEST(PetscSteady, TwoDimensionsAndOtherGradientAxis) {
   const ParticleSet p2 = latticeColumn(2, {24, 30, 1}, kDx, 1, speckle);
   expectSameTau(p2, steady({true, false, false}, {false, false, false}), "2-D speckle, periodic x");
@@ -147,7 +174,29 @@ TEST(PetscSteady, GamgGivesTheSameTau) {
   const poresph::SteadyResult petsc = poresph::solveSteady(p, s);
   PetscOptionsClearValue(nullptr, "-pc_type");
   EXPECT_EQ(solver.stats().pc_type, "gamg");
+  EXPECT_EQ(solver.stats().engine_options, "") << "BoomerAMG's settings are not set for GAMG";
+  EXPECT_FALSE(optionSet("-pc_hypre_boomeramg_agg_nl"));
   EXPECT_NEAR(petsc.tau / builtin.tau - 1.0, 0.0, kAgree);
+}
+
+TEST(PetscSteady, GivenBoomerAmgOptionsWinAndTheEnginesAreCleared) {
+  const ParticleSet p = latticeColumn(3, {10, 9, 14}, kDx, 2, speckle);
+  poresph::SteadySettings s = steady({false, false, false}, {false, false, false});
+  const poresph::SteadyResult builtin = poresph::solveSteady(p, s);
+  PetscOptionsSetValue(nullptr, "-pc_hypre_boomeramg_coarsen_type", "HMIS");
+  {
+    poresph::petsc::PetscSolver solver;
+    s.solver = &solver;
+    const poresph::SteadyResult petsc = poresph::solveSteady(p, s);
+    const std::string& engine = solver.stats().engine_options;
+    EXPECT_EQ(engine.find("coarsen_type"), std::string::npos) << engine;
+    EXPECT_NE(engine.find("-pc_hypre_boomeramg_agg_nl 1"), std::string::npos) << engine;
+    EXPECT_TRUE(optionSet("-pc_hypre_boomeramg_agg_nl")) << "in force while the solver lives";
+    EXPECT_NEAR(petsc.tau / builtin.tau - 1.0, 0.0, kAgree);
+  }
+  EXPECT_FALSE(optionSet("-pc_hypre_boomeramg_agg_nl")) << "the engine's settings go with its solver";
+  EXPECT_TRUE(optionSet("-pc_hypre_boomeramg_coarsen_type")) << "a given option stays";
+  PetscOptionsClearValue(nullptr, "-pc_hypre_boomeramg_coarsen_type");
 }
 
 TEST(PetscSteady, OffLatticeSetsAreRefused) {
