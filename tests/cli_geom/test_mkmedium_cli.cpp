@@ -606,6 +606,36 @@ TEST(MkmediumCli, VersionPrintsTheToolVersion) {
 // particle; the files differ only in OpenVDB's per-file UUID); on
 // writes cut-cell volumes and pair apertures, the exact porosity, records the choice, and its
 // steady tau is within 1 % of the exact PMM value where the staircase is 4 % high.
+// Plates with --subvoxel on: the same plates (fixed --count and seed) as cut cells, stored as a
+// point list with 13 pair apertures per particle; the volumes are fluid fractions of dx^3, and
+// the steady tau falls well below the staircase's (RESULTS.md 5.2: the staircase reads high).
+TEST(MkmediumCli, PlatesWithSubvoxelOnAreCutCellsWithApertures) {
+  const std::string off = tmp("svp_off.vdb"), on = tmp("svp_on.vdb");
+  const std::string args = "--plates --angle 45 --size 4mm,4mm,6mm --count 40 --seed 2 -q ";
+  ASSERT_EQ(mkmedium(args + "-o " + off).status, 0);
+  const Result r = mkmedium(args + "--subvoxel on -o " + on);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium a = poresph::readMedium(off), b = poresph::readMedium(on);
+  EXPECT_EQ(nlohmann::json::parse(b.info.generator_params).at("subvoxel"), "on");
+  ASSERT_EQ(b.particles.aperture.size(), 13 * b.particles.size());
+  for (float c : b.particles.aperture) ASSERT_TRUE(c >= 0.0f && c <= 1.0f);
+  const double v = std::pow(b.particles.dx, 3);
+  std::size_t cut = 0;
+  for (double x : b.particles.volume) {
+    ASSERT_GT(x, 0.0);
+    ASSERT_LE(x, v * (1 + 1e-12));
+    cut += x < v * (1 - 1e-9);
+  }
+  EXPECT_GT(cut, countKind(b.particles, poresph::Kind::Fluid) / 20) << "few cut cells";
+  EXPECT_TRUE(a.particles.aperture.empty());
+  poresph::SteadySettings s;
+  s.threads = 1;
+  const double tau_on = poresph::solveSteady(b.particles, s).tau, tau_off = poresph::solveSteady(a.particles, s).tau;
+  std::printf("plates tau_ss: staircase %.4f, sub-voxel %.4f\n", tau_off, tau_on);
+  EXPECT_TRUE(std::isfinite(tau_on));
+  EXPECT_LT(tau_on, tau_off);
+}
+
 TEST(MkmediumCli, SubvoxelOffIsTheStaircaseAndOnMeetsTheExactReference) {
   const std::string plain = tmp("sv_plain.vdb"), off = tmp("sv_off.vdb"), on = tmp("sv_on.vdb");
   for (const auto& f : {plain, off, on}) fs::remove(f);
