@@ -160,16 +160,19 @@ drop_option() {
   echo "${out[*]}"
 }
 if ((IMAGE)); then LADDER_GEN=("${GEN[@]}"); else read -ra LADDER_GEN <<<"$(drop_option --size "${GEN[@]}") --size $PROBE_COLUMN"; fi
-# Peak bytes per open particle (docs/SPHDIFF.md): a run needs the largest path it takes, here the
-# BDF2 transient (372; steady 305, tensor 368). With --jobs above 1 the levels run side by side
-# (finest first), so the estimate sums the JOBS finest levels; mkmedium's 24 bytes a site is
-# smaller at any open porosity above 0.07.
-read -r NEED_GB HAVE_GB FINE_SITES FINE_OPEN FITS < <(awk -v s="$PROBE_SITES" -v d="$PROBE_DIM" -v n="$PROBE_NOPEN" -v L="$LEVELS" \
+# Peak bytes per open particle (docs/PERFORMANCE.md): the steady solve or the tensor on the
+# lattice, 372 with margin (measured 258 to 368); with --subvoxel on, the general operator's
+# Jacobi CG, 850 (measured 820 on a plate medium at 0.1 mm). With --jobs above 1 the levels run
+# side by side (finest first), so the estimate sums the JOBS finest levels; mkmedium's 24 bytes a
+# site is smaller at any open porosity above 0.07.
+BPP=372
+[[ " ${GEN[*]} " == *" --subvoxel on "* || " ${GEN[*]} " == *" --subvoxel=on "* ]] && BPP=850
+read -r NEED_GB HAVE_GB FINE_SITES FINE_OPEN FITS < <(awk -v s="$PROBE_SITES" -v d="$PROBE_DIM" -v n="$PROBE_NOPEN" -v L="$LEVELS" -v bpp="$BPP" \
   -v jobs="${JOBS_PRE:-$(nproc)}" -v avail="$(awk '/^MemAvailable:/ { print $2 * 1024 }' /proc/meminfo)" 'BEGIN {
     fine = s * 2 ^ (d * (L - 1)); need = 0
-    for (k = L - 1; k >= 0 && k > L - 1 - jobs; k--) { sk = s * 2 ^ (d * k); b = 372 * n * sk; if (24 * sk > b) b = 24 * sk; need += b }
+    for (k = L - 1; k >= 0 && k > L - 1 - jobs; k--) { sk = s * 2 ^ (d * k); b = bpp * n * sk; if (24 * sk > b) b = 24 * sk; need += b }
     printf "%.3g %.3g %.0f %.0f %d\n", need / 2^30, avail / 2^30, fine, fine * n, need < avail }') || true
-ESTIMATE="finest level dx = $(level_dx $((LEVELS - 1))) mm: $FINE_SITES sites, about $FINE_OPEN open particles (open porosity $PROBE_NOPEN at the coarsest level); $LEVELS levels, up to ${JOBS_PRE:-$(nproc)} at once, need about $NEED_GB GiB (372 bytes per open particle), MemAvailable $HAVE_GB GiB"
+ESTIMATE="finest level dx = $(level_dx $((LEVELS - 1))) mm: $FINE_SITES sites, about $FINE_OPEN open particles (open porosity $PROBE_NOPEN at the coarsest level); $LEVELS levels, up to ${JOBS_PRE:-$(nproc)} at once, need about $NEED_GB GiB ($BPP bytes per open particle), MemAvailable $HAVE_GB GiB"
 ((FITS)) || die "refused: $ESTIMATE"
 echo "$PIPELINE: $ESTIMATE" >&2
 
