@@ -1,5 +1,5 @@
 // The lattice multigrid preconditioner and its CG: the cycle is a symmetric positive definite
-// operator (what CG needs; to float rounding, as it runs in float), the lattice operator equals the assembled general one, CG on a shifted
+// operator (what CG needs), the lattice operator equals the assembled general one, CG on a shifted
 // system (a I + s K) matches Eigen's sparse Cholesky, and iteration counts stay flat as the
 // medium grows (a broken hierarchy shows as counts that grow with size).
 #include <gtest/gtest.h>
@@ -68,8 +68,7 @@ TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
     Eigen::VectorXd bx = Eigen::VectorXd::Constant(x.size(), 7.0), by;  // old contents must not matter
     mg.apply(x, bx);
     mg.apply(y, by);
-    // The cycle runs in float: symmetric to float rounding (measured 1e-7 of the B-norms).
-    EXPECT_NEAR(x.dot(by), y.dot(bx), 1e-6 * std::sqrt(x.dot(bx) * y.dot(by))) << "a = " << a;
+    EXPECT_NEAR(x.dot(by), y.dot(bx), 1e-10 * std::abs(x.dot(by))) << "a = " << a;
     EXPECT_GT(x.dot(bx), 0.0);
     EXPECT_GT(y.dot(by), 0.0);
     EXPECT_GE(mg.levels(), 3u);

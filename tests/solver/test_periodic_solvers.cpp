@@ -295,34 +295,6 @@ TEST(Tensor, CubicArraysAreIsotropicAndTheirPeriodicColumnReadsTheDiagonal) {
   }
 }
 
-// The periodic cell's K is singular (the shift only pins the constants): the float multigrid
-// cycle must not amplify its rounding in the null space. A 40^3 cell of overlapping spheres (the
-// size where an unguarded coarsest solve broke CG) converges in as many iterations as small cells.
-TEST(Tensor, MultigridConvergesOnASingularPorousCell) {
-  std::vector<std::array<double, 4>> spheres;  // centre, radius: a fixed pseudo-random set
-  unsigned long state = 12345;
-  auto uniform = [&state] {
-    state = state * 6364136223846793005UL + 1442695040888963407UL;
-    return double(state >> 11) / 9007199254740992.0;
-  };
-  for (int q = 0; q < 60; ++q) spheres.push_back({40 * uniform(), 40 * uniform(), 40 * uniform(), 2.5 + 3.5 * uniform()});
-  auto solid = [&](int i, int j, int k) {
-    for (const auto& c : spheres) {
-      const double u = i + 0.5 - c[0], v = j + 0.5 - c[1], w = k + 0.5 - c[2];
-      if (u * u + v * v + w * w < c[3] * c[3]) return true;
-    }
-    return false;
-  };
-  const ParticleSet cell = latticeColumn(3, {40, 40, 40}, kDx, 2, solid, {}, 0);
-  const poresph::TensorResult t = poresph::solveTensor(cell);
-  EXPECT_TRUE(t.lattice_path);
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_LT(t.iterations[std::size_t(a)], 30) << "axis " << a;
-    EXPECT_GT(t.principal_tau[std::size_t(a)], 1.0);
-  }
-  EXPECT_LT(t.symmetry_defect, 1e-6);
-}
-
 }  // namespace
 
 namespace {

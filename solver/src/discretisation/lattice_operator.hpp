@@ -41,13 +41,6 @@ class LatticeOperator final : public Operator {
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
-  /// The same sweep in float, on a float copy `diag` of diag() (the multigrid's fine smoother):
-  /// y = gamma base + delta (a I + s K) x, base = y when null.
-  void applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s, double gamma,
-                  double delta, const float* base = nullptr) const;
-  /// The same with a double base (a residual against a double right-hand side).
-  void applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s, double gamma,
-                  double delta, const double* base) const;
   const Eigen::VectorXd* mass() const override { return nullptr; }  // M = I: the system is divided by V
   const Eigen::VectorXd& inletSource() const override { return b_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
@@ -105,10 +98,6 @@ class LatticeOperator final : public Operator {
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
-  /// apply() on raw arrays: T the state, diagonal and arithmetic, B the base's type (never null).
-  template <class T, class B>
-  void sweep(const Member& m, const T* diag, const T* x, T* y, double a, double s, double gamma, double delta,
-             const B* base) const;
 
   const ParticleSet* particles_;
   const LatticeGrid* grid_;

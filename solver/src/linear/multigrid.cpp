@@ -9,7 +9,6 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
-#include <type_traits>
 #include <utility>
 
 #include <Eigen/SparseCholesky>
@@ -18,7 +17,7 @@
 
 #include "common/parallel.hpp"
 #include "common/team.hpp"
-#include "linear/sliced_matrix.hpp"
+#include "linear/shifted_product.hpp"
 
 namespace poresph::detail {
 
@@ -127,10 +126,6 @@ RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
     const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
     std::vector<int> pos(nc, -1);
     std::vector<std::pair<int, double>> row;
-    // A coarse row couples to at most the 27 blocks around its own, more only where blocks split
-    // into pieces: reserving that saves the copies of growing (untouched capacity costs no memory).
-    cols[id].reserve(27 * (nc * (id + 1) / n - nc * id / n));
-    vals[id].reserve(cols[id].capacity());
     for (std::size_t I = nc * id / n; I < nc * (id + 1) / n; ++I) {
       row.clear();
       for (std::int64_t q = ag.start[I]; q < ag.start[I + 1]; ++q)
@@ -174,87 +169,54 @@ std::array<long, 3> coarser(const std::array<long, 3>& g) { return {(g[0] + 1) /
 }  // namespace
 
 struct LatticeMultigrid::Level {
-  SlicedMatrix K;                     // Galerkin P^T K P, stored in float
-  RowMatrix K_direct;                 // the same in double, kept on the coarsest level only (its direct solve)
-  Eigen::VectorXf mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
+  RowMatrix K;                      // Galerkin P^T K P
+  Eigen::VectorXd mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
   std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
   std::vector<std::int64_t> key;    // block on this level's grid
   std::array<long, 3> grid{1, 1, 1};
   double lmax = 2.0;               // upper end of the smoothing interval (Gershgorin)
-  Eigen::VectorXf x, b, r, d, e;
+  Eigen::VectorXd x, b, r, d, e;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
 
   /// y = gamma base + delta (a mass + s K) x, base = y when null; every team member its piece, then a sync.
-  void apply(const Member& m, const Eigen::VectorXf& x, Eigen::VectorXf& y, double a, double s, double gamma,
-             double delta, const Eigen::VectorXf* base = nullptr) const {
-    const auto [c0, c1] = m.range(0, K.slices(), SlicedMatrix::kLanes);
-    slicedProduct(K, mass.data(), x.data(), y.data(), base ? base->data() : y.data(), float(a), float(s), float(gamma),
-                  float(delta), c0, c1);
-    m.sync();
+  void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
+             double delta, const Eigen::VectorXd* base = nullptr) const {
+    shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
   }
 };
 
 namespace {
 
 /// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
-/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch, in float (Vec);
-/// b may be double (the fine level's right-hand side is CG's residual). With `out`, the last update
-/// writes x + d there in double instead of into x (the fine level's result).
+/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch.
 /// A(in, out, gamma, delta, base) computes out = gamma base + delta A in (base = out when null).
 /// Every team member runs it on its pieces (A syncs; so does each update).
-template <class Vec, class BVec, class Apply, class InvD>
-void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, Vec& r, Vec& d, bool zero_start,
-               double lmax, const MultigridSettings& ms, std::size_t lo, std::size_t hi, double* out = nullptr) {
-  using T = typename Vec::Scalar;
+template <class Apply, class InvD>
+void chebyshev(const Member& m, Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x,
+               Eigen::VectorXd& r, Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms,
+               std::size_t lo, std::size_t hi) {
   const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
   // From x = 0 the first residual is b itself: no sweep, no copy.
   if (!zero_start) A(x, r, 1.0, -1.0, &b);
+  const Eigen::VectorXd& r0 = zero_start ? b : r;
   {
-    // The first step, d = D^{-1} r / theta, x += d, with its branches outside the loops so that
-    // they vectorise.
-    const T inv_theta = T(1.0 / theta);
     const auto [i0, i1] = m.range(lo, hi);
-    auto step = [&, i0 = i0, i1 = i1](auto zero, auto last) {
-      for (std::size_t i = i0; i < i1; ++i) {
-        T di, xi;
-        if constexpr (decltype(zero)::value) {
-          di = invd(i) * T(b[long(i)]) * inv_theta;
-          xi = di;
-        } else {
-          di = invd(i) * r[long(i)] * inv_theta;
-          xi = x[long(i)] + di;
-        }
-        d[long(i)] = di;
-        if constexpr (decltype(last)::value)
-          out[i] = double(xi);
-        else
-          x[long(i)] = xi;
-      }
-    };
-    using Yes = std::true_type;
-    using No = std::false_type;
-    const bool last = ms.degree == 1 && out;
-    if (zero_start)
-      last ? step(Yes(), Yes()) : step(Yes(), No());
-    else
-      last ? step(No(), Yes()) : step(No(), No());
+    for (std::size_t i = i0; i < i1; ++i) {
+      d[long(i)] = invd(i) * r0[long(i)] / theta;
+      x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
+    }
     m.sync();
   }
   for (int k = 1; k < ms.degree; ++k) {
     A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
-    const double rho_new = 1.0 / (2.0 * sigma - rho);
-    const T c1 = T(rho_new * rho), c2 = T(2.0 * rho_new / delta);
+    const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
     const auto [i0, i1] = m.range(lo, hi);
-    if (k == ms.degree - 1 && out) {
-      for (std::size_t i = i0; i < i1; ++i) out[i] = double(x[long(i)] + (c1 * d[long(i)] + c2 * invd(i) * r[long(i)]));
-    } else {
-      for (std::size_t i = i0; i < i1; ++i) {
-        d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
-        x[long(i)] += d[long(i)];
-      }
+    for (std::size_t i = i0; i < i1; ++i) {
+      d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
+      x[long(i)] += d[long(i)];
     }
     m.sync();
     rho = rho_new;
@@ -262,37 +224,32 @@ void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, V
 }
 
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
-/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch (float:
-/// an estimate needs no more). Each iterate is D-normalised, so x^T D x = 1 after the first.
+/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch.
 template <class Apply, class Diag, class Active>
-double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXf& x, Eigen::VectorXf& y, std::size_t lo,
+double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x, Eigen::VectorXd& y, std::size_t lo,
                     std::size_t hi, int threads) {
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 12345);
   x.setZero();
   for (std::size_t i = lo; i < hi; ++i)
-    if (active(i)) x[long(i)] = float(gsl_rng_uniform(rng) - 0.5);
+    if (active(i)) x[long(i)] = gsl_rng_uniform(rng) - 0.5;
   gsl_rng_free(rng);
   double lambda = 0.0;
   Team(threads).run([&](const Member& m) {
     const auto [i0, i1] = m.range(lo, hi);
-    double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; });
     for (int it = 0; it < 12; ++it) {
       A(m, x, y);  // y = K x (0 off the active entries)
-      const double xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
+      const double xKx = m.dot(x.data(), y.data(), lo, hi);
+      const double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
       if (m.leader()) lambda = xKx / xDx;
-      // y <- D^{-1} y and its D-norm in one pass (each entry is written by the one member that sums it).
-      const double yDy = m.sum(lo, hi, [&](std::size_t i) {
-        if (!active(i)) return 0.0;
-        const double yi = double(y[long(i)]) / diag(i);
-        y[long(i)] = float(yi);
-        return diag(i) * yi * yi;
-      });
+      for (std::size_t i = i0; i < i1; ++i)
+        if (active(i)) y[long(i)] /= diag(i);
+      m.sync();
+      const double yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
       if (!(yDy > 0.0)) break;
-      const float scale = float(1.0 / std::sqrt(yDy));
+      const double scale = 1.0 / std::sqrt(yDy);
       for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
       m.sync();
-      xDx = 1.0;
     }
   });
   return std::min(2.0, 1.1 * lambda);
@@ -305,8 +262,6 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
   const Eigen::VectorXd& dg = op.diag();
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
-  diag_f_ = dg.cast<float>();
-  x0_.setZero(long(op.sites()));
   r0_.setZero(long(op.sites()));
   d0_.setZero(long(op.sites()));
   // Fine level: dynamic sites, numbered in site order; their blocks on the level-1 grid.
@@ -335,22 +290,10 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     }
     op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
   };
-  // Each level's Galerkin operator is built in double from the finer level's double one, then
-  // stored in float (the cycle's arithmetic); only the coarsest keeps its double copy.
-  RowMatrix finer;
-  auto store = [&](Level& L, RowMatrix& K, bool coarsest) {
-    L.kdiag = K.diagonal().cast<float>();
-    L.K = SlicedMatrix(K);
-    if (coarsest)
-      L.K_direct = std::move(K);
-    else
-      RowMatrix().swap(K);
-  };
   {
     Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);
-    std::vector<std::int64_t>().swap(fkey);
     auto L = std::make_unique<Level>();
-    finer = galerkin(ag, couple0, threads_);
+    L->K = galerkin(ag, couple0, threads_);
     L->grid = grid1;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
@@ -359,11 +302,10 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       for (std::size_t q = q0; q < q1; ++q) L->child[q] = sites[std::size_t(ag.members[q])];
     });
     L->mass.resize(long(L->key.size()));
-    for (std::size_t I = 0; I < L->key.size(); ++I) L->mass[long(I)] = float(L->start[I + 1] - L->start[I]);
+    for (std::size_t I = 0; I < L->key.size(); ++I) L->mass[long(I)] = double(L->start[I + 1] - L->start[I]);
     coarse_.push_back(std::move(L));
   }
   std::vector<int>().swap(unknown);
-  std::vector<std::int64_t>().swap(sites);
   while (coarse_.back()->size() > settings_.coarsest && coarse_.size() < 40) {
     const Level& F = *coarse_.back();
     const std::array<long, 3> g = coarser(F.grid);
@@ -373,18 +315,16 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       const long x = long(k % F.grid[0]), y = long((k / F.grid[0]) % F.grid[1]), z = long(k / (F.grid[0] * F.grid[1]));
       key[u] = x / 2 + g[0] * (y / 2 + g[1] * (z / 2));
     }
-    const int* outer = finer.outerIndexPtr();
-    const int* inner = finer.innerIndexPtr();
-    const double* val = finer.valuePtr();
+    const int* outer = F.K.outerIndexPtr();
+    const int* inner = F.K.innerIndexPtr();
+    const double* val = F.K.valuePtr();
     auto couple = [&](int u, auto&& fn) {
       for (int p = outer[u]; p < outer[u + 1]; ++p) fn(inner[p], val[p]);
     };
     Aggregation ag = aggregate(key, std::size_t(g[0] * g[1] * g[2]), couple, threads_);
     if (double(ag.key.size()) > 0.9 * double(F.size())) break;  // no real coarsening left
     auto L = std::make_unique<Level>();
-    RowMatrix K = galerkin(ag, couple, threads_);
-    store(*coarse_.back(), finer, false);
-    finer = std::move(K);
+    L->K = galerkin(ag, couple, threads_);
     L->grid = g;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
@@ -394,10 +334,9 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) L->mass[long(I)] += F.mass[long(L->child[std::size_t(q)])];
     coarse_.push_back(std::move(L));
   }
-  store(*coarse_.back(), finer, true);
   // Spectral bound of D^{-1} K on the fine level (on its dense vectors).
-  lmax_fine_ = estimateLmax([&](const Member& m, const Eigen::VectorXf& x, Eigen::VectorXf& y) {
-                              op_.applyFloat(m, diag_f_.data(), x.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
+  lmax_fine_ = estimateLmax([&](const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
+                              op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0);
                             },
                             [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
                             r0_, d0_, op.begin(), op.end(), threads_);
@@ -406,6 +345,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
   // would cost as much as the fine level's estimate and gain nothing.
   for (auto& L : coarse_) {
     const long n = long(L->size());
+    L->kdiag = L->K.diagonal();
     L->x.setZero(n);
     L->b.setZero(n);
     L->r.setZero(n);
@@ -431,53 +371,38 @@ void LatticeMultigrid::setShift(double a, double s) {
   s_ = s;
   for (auto& L : coarse_) {
     for (long i = 0; i < L->invD.size(); ++i) {
-      const double D = a * double(L->mass[i]) + s * double(L->kdiag[i]);
-      L->invD[i] = D > 0.0 ? float(1.0 / D) : 0.0f;
+      const double D = a * L->mass[i] + s * L->kdiag[i];
+      L->invD[i] = D > 0.0 ? 1.0 / D : 0.0;
     }
   }
   if (coarse_.empty()) return;
   Level& C = *coarse_.back();
-  // A tiny positive a only pins the constants of a singular K (the tensor's periodic cell): there
-  // the exact coarse solve would multiply the null-space part of its right-hand side, float
-  // rounding from the finer levels, by 1 / a, and the cycle's float sweeps would drown in it.
-  // The coarsest shift is kept at least 1e-3 of K's mean diagonal per mass, which moves only modes
-  // far below its smallest nonzero eigenvalue; a = 0 (a nonsingular K) is left alone.
-  double kd = 0.0, mass = 0.0;
-  for (long i = 0; i < C.kdiag.size(); ++i) {
-    kd += double(C.kdiag[i]);
-    mass += double(C.mass[i]);
-  }
-  const double coarsest_a = a > 0.0 ? std::max(a, 1e-3 * s * kd / mass) : 0.0;
-  Eigen::SparseMatrix<double> A = s * C.K_direct;
-  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += coarsest_a * double(C.mass[i]);
+  Eigen::SparseMatrix<double> A = s * C.K;
+  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * C.mass[i];
   C.direct = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(A);
   if (C.direct->info() != Eigen::Success)
     throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
 }
 
-void LatticeMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, bool zero_start, double* out) {
-  const float* dgf = diag_f_.data();
+void LatticeMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
+  const double* dg = op_.diag().data();
   const double a = a_, s = s_;
   const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
-  const float af = float(a), sf = float(s);
   chebyshev(m,
-            [&](const Eigen::VectorXf& in, Eigen::VectorXf& y, double g, double d, const Eigen::VectorXd* base) {
-              if (base)
-                op_.applyFloat(m, dgf, in.data(), y.data(), a, s, g, d, base->data());
-              else
-                op_.applyFloat(m, dgf, in.data(), y.data(), a, s, g, d);
+            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              op_.apply(m, in, out, a, s, g, d, base);
             },
             [&](std::size_t i) {
-              const float D = dgf[i] < 0.0f ? 0.0f : af + sf * dgf[i];
-              return D > 0.0f ? 1.0f / D : 0.0f;
+              const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
+              return D > 0.0 ? 1.0 / D : 0.0;
             },
-            b, x0_, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end(), out);
+            b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end());
 }
 
 void LatticeMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) {
   chebyshev(m,
-            [&](const Eigen::VectorXf& in, Eigen::VectorXf& y, double g, double d, const Eigen::VectorXf* base) {
-              L.apply(m, in, y, a_, s_, g, d, base);
+            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+              L.apply(m, in, out, a_, s_, g, d, base);
             },
             [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0,
             L.size());
@@ -497,64 +422,66 @@ void LatticeMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::V
   }
   m.sync();
   if (coarse_.empty()) return;
-  // The fine level's cycle in float: smooth from 0, restrict the residual, correct, smooth into z.
-  smoothFine(m, r, true, nullptr);
-  op_.applyFloat(m, diag_f_.data(), x0_.data(), r0_.data(), a_, s_, 1.0, -1.0, r.data());
-  correct(m, 0, r0_, x0_);
-  smoothFine(m, r, false, z.data());
+  cycle(m, 0, r, z);
 }
 
-void LatticeMultigrid::cycle(const Member& m, std::size_t l) {
-  // Coarse level l >= 1 (L.x = B L.b). Every team member runs the same cycle on its pieces; each
-  // phase ends with a sync.
-  Level& L = *coarse_[l - 1];
-  if (m.size() > 1 && threadsFor(L.size(), m.size()) == 1) {
+void LatticeMultigrid::cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+  // l = 0: the fine level (b, x dense); else coarse level l (its own b and x). Every team member
+  // runs the same cycle on its pieces; each phase ends with a sync.
+  const bool fine = l == 0;
+  Level* L = fine ? nullptr : coarse_[l - 1].get();
+  if (!fine && m.size() > 1 && threadsFor(L->size(), m.size()) == 1) {
     // Too small to split: the leader runs this level and those below it alone, and the others
     // wait once instead of at every phase.
-    if (m.leader()) cycle(Member::solo(), l);
+    if (m.leader()) cycle(Member::solo(), l, b, x);
     m.sync();
     return;
   }
-  if (l == coarse_.size()) {
-    if (m.leader()) L.x = L.direct->solve(L.b.cast<double>()).cast<float>();
+  if (!fine && l == coarse_.size()) {
+    if (m.leader()) L->x = L->direct->solve(L->b);
     m.sync();
     return;
   }
-  smoothCoarse(m, L, true);
-  L.apply(m, L.x, L.r, a_, s_, 1.0, -1.0, &L.b);
-  correct(m, l, L.r, L.x);
-  smoothCoarse(m, L, false);
-}
-
-void LatticeMultigrid::correct(const Member& m, std::size_t l, const Eigen::VectorXf& res, Eigen::VectorXf& x) {
-  // Restrict by summing over each coarse unknown's children, cycle on level l + 1, prolong.
   Level& C = *coarse_[l];
+  Eigen::VectorXd& res = fine ? r0_ : L->r;
+  if (fine)
+    smoothFine(m, b, x, true);
+  else
+    smoothCoarse(m, *L, true);
+  // Residual, restricted by summing over each coarse unknown's children.
+  if (fine)
+    op_.apply(m, x, res, a_, s_, 1.0, -1.0, &b);
+  else
+    L->apply(m, x, res, a_, s_, 1.0, -1.0, &b);
   {
     const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I) {
-      float sum = 0.0f;
+      double sum = 0.0;
       for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
       C.b[long(I)] = sum;
     }
     m.sync();
   }
-  cycle(m, l + 1);
+  cycle(m, l + 1, C.b, C.x);
   if (settings_.cycles > 1 && l + 1 < coarse_.size()) {
     // Second coarse cycle on the coarse residual: x_c += B (b_c - A_c x_c), still symmetric.
     const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I) C.e[long(I)] = C.x[long(I)];
     C.apply(m, C.x, C.b, a_, s_, 1.0, -1.0);  // syncs: C.e is complete too
-    cycle(m, l + 1);
+    cycle(m, l + 1, C.b, C.x);
     for (std::size_t I = i0; I < i1; ++I) C.x[long(I)] += C.e[long(I)];
     m.sync();
   }
   {
-    const float scale = float(settings_.overcorrect);
     const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I)
-      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += scale * C.x[long(I)];
+      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += settings_.overcorrect * C.x[long(I)];
     m.sync();
   }
+  if (fine)
+    smoothFine(m, b, x, false);
+  else
+    smoothCoarse(m, *L, false);
 }
 
 }  // namespace poresph::detail

@@ -6,7 +6,7 @@
 //    inside a block never shares a coarse unknown with the pore beyond it).
 //  - Coarse operators: Galerkin P^T K P and P^T P (the mass, diagonal) with P piecewise
 //    constant, built straight from the fine couplings, so the fine matrix is never assembled;
-//    stored in float in sliced ELLPACK (sliced_matrix.hpp). The shift (a, s) only combines them, so changing the step
+//    stored as Eigen sparse matrices. The shift (a, s) only combines them, so changing the step
 //    size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
 //    from 12 power iterations times 1.1 on the fine level, the Gershgorin bound 2 below; the same
@@ -17,12 +17,7 @@
 //    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
 //    Measured on porous columns: a V-cycle needs 31 CG iterations at 100^3 sites and grows with
 //    size; this W-cycle 15.
-//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT in double; a tiny positive
-//    a (pinning a singular K's constants) is raised there to 1e-3 of the mean diagonal per mass.
-// Precision: the cycle runs in float (a float copy of the fine diagonal, float vectors, float coarse
-// operators; the coarsest factorisation in double), which halves its memory traffic; CG around it
-// stays in double, so the solution converges to the same tolerance. The cycle is therefore
-// symmetric only to float rounding (about 1e-7 relative), which CG tolerates.
+//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT.
 // Rows and coarse unknowns are split statically over threads, every sum has a fixed order:
 // the thread count cannot change a result.
 //
@@ -67,14 +62,8 @@ class LatticeMultigrid {
 
  private:
   struct Level;
-  /// Coarse level l >= 1: its x = one cycle on its b.
-  void cycle(const Member& m, std::size_t l);
-  /// The coarse correction of level l's iterate x from its residual res: restrict to level l + 1,
-  /// cycle there (twice for a W-cycle), prolong.
-  void correct(const Member& m, std::size_t l, const Eigen::VectorXf& res, Eigen::VectorXf& x);
-  /// Fine-level smoothing of x0_ against the double right-hand side b; with `out`, the result goes
-  /// there in double.
-  void smoothFine(const Member& m, const Eigen::VectorXd& b, bool zero_start, double* out);
+  void cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x);
+  void smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start);
   void smoothCoarse(const Member& m, Level& L, bool zero_start);
 
   const LatticeOperator& op_;
@@ -82,8 +71,7 @@ class LatticeMultigrid {
   std::vector<std::unique_ptr<Level>> coarse_;  // levels 1, 2, ...
   double lmax_fine_ = 2.0;                      // power-iteration estimate for D^{-1} K on the fine level
   double a_ = -1.0, s_ = -1.0;
-  Eigen::VectorXf diag_f_;                      // op's diag() in float (-1 off the dynamic sites)
-  Eigen::VectorXf x0_, r0_, d0_;                // fine-level iterate and scratch
+  Eigen::VectorXd r0_, d0_;                     // fine-level scratch
   int threads_ = 1;
 };
 
