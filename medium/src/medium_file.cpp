@@ -261,34 +261,34 @@ void checkLatticeDims(const vdb::Vec3i& dims, const ParticleSet& p, const std::s
   }
 }
 
+// Calls fn(c) for each active voxel c of a mask grid, refusing tiles and voxels outside lattice_dims.
+template <class Fn>
+void forEachLatticeVoxel(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const std::string& path, Fn&& fn) {
+  for (auto it = grid.cbeginValueOn(); it; ++it) {
+    if (!it.isVoxelValue()) fail(path, "grid '" + grid.getName() + "' has tile values; expected voxels only");
+    const vdb::Coord c = it.getCoord();
+    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
+      fail(path, "grid '" + grid.getName() + "' has a voxel outside lattice_dims");
+    fn(c);
+  }
+}
+
 SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
   SolidMask mask;
   mask.dims = {dims[0], dims[1], dims[2]};
   mask.dx = p.dx;
   mask.origin = p.lo;
   mask.solid.assign(mask.sites(), 0);
-  for (auto it = grid.cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue()) fail(path, "grid 'solid' has tile values; expected voxels only");
-    const vdb::Coord c = it.getCoord();
-    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
-      fail(path, "grid 'solid' has a voxel outside lattice_dims");
-    mask.solid[mask.index(c.x(), c.y(), c.z())] = 1;
-  }
+  forEachLatticeVoxel(grid, dims, path, [&](const vdb::Coord& c) { mask.solid[mask.index(c.x(), c.y(), c.z())] = 1; });
   return mask;
 }
 
 // The particles a `fluid` grid implies, in the order a point list of the same sites has (by leaf,
 // then by voxel), so the solver gets the same set whichever way a lattice medium was stored.
 void readFluid(const vdb::BoolGrid& fluid, const vdb::Vec3i& dims, ParticleSet& p, const std::string& path) {
-  vdb::BoolTree sites(false);
+  forEachLatticeVoxel(fluid, dims, path, [](const vdb::Coord&) {});
+  vdb::BoolTree sites(fluid.tree());
   auto acc = vdb::tree::ValueAccessor<vdb::BoolTree>(sites);
-  for (auto it = fluid.cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue()) fail(path, "grid 'fluid' has tile values; expected voxels only");
-    const vdb::Coord c = it.getCoord();
-    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
-      fail(path, "grid 'fluid' has a voxel outside lattice_dims");
-    acc.setValueOn(c, true);
-  }
   const int n = dims[p.axis], u = (p.axis + 1) % 3, v = (p.axis + 2) % 3;  // the lateral axes
   for (int i = 0; i < dims[u]; ++i)
     for (int j = 0; j < dims[v]; ++j)
