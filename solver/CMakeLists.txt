@@ -15,3 +15,12 @@ install(TARGETS poresph_solver EXPORT poresphTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/poresph DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The lattice sweeps and the multigrid's smoothing loops end in a select (0 off the dynamic sites,
+# a guarded reciprocal); under the default -ftrapping-math GCC keeps such loops scalar on AVX2, as
+# the lanes a select discards could raise floating-point exceptions. No code here reads the
+# exception flags, and the flag changes no computed value (the tests compare to the last bit).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(src/discretisation/lattice_operator.cpp src/linear/multigrid.cpp
+    PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()
