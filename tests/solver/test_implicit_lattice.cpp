@@ -1,5 +1,5 @@
-// The implicit integrators' lattice path (matrix-free operator, multigrid CG) against the general
-// path (assembled operator, Jacobi CG): the same profiles to the CG tolerance, for BDF2 and
+// The implicit integrators' lattice path (matrix-free operator) against the general path
+// (assembled operator), both with multigrid CG: the same profiles to the CG tolerance, for BDF2 and
 // Crank-Nicolson, in 3-D and 2-D; the same bits on 1 and 2 threads; few CG iterations per step.
 #include <gtest/gtest.h>
 
@@ -64,7 +64,11 @@ TEST(ImplicitLattice, EqualsTheGeneralPathForBothSchemes) {
     EXPECT_EQ(lat.n_interactions, gen.n_interactions);
     EXPECT_LT(d, 1e-9);
     EXPECT_NEAR(tl, tg, 1e-8 * tg);
-    EXPECT_LT(lat.cg_iterations * 3, gen.cg_iterations);  // the multigrid path really ran
+    EXPECT_TRUE(lat.lattice_path);  // the two paths really ran
+    EXPECT_FALSE(gen.lattice_path);
+    // Both multigrid: a handful of iterations per step (Jacobi CG needed about 3 x the lattice's).
+    EXPECT_LT(gen.cg_iterations, 2 * lat.cg_iterations);
+    EXPECT_LT(double(lat.cg_iterations), 12.0 * double(lat.linear_solves));
     EXPECT_LT(lat.profiles[1].C[5], 0.9);                  // and the profiles are not trivial
   }
 }

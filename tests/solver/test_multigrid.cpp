@@ -61,7 +61,7 @@ Eigen::VectorXd randomOnDynamic(const detail::LatticeOperator& op, unsigned long
 TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
   const Problem p = problem(24, 36);
   const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
-  detail::LatticeMultigrid mg(op);
+  detail::AggregationMultigrid mg(op);
   for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 2e-3}}) {
     mg.setShift(a, s);
     const Eigen::VectorXd x = randomOnDynamic(op, 1), y = randomOnDynamic(op, 2);
@@ -123,10 +123,80 @@ TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
     Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
     const auto r = pcg.solve(0.0, 1.0, op.inletSource(), x, 1e-10, 300);
     std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2,
-                detail::LatticeMultigrid(op).levels(), r.iterations);
+                detail::AggregationMultigrid(op).levels(), r.iterations);
     EXPECT_TRUE(r.converged);
     if (first == 0) first = r.iterations;
     EXPECT_LE(r.iterations, first + 8);
     EXPECT_LT(r.iterations, 30);
+  }
+}
+
+namespace {
+/// The problem's set with per-particle volumes and diffusivities drawn from [0.3, 1] (as cut cells
+/// and mixed phases give), on the general operator's path.
+Problem uneven(int n, int nz) {
+  Problem p = problem(n, nz);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 11);
+  for (std::size_t i = 0; i < p.set.size(); ++i) {
+    p.set.volume[i] *= 0.3 + 0.7 * gsl_rng_uniform(rng);
+    p.set.diffusivity[i] = 0.3 + 0.7 * gsl_rng_uniform(rng);
+  }
+  gsl_rng_free(rng);
+  return p;
+}
+}  // namespace
+
+TEST(Multigrid, GeneralOperatorCycleIsSymmetricPositiveDefinite) {
+  const Problem p = uneven(24, 36);
+  const detail::GeneralOperator op(p.set, p.conn.open, 1e-9, p.set.dx, 1);
+  detail::AggregationMultigrid mg(op);
+  EXPECT_GE(mg.levels(), 3u);
+  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, 5);
+  Eigen::VectorXd x(long(op.size())), y(long(op.size()));
+  for (long i = 0; i < x.size(); ++i) {
+    x[i] = gsl_rng_uniform(rng) - 0.5;
+    y[i] = gsl_rng_uniform(rng) - 0.5;
+  }
+  gsl_rng_free(rng);
+  for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 400.0}}) {
+    mg.setShift(a, s);
+    Eigen::VectorXd bx, by;
+    mg.apply(x, bx);
+    mg.apply(y, by);
+    EXPECT_NEAR(x.dot(by), y.dot(bx), 1e-10 * std::abs(x.dot(by))) << "a = " << a;
+    EXPECT_GT(x.dot(bx), 0.0);
+    EXPECT_GT(y.dot(by), 0.0);
+  }
+}
+
+TEST(Multigrid, GeneralOperatorSolvesMatchSparseCholeskyInFlatIterations) {
+  // (a M + s K) x = f with M = diag(V): a shifted (implicit) and the steady system, against
+  // Eigen's sparse Cholesky of the assembled matrix; CG iterations must not grow with the medium
+  // (Jacobi CG needed 10 to 30 x as many here, growing as n^(1/3)).
+  int first = 0;
+  for (int n : {12, 24, 48}) {
+    const Problem p = uneven(n, n + n / 2);
+    const detail::GeneralOperator op(p.set, p.conn.open, 1e-9, p.set.dx, 1);
+    detail::Pcg pcg(op);
+    for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.0, 400.0}}) {
+      const Eigen::VectorXd f = op.inletSource() * (a > 0.0 ? 1e3 : 1.0);
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(f.size());
+      const auto r = pcg.solve(a, s, f, x, 1e-11, 500);
+      std::printf("general %d x %d x %d sites, a = %g: %d CG iterations\n", n, n, n + n / 2, a, r.iterations);
+      EXPECT_TRUE(r.converged);
+      EXPECT_LT(r.iterations, 35);
+      if (a == 0.0) {
+        if (first == 0) first = r.iterations;
+        EXPECT_LE(r.iterations, first + 8);
+      }
+      if (n == 12) {
+        Eigen::SparseMatrix<double> A = s * op.K();
+        for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * (*op.mass())[i];
+        const Eigen::VectorXd xc = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(A).solve(f);
+        EXPECT_LT((x - xc).cwiseAbs().maxCoeff(), 1e-9 * xc.cwiseAbs().maxCoeff()) << "a = " << a;
+      }
+    }
   }
 }

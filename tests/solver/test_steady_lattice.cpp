@@ -1,5 +1,5 @@
 // The steady solve's lattice path (flood-fill connectivity, matrix-free operator, multigrid CG)
-// against the general path (cell-list union-find, assembled operator, Jacobi CG at 1e-10): the
+// against the general path (cell-list union-find, assembled operator, its multigrid CG at 1e-10): the
 // same tau to 1e-8 on porous media, on baffles with one-site walls, dead ends and a sealed
 // cavity, and in 2-D; the same bits on 1 and 2 threads; few CG iterations.
 #include <gtest/gtest.h>

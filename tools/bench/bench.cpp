@@ -6,7 +6,7 @@
 //       and prints particle-neighbour interactions per second and seconds per 1,000 steps;
 //       path=implicit times `steps` BDF2 steps of `factor` x Heun's dt instead (after the
 //       backward-Euler start) and prints CG iterations per step (general=1: the assembled
-//       Jacobi-CG operator instead of the lattice multigrid one; tol= CG's relative residual).
+//       operator instead of the matrix-free lattice one; tol= CG's relative residual).
 //   bench steady sites=100 threads=2 general=0|1 tol=1e-10
 //       solveSteady on a porous sites^3 column (n ~ 0.45), timed (general=1: the assembled path).
 //   bench tensor sites=0 threads=2 general=0|1 tol=1e-10

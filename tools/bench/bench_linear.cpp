@@ -138,7 +138,7 @@ int runOpsImplicit(const Args& a) {
   const auto t0 = Clock::now();
   const poresph::Discretisation disc(col.set, ds);
   auto stepper = poresph::detail::makeImplicitStepper(disc, col.c, poresph::Integrator::BDF2, get(a, "tol", 1e-6));
-  std::printf("implicit operator: %s\n", general ? "general (assembled, Jacobi CG)" : "lattice if the set is one (matrix-free, multigrid CG)");
+  std::printf("implicit operator: %s\n", general ? "general (assembled, multigrid CG)" : "lattice if the set is one (matrix-free, multigrid CG)");
   const double t_build = seconds(t0);
   const double dt = 0.125 * col.set.dx * col.set.dx / 1e-9 * get(a, "factor", 50);
   return timeImplicit(*stepper, dt, long(get(a, "steps", 200)), col.open, col.t_conn, t_build, col.n);

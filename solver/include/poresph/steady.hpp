@@ -7,7 +7,8 @@
 ///  - lattice sets (what mkmedium emits): the matrix-free 27-point operator, preconditioned by an
 ///    aggregation multigrid W-cycle (solver/src/linear/multigrid.hpp); 100^3 sites in about a
 ///    second, 256^3 in a few GB;
-///  - any other set: the assembled general operator with a Jacobi preconditioner.
+///  - any other set (sub-voxel cut cells, per-particle V and D, off-lattice positions): the
+///    assembled general operator with the same multigrid, its unknowns aggregated by position.
 /// Both stop at ||b - K x|| <= tolerance ||b|| and give the same tau to ~1e-9.
 /// Closed pores are excluded. Not connected: connected = false, tau = +infinity,
 /// flux = 0 (flux_open is still computed). CG failing to reach `tolerance` throws std::runtime_error.

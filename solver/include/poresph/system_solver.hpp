@@ -3,8 +3,8 @@
 /// The linear solver behind the steady solve and the tensor: the symmetric systems
 /// (shift M + K) x = f of a discretisation's operator (K = -M A, M = diag(V) or I on the lattice),
 /// solved to ||f - (shift M + K) x||_2 <= tolerance ||f||_2. Settings that leave it null use the
-/// built-in one (CG with the operator's own preconditioner: multigrid on the lattice, Jacobi
-/// otherwise); poresph::petsc::PetscSolver (petsc/, optional) distributes the lattice systems
+/// built-in one (CG with the operator's own preconditioner, an aggregation multigrid on either
+/// operator); poresph::petsc::PetscSolver (petsc/, optional) distributes the lattice systems
 /// over MPI ranks. Whatever runs it, every caller's process ends with the whole solution.
 ///
 /// \code

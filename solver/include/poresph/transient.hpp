@@ -8,7 +8,8 @@
 /// Every integrator runs on a Discretisation (discretisation.hpp), which chooses between the
 /// lattice implementation (Heun: one fused stencil sweep per step; implicit: matrix-free CG with
 /// an aggregation-multigrid preconditioner) and the general sparse one (any positions,
-/// per-particle D and V; implicit: Jacobi-preconditioned CG). `general_path` forces the second.
+/// per-particle D and V; implicit: CG with the multigrid built on the assembled operator).
+/// `general_path` forces the second.
 ///
 /// \code
 ///   poresph::TransientSettings s;

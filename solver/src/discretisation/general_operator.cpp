@@ -9,6 +9,7 @@
 
 #include "common/parallel.hpp"
 #include "discretisation/neighbours.hpp"
+#include "linear/multigrid.hpp"
 #include "linear/shifted_product.hpp"
 #include "poresph/kernel.hpp"
 #include "poresph/pair_aperture.hpp"
@@ -118,6 +119,7 @@ GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& 
   K_ = sys_.A;
   for (long r = 0; r < n; ++r)
     for (RowMatrix::InnerIterator it(K_, r); it; ++it) it.valueRef() *= -v_[r];
+  kdiag_ = K_.diagonal();
   f_ = v_.cwiseProduct(sys_.b);
 }
 
@@ -216,31 +218,8 @@ void GeneralOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) c
   for (std::size_t r = 0; r < sys_.particle.size(); ++r) c[sys_.particle[r]] = x[long(r)];
 }
 
-namespace {
-/// z = r / diag(a M + s K).
-class JacobiPreconditioner final : public Preconditioner {
- public:
-  JacobiPreconditioner(Eigen::VectorXd mass, Eigen::VectorXd stiffness)
-      : m_(std::move(mass)), k_(std::move(stiffness)), inv_(m_.size()) {}
-  void setShift(double a, double s) override {
-    for (long i = 0; i < m_.size(); ++i) {
-      const double d = a * m_[i] + s * k_[i];
-      inv_[i] = d != 0.0 ? 1.0 / d : 1.0;
-    }
-  }
-  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override {
-    const auto [i0, i1] = m.range(0, std::size_t(r.size()));
-    for (std::size_t i = i0; i < i1; ++i) z[long(i)] = inv_[long(i)] * r[long(i)];
-    m.sync();
-  }
-
- private:
-  Eigen::VectorXd m_, k_, inv_;
-};
-}  // namespace
-
 std::unique_ptr<Preconditioner> GeneralOperator::preconditioner() const {
-  return std::make_unique<JacobiPreconditioner>(v_, K_.diagonal());
+  return multigridPreconditioner(*this);
 }
 
 }  // namespace poresph::detail

@@ -7,7 +7,7 @@
 // diag(V) A is symmetric because V_i V_j K_ij F_ij is; the steady solve relies on that.
 // Unknowns are numbered in cell-list order for memory locality.
 // GeneralOperator is the Operator (operator.hpp) of any particle set built on it: K = -diag(V) A
-// assembled, Jacobi-preconditioned CG.
+// assembled, CG preconditioned by the aggregation multigrid (linear/multigrid.hpp).
 #include <cstddef>
 #include <vector>
 
@@ -43,6 +43,12 @@ class GeneralOperator final : public Operator {
 
   /// dC/dt = A C + b on the unknowns, A in the particles' own form (Heun's explicit step uses it).
   const RowMatrix& A() const { return sys_.A; }
+  /// K = -diag(V) A assembled, and its diagonal (what the multigrid aggregates and smooths with).
+  const RowMatrix& K() const { return K_; }
+  const Eigen::VectorXd& diag() const { return kdiag_; }
+  /// The set, and the particle of each unknown.
+  const ParticleSet& particles() const { return *particles_; }
+  const std::vector<std::size_t>& unknownParticles() const { return sys_.particle; }
 
   std::size_t size() const override { return std::size_t(sys_.A.rows()); }
   std::size_t begin() const override { return 0; }
@@ -79,7 +85,7 @@ class GeneralOperator final : public Operator {
   CellList cells_;
   SphSystem sys_;
   RowMatrix K_;            // -diag(V) A
-  Eigen::VectorXd v_, f_;  // V and diag(V) b per unknown
+  Eigen::VectorXd v_, f_, kdiag_;  // V, diag(V) b and diag(K) per unknown
 };
 
 }  // namespace poresph::detail

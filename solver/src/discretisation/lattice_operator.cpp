@@ -273,20 +273,8 @@ void LatticeOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) c
     if ((*dynamic_)[i]) c[i] = x[grid_->site[i]];
 }
 
-namespace {
-class MultigridPreconditioner final : public Preconditioner {
- public:
-  explicit MultigridPreconditioner(const LatticeOperator& op) : mg_(op) {}
-  void setShift(double a, double s) override { mg_.setShift(a, s); }
-  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(m, r, z); }
-
- private:
-  LatticeMultigrid mg_;
-};
-}  // namespace
-
 std::unique_ptr<Preconditioner> LatticeOperator::preconditioner() const {
-  return std::make_unique<MultigridPreconditioner>(*this);
+  return multigridPreconditioner(*this);
 }
 
 }  // namespace poresph::detail

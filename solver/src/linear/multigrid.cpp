@@ -1,4 +1,4 @@
-// LatticeMultigrid: aggregation (block pieces connected by the level's couplings), Galerkin
+// AggregationMultigrid: aggregation (block pieces connected by the level's couplings), Galerkin
 // coarse operators from the fine couplings, Chebyshev smoothing, the W-cycle.
 #include "linear/multigrid.hpp"
 
@@ -16,6 +16,8 @@
 #include <omp.h>
 
 #include "common/parallel.hpp"
+#include "discretisation/general_operator.hpp"
+#include "discretisation/lattice_operator.hpp"
 #include "common/team.hpp"
 #include "linear/shifted_product.hpp"
 
@@ -168,7 +170,7 @@ std::array<long, 3> coarser(const std::array<long, 3>& g) { return {(g[0] + 1) /
 
 }  // namespace
 
-struct LatticeMultigrid::Level {
+struct AggregationMultigrid::Level {
   RowMatrix K;                      // Galerkin P^T K P
   Eigen::VectorXd mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
   std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
@@ -257,19 +259,16 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x,
 
 }  // namespace
 
-LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings settings)
-    : op_(op), settings_(settings), threads_(op.threads()) {
+AggregationMultigrid::AggregationMultigrid(const LatticeOperator& op, MultigridSettings settings)
+    : op_(op), settings_(settings), fine_diag_(op.diag()), fine_mass_(nullptr), threads_(op.threads()) {
   const Eigen::VectorXd& dg = op.diag();
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
-  r0_.setZero(long(op.sites()));
-  d0_.setZero(long(op.sites()));
   // Fine level: dynamic sites, numbered in site order; their blocks on the level-1 grid.
   std::vector<std::int64_t> sites;
   sites.reserve(op.dynamicCount());
   for (std::size_t s = op.begin(); s < op.end(); ++s)
     if (dg[long(s)] >= 0.0) sites.push_back(std::int64_t(s));
-  if (sites.empty()) return;
   std::vector<int> unknown(op.sites(), -1);
   const std::array<long, 3> grid1{(nx - 1) / 2, (ny - 1) / 2, nz > 1 ? (nz - 1) / 2 : 1};
   std::vector<std::int64_t> fkey(sites.size());
@@ -281,7 +280,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     }
   });
   const auto& nbr = op.neighbours();
-  auto couple0 = [&](int u, auto&& fn) {
+  build(fkey, grid1, sites, [&](int u, auto&& fn) {
     const std::int64_t s = sites[std::size_t(u)];
     fn(u, dg[long(s)]);
     for (const auto& [off, w] : nbr) {
@@ -289,7 +288,46 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
       if (dg[long(t)] >= 0.0) fn(unknown[std::size_t(t)], -w);
     }
     op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
-  };
+  });
+}
+
+AggregationMultigrid::AggregationMultigrid(const GeneralOperator& op, MultigridSettings settings)
+    : op_(op), settings_(settings), fine_diag_(op.diag()), fine_mass_(op.mass()), threads_(op.threads()) {
+  // Unknowns in their lattice cell's 2 x 2 x 2 block (cells of dx from the column's corner).
+  const ParticleSet& p = op.particles();
+  const std::vector<std::size_t>& particle = op.unknownParticles();
+  std::array<long, 3> grid1{1, 1, 1};
+  for (int a = 0; a < p.dim; ++a)
+    grid1[std::size_t(a)] = long(std::ceil((p.hi[std::size_t(a)] - p.lo[std::size_t(a)]) / p.dx)) / 2 + 1;
+  std::vector<std::int64_t> fkey(particle.size()), entry(particle.size());
+  forRange(0, particle.size(), threads_, [&](std::size_t u0, std::size_t u1) {
+    for (std::size_t u = u0; u < u1; ++u) {
+      std::int64_t key = 0;
+      for (int a = p.dim - 1; a >= 0; --a) {
+        const double cell = std::floor((p.position[particle[u]][std::size_t(a)] - p.lo[std::size_t(a)]) / p.dx);
+        key = key * grid1[std::size_t(a)] + std::clamp(long(cell) / 2, 0L, grid1[std::size_t(a)] - 1);
+      }
+      fkey[u] = key;
+      entry[u] = std::int64_t(u);
+    }
+  });
+  const RowMatrix& K = op.K();
+  const int* outer = K.outerIndexPtr();
+  const int* inner = K.innerIndexPtr();
+  const double* val = K.valuePtr();
+  build(fkey, grid1, entry, [&](int u, auto&& fn) {
+    for (int q = outer[u]; q < outer[u + 1]; ++q) fn(inner[q], val[q]);
+  });
+}
+
+template <class Couple>
+void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const std::array<long, 3>& grid1,
+                                 const std::vector<std::int64_t>& entry, Couple&& couple0) {
+  const Eigen::VectorXd& dg = fine_diag_;
+  fine_unknowns_ = entry.size();
+  r0_.setZero(long(op_.size()));
+  d0_.setZero(long(op_.size()));
+  if (entry.empty()) return;
   {
     Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);
     auto L = std::make_unique<Level>();
@@ -299,13 +337,16 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
     L->start = std::move(ag.start);
     L->child.resize(ag.members.size());
     forRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
-      for (std::size_t q = q0; q < q1; ++q) L->child[q] = sites[std::size_t(ag.members[q])];
+      for (std::size_t q = q0; q < q1; ++q) L->child[q] = entry[std::size_t(ag.members[q])];
     });
     L->mass.resize(long(L->key.size()));
-    for (std::size_t I = 0; I < L->key.size(); ++I) L->mass[long(I)] = double(L->start[I + 1] - L->start[I]);
+    for (std::size_t I = 0; I < L->key.size(); ++I) {
+      double m = 0.0;
+      for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) m += fine_mass_ ? (*fine_mass_)[long(L->child[std::size_t(q)])] : 1.0;
+      L->mass[long(I)] = m;
+    }
     coarse_.push_back(std::move(L));
   }
-  std::vector<int>().swap(unknown);
   while (coarse_.back()->size() > settings_.coarsest && coarse_.size() < 40) {
     const Level& F = *coarse_.back();
     const std::array<long, 3> g = coarser(F.grid);
@@ -339,7 +380,7 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
                               op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0);
                             },
                             [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
-                            r0_, d0_, op.begin(), op.end(), threads_);
+                            r0_, d0_, op_.begin(), op_.end(), threads_);
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
   // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
   // would cost as much as the fine level's estimate and gain nothing.
@@ -357,15 +398,15 @@ LatticeMultigrid::LatticeMultigrid(const LatticeOperator& op, MultigridSettings 
   d0_.setZero();
 }
 
-LatticeMultigrid::~LatticeMultigrid() = default;
+AggregationMultigrid::~AggregationMultigrid() = default;
 
-std::size_t LatticeMultigrid::levels() const { return coarse_.size() + 1; }
+std::size_t AggregationMultigrid::levels() const { return coarse_.size() + 1; }
 
-std::size_t LatticeMultigrid::unknowns(std::size_t level) const {
-  return level == 0 ? op_.dynamicCount() : coarse_[level - 1]->size();
+std::size_t AggregationMultigrid::unknowns(std::size_t level) const {
+  return level == 0 ? fine_unknowns_ : coarse_[level - 1]->size();
 }
 
-void LatticeMultigrid::setShift(double a, double s) {
+void AggregationMultigrid::setShift(double a, double s) {
   if (a == a_ && s == s_) return;
   a_ = a;
   s_ = s;
@@ -384,22 +425,30 @@ void LatticeMultigrid::setShift(double a, double s) {
     throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
 }
 
-void LatticeMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
-  const double* dg = op_.diag().data();
+void AggregationMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
+  const double* dg = fine_diag_.data();
   const double a = a_, s = s_;
   const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
-  chebyshev(m,
-            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
-              op_.apply(m, in, out, a, s, g, d, base);
-            },
-            [&](std::size_t i) {
-              const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
-              return D > 0.0 ? 1.0 / D : 0.0;
-            },
-            b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end());
+  auto apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
+    op_.apply(m, in, out, a, s, g, d, base);
+  };
+  auto smooth = [&](auto&& invd) {
+    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end());
+  };
+  // 1 / diag(a M + s K) on the unknowns, 0 elsewhere (M = I: the lattice's loop without a load).
+  if (const double* mass = fine_mass_ ? fine_mass_->data() : nullptr)
+    smooth([&](std::size_t i) {
+      const double D = dg[i] < 0.0 ? 0.0 : a * mass[i] + s * dg[i];
+      return D > 0.0 ? 1.0 / D : 0.0;
+    });
+  else
+    smooth([&](std::size_t i) {
+      const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
+      return D > 0.0 ? 1.0 / D : 0.0;
+    });
 }
 
-void LatticeMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) {
+void AggregationMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) {
   chebyshev(m,
             [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
               L.apply(m, in, out, a_, s_, g, d, base);
@@ -408,12 +457,12 @@ void LatticeMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) 
             L.size());
 }
 
-void LatticeMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-  if (a_ < 0.0) throw std::logic_error("LatticeMultigrid::apply before setShift");
+void AggregationMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  if (a_ < 0.0) throw std::logic_error("AggregationMultigrid::apply before setShift");
   Team(threads_).run([&](const Member& m) { apply(m, r, z); });
 }
 
-void LatticeMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+void AggregationMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   if (m.leader()) {
     if (z.size() != r.size() || coarse_.empty()) z.setZero(r.size());
     // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
@@ -425,7 +474,7 @@ void LatticeMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::V
   cycle(m, 0, r, z);
 }
 
-void LatticeMultigrid::cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
+void AggregationMultigrid::cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
   // l = 0: the fine level (b, x dense); else coarse level l (its own b and x). Every team member
   // runs the same cycle on its pieces; each phase ends with a sync.
   const bool fine = l == 0;
@@ -482,6 +531,27 @@ void LatticeMultigrid::cycle(const Member& m, std::size_t l, const Eigen::Vector
     smoothFine(m, b, x, false);
   else
     smoothCoarse(m, *L, false);
+}
+
+namespace {
+class MultigridPreconditioner final : public Preconditioner {
+ public:
+  template <class Op>
+  explicit MultigridPreconditioner(const Op& op) : mg_(op) {}
+  void setShift(double a, double s) override { mg_.setShift(a, s); }
+  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(m, r, z); }
+
+ private:
+  AggregationMultigrid mg_;
+};
+}  // namespace
+
+std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op) {
+  return std::make_unique<MultigridPreconditioner>(op);
+}
+
+std::unique_ptr<Preconditioner> multigridPreconditioner(const GeneralOperator& op) {
+  return std::make_unique<MultigridPreconditioner>(op);
 }
 
 }  // namespace poresph::detail

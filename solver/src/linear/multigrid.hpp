@@ -1,11 +1,14 @@
 #pragma once
-// An aggregation multigrid preconditioner for the lattice systems  (a I + s K) x = r  of
-// lattice_operator.hpp (K the SPD operator on the dynamic sites, a >= 0, s > 0).
-//  - Aggregates: the dynamic sites of each 2 x 2 x 2 block of the level's grid, split into the
+// An aggregation multigrid preconditioner for the systems  (a M + s K) x = r  of either operator
+// (operator.hpp; K the SPD operator on the unknowns, M its mass, a >= 0, s > 0): the lattice one
+// (lattice_operator.hpp, M = I, matrix-free) and the general one (general_operator.hpp, K
+// assembled; its unknowns are put in blocks by their positions, so sub-voxel media are lattice
+// sites with their own V and pair apertures and aggregate exactly like the lattice).
+//  - Aggregates: the unknowns of each 2 x 2 x 2 block of the level's grid, split into the
 //    pieces connected through the level's own couplings (so a wall or an unconnected dead end
 //    inside a block never shares a coarse unknown with the pore beyond it).
-//  - Coarse operators: Galerkin P^T K P and P^T P (the mass, diagonal) with P piecewise
-//    constant, built straight from the fine couplings, so the fine matrix is never assembled;
+//  - Coarse operators: Galerkin P^T K P and P^T M P (the mass, diagonal) with P piecewise
+//    constant, built straight from the fine couplings (the lattice operator is never assembled);
 //    stored as Eigen sparse matrices. The shift (a, s) only combines them, so changing the step
 //    size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
@@ -21,18 +24,23 @@
 // Rows and coarse unknowns are split statically over threads, every sum has a fixed order:
 // the thread count cannot change a result.
 //
-//   LatticeMultigrid mg(op);           // op: LatticeOperator
+//   AggregationMultigrid mg(op);       // op: LatticeOperator or GeneralOperator
 //   mg.setShift(0.0, 1.0);             // precondition K (steady); (a, dt) for a M + dt K
 //   mg.apply(r, z);                    // z = B r, one cycle
+#include <array>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
 #include <Eigen/Core>
 
-#include "discretisation/lattice_operator.hpp"
+#include "discretisation/operator.hpp"
 
 namespace poresph::detail {
+
+class GeneralOperator;
+class LatticeOperator;
 
 struct MultigridSettings {
   int degree = 2;              ///< Chebyshev degree of each pre- and post-smoothing
@@ -42,14 +50,15 @@ struct MultigridSettings {
   int cycles = 2;              ///< coarse-level cycles per visit (1 = V, 2 = W)
 };
 
-class LatticeMultigrid {
+class AggregationMultigrid {
  public:
-  explicit LatticeMultigrid(const LatticeOperator& op, MultigridSettings settings = {});
-  ~LatticeMultigrid();
-  LatticeMultigrid(const LatticeMultigrid&) = delete;
-  LatticeMultigrid& operator=(const LatticeMultigrid&) = delete;
+  explicit AggregationMultigrid(const LatticeOperator& op, MultigridSettings settings = {});
+  explicit AggregationMultigrid(const GeneralOperator& op, MultigridSettings settings = {});
+  ~AggregationMultigrid();
+  AggregationMultigrid(const AggregationMultigrid&) = delete;
+  AggregationMultigrid& operator=(const AggregationMultigrid&) = delete;
 
-  /// Precondition a I + s K from now on (refactors the coarsest level when (a, s) changes).
+  /// Precondition a M + s K from now on (refactors the coarsest level when (a, s) changes).
   void setShift(double a, double s);
   /// z = B r: one cycle (z's old content is ignored). r must vanish off the dynamic sites; so will z.
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
@@ -62,12 +71,21 @@ class LatticeMultigrid {
 
  private:
   struct Level;
+  /// The levels below the fine one: `block` gives each fine unknown's block on the level-1 grid
+  /// `grid`, `entry` its index in the operator's vectors, couple(u, fn) calls fn(v, K_uv) for the
+  /// entries of unknown u's row of K (the diagonal included; v an unknown's number).
+  template <class Couple>
+  void build(const std::vector<std::int64_t>& block, const std::array<long, 3>& grid,
+             const std::vector<std::int64_t>& entry, Couple&& couple);
   void cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x);
   void smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start);
   void smoothCoarse(const Member& m, Level& L, bool zero_start);
 
-  const LatticeOperator& op_;
+  const Operator& op_;
   MultigridSettings settings_;
+  const Eigen::VectorXd& fine_diag_;            // diag(K) on the unknowns, < 0 on other entries
+  const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
+  std::size_t fine_unknowns_ = 0;
   std::vector<std::unique_ptr<Level>> coarse_;  // levels 1, 2, ...
   double lmax_fine_ = 2.0;                      // power-iteration estimate for D^{-1} K on the fine level
   double a_ = -1.0, s_ = -1.0;
@@ -75,4 +93,10 @@ class LatticeMultigrid {
   int threads_ = 1;
 };
 
+}  // namespace poresph::detail
+
+namespace poresph::detail {
+/// The multigrid as the Preconditioner of an operator (what Operator::preconditioner() returns).
+std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op);
+std::unique_ptr<Preconditioner> multigridPreconditioner(const GeneralOperator& op);
 }  // namespace poresph::detail

@@ -1,7 +1,7 @@
 #pragma once
 // Preconditioned conjugate gradients on the systems (a M + s K) x = b of an Operator
-// (discretisation/operator.hpp), with the operator's own preconditioner (the lattice one: one
-// multigrid cycle per iteration, multigrid.hpp; the general one: Jacobi). The stopping rule is
+// (discretisation/operator.hpp), with the operator's own preconditioner (one aggregation
+// multigrid cycle per iteration on either operator, multigrid.hpp). The stopping rule is
 // Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The four work vectors are kept between solves, so
 // time steps allocate nothing. Dot products are summed in fixed chunks and every vector update is
 // split statically: the thread count cannot change a result.

@@ -12,7 +12,7 @@
 // On a lattice discretisation the operator is matrix-free with an aggregation-multigrid
 // preconditioner whose coarse levels hold K and M apart, so a step-size change costs nothing but
 // refactoring the small coarsest level (about 360 to 480 bytes per open particle at the peak,
-// particle set included); on the general one K is assembled and CG is Jacobi-preconditioned.
+// particle set included); on the general one K is assembled and the same multigrid is built on it.
 #include <stdexcept>
 #include <string>
 
