@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <stdexcept>
 
@@ -55,11 +57,45 @@ struct TiffHandle {
   }
 };
 
+// Metres per unit of an ImageJ calibration's `unit=` (ImageJ writes micron, um, \u00B5m or the
+// UTF-8 micro sign); 0 for a unit that is no length (pixel, or anything else).
+double imageJUnitMetres(std::string unit) {
+  for (char& c : unit) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (unit == "micron" || unit == "microns" || unit == "um" || unit == "\\u00b5m" || unit == "\xc2\xb5m" ||
+      unit == "\xce\xbcm")
+    return 1e-6;
+  if (unit == "nm" || unit == "nanometer" || unit == "nanometre") return 1e-9;
+  if (unit == "mm" || unit == "millimeter" || unit == "millimetre") return 1e-3;
+  if (unit == "cm" || unit == "centimeter" || unit == "centimetre") return 1e-2;
+  if (unit == "m" || unit == "meter" || unit == "metre") return 1.0;
+  if (unit == "inch" || unit == "in") return 0.0254;
+  return 0.0;
+}
+
+// A length for a message, e.g. "2.5e-06 m".
+std::string metres(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g m", v);
+  return buf;
+}
+
+// The value of `key=` in an ImageJ description (one key=value a line), or "".
+std::string imageJField(const std::string& description, const std::string& key) {
+  std::size_t at = 0;
+  while (at < description.size()) {
+    const std::size_t end = std::min(description.find('\n', at), description.size());
+    if (description.compare(at, key.size() + 1, key + "=") == 0) return description.substr(at + key.size() + 1, end - at - key.size() - 1);
+    at = end + 1;
+  }
+  return "";
+}
+
 // What a page holds, enough to decode it and to compare it with the first page.
 struct Page {
   std::uint32_t width = 0, height = 0;
   detail::Sample sample;
   std::optional<double> dx;
+  std::optional<double> z_spacing;  // an ImageJ stack's slice spacing [m]
 
   bool sameLayout(const Page& o) const {
     return width == o.width && height == o.height && sample.kind == o.sample.kind && sample.bytes == o.sample.bytes;
@@ -104,6 +140,28 @@ Page describePage(TIFF* t, const std::string& where) {
       char buf[32];
       std::snprintf(buf, sizeof buf, "%.7g", (unit == RESUNIT_CENTIMETER ? 0.01 : 0.0254) / double(xres));
       p.dx = std::stod(buf);
+    }
+    // ImageJ and Fiji write ResolutionUnit none with the unit (and the slice spacing) in their
+    // ImageDescription: XResolution is then pixels per that unit.
+    const char* text = nullptr;
+    if (unit == RESUNIT_NONE && xres > 0.0f && TIFFGetField(t, TIFFTAG_IMAGEDESCRIPTION, &text) && text &&
+        std::strncmp(text, "ImageJ=", 7) == 0) {
+      const std::string description(text);
+      const std::string unit_name = imageJField(description, "unit");
+      if (const double metres = imageJUnitMetres(unit_name); metres > 0.0) {
+        if (std::abs(xres - yres) > 1e-6f * xres)
+          fail(where, "pixels are not square (XResolution " + std::to_string(xres) + ", YResolution " +
+                          std::to_string(yres) + " per " + unit_name + "): the lattice needs cubic voxels");
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.7g", 1.0 / double(xres));
+        p.dx = std::stod(buf) * metres;
+        const std::string spacing = imageJField(description, "spacing");
+        char* end = nullptr;
+        const double z = spacing.empty() ? 0.0 : std::strtod(spacing.c_str(), &end);
+        if (!spacing.empty() && (end == spacing.c_str() || !(z > 0.0) || !std::isfinite(z)))
+          fail(where, "ImageJ spacing '" + spacing + "' is not a positive number");
+        if (!spacing.empty()) p.z_spacing = z * metres;
+      }
     }
   }
   return p;
@@ -230,6 +288,9 @@ PoreImage readTiff(const std::string& spec, const PoreRule& rule) {
       im.dim = pages > 1 ? 3 : 2;
       im.dims = {long(first.width), long(first.height), pages};
       im.dx = first.dx;
+      if (pages > 1 && first.dx && first.z_spacing && std::abs(*first.z_spacing - *first.dx) > 1e-6 * *first.dx)
+        fail(file, "voxels are not cubic (ImageJ slice spacing " + metres(*first.z_spacing) + ", pixel " +
+                       metres(*first.dx) + "): the lattice needs cubic voxels");
       // Before the mask is allocated: the image must fit as a medium.
       refuseBeyondMemory(spec, double(first.width) * double(first.height) * double(pages));
       im.pore.assign(std::size_t(first.width) * first.height * std::size_t(pages), 0);

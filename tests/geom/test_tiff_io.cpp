@@ -140,6 +140,52 @@ TEST(TiffIo, VoxelSizeComesFromTheResolutionTags) {
   }
 }
 
+TEST(TiffIo, ImageJCalibrationGivesTheVoxelSize) {
+  // ImageJ and Fiji write ResolutionUnit none, XResolution in pixels per their unit, and the unit
+  // and slice spacing in the ImageDescription.
+  struct Case {
+    float res;
+    std::string description;
+    std::optional<double> dx;
+  };
+  const std::vector<Case> cases = {
+      {0.4f, "ImageJ=1.54f\nimages=2\nslices=2\nunit=micron\nspacing=2.5\nloop=false\n", 2.5e-6},
+      {0.4f, "ImageJ=1.54f\nunit=\\u00B5m\nspacing=2.5\n", 2.5e-6},   // the micro sign as ImageJ escapes it
+      {0.4f, "ImageJ=1.54f\nunit=\xc2\xb5m\n", 2.5e-6},                // and in UTF-8, no spacing
+      {5.0f, "ImageJ=1.54f\nunit=mm\nspacing=0.2\n", 2e-4},
+      {0.4f, "ImageJ=1.54f\nunit=pixel\n", std::nullopt},              // no length: no voxel size
+      {0.4f, "made by a scanner\nunit=micron\n", std::nullopt},       // not ImageJ's
+  };
+  for (const Case& c : cases) {
+    TiffLayout l;
+    l.x_resolution = c.res;
+    l.unit = RESUNIT_NONE;
+    l.description = c.description;
+    const std::string path = tmp("imagej.tif");
+    writeTestTiff(path, pages(8, 8, 2, label), 8, 8, l);
+    const g::PoreImage im = g::readTiff(path, value(3));
+    ASSERT_EQ(bool(im.dx), bool(c.dx)) << c.description;
+    if (c.dx) EXPECT_NEAR(*im.dx, *c.dx, 1e-9 * *c.dx) << c.description;
+  }
+  for (const auto& [description, fault] :
+       {std::pair<std::string, std::string>{"ImageJ=1.54f\nunit=micron\nspacing=5\n", "voxels are not cubic"},
+        {"ImageJ=1.54f\nunit=micron\nspacing=abc\n", "spacing 'abc' is not a positive number"}}) {
+    TiffLayout l;
+    l.x_resolution = 0.4f;
+    l.unit = RESUNIT_NONE;
+    l.description = description;
+    const std::string path = tmp("imagej_bad.tif");
+    writeTestTiff(path, pages(8, 8, 2, label), 8, 8, l);
+    try {
+      g::readTiff(path, value(3));
+      ADD_FAILURE() << description << " was read";
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(fault), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TiffIo, SliceStacksAreReadInNaturalNameOrder) {
   EXPECT_TRUE(g::naturalLess("s2.tif", "s10.tif"));
   EXPECT_FALSE(g::naturalLess("s10.tif", "s2.tif"));

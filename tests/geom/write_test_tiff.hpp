@@ -24,6 +24,7 @@ struct TiffLayout {
   std::optional<float> x_resolution;  ///< pixels per unit; none: no resolution tags
   std::optional<float> y_resolution;  ///< default: x_resolution
   std::optional<std::uint16_t> unit = RESUNIT_CENTIMETER;  ///< nullopt: no ResolutionUnit tag
+  std::optional<std::string> description;                  ///< the first page's ImageDescription
 };
 
 /// One page's samples, x fastest: v[x + w y].
@@ -75,6 +76,7 @@ inline void writeTestTiff(const std::string& path, const std::vector<TiffPage>& 
       if (l.unit) TIFFSetField(t, TIFFTAG_RESOLUTIONUNIT, *l.unit);
     }
     if (pages.size() > 1) TIFFSetField(t, TIFFTAG_SUBFILETYPE, FILETYPE_PAGE);
+    if (z == 0 && l.description) TIFFSetField(t, TIFFTAG_IMAGEDESCRIPTION, l.description->c_str());
     // The page's bytes, rows top to bottom.
     std::vector<unsigned char> bytes;
     if (plain) {

@@ -225,7 +225,7 @@ poresph::geom::PoreImage readImage(Options& o, std::optional<poresph::geom::Pore
                                                       : poresph::geom::readRaw(io.path, io.raw_dims, io.raw_type,
                                                                                io.big_endian, io.rule);
   if (o.dx == 0.0 && !im.dx)
-    throw std::invalid_argument("dx: " + io.path + " states no voxel size (no resolution tags, or unit none): give --dx");
+    throw std::invalid_argument("dx: " + io.path + " states no voxel size (no resolution tags, or unit none without an ImageJ unit): give --dx");
   if (o.dx == 0.0) o.dx = *im.dx;  // a given --dx overrides the tags (both are recorded)
   if (io.crop) {
     if (io.crop_axes != im.dim)
