@@ -12,12 +12,37 @@
 #include "poresph/geom/cuboid_union_volume.hpp"
 #include "poresph/pair_aperture.hpp"
 
+#include "periodic_images.hpp"
+
 namespace poresph::geom {
 namespace {
 
 /// Volume (area in 2-D) of body b inside the box [lo, hi].
 double solidIn(int dim, const Sphere& b, const Vec3& lo, const Vec3& hi) {
   return dim == 2 ? circleBoxArea(b.centre, b.radius, lo, hi) : sphereBoxVolume(b.centre, b.radius, lo, hi);
+}
+
+/// The bodies and, along the periodic axes, their images within two cells of the column (a pair
+/// box reaches half a cell past a face, sitesNear one cell beyond a body).
+std::vector<Sphere> withImages(const SolidMask& m, int dim, const std::vector<Sphere>& bodies,
+                               const PeriodicAxes& periodic) {
+  std::vector<Sphere> all;
+  for (const Sphere& b : bodies)
+    detail::forEachImage(m, dim, b.centre, {b.radius, b.radius, b.radius}, periodic, 2.0 * m.dx, [&](const Vec3& c) {
+      all.push_back({c, b.radius});
+      return 1;
+    });
+  return all;
+}
+std::vector<Cuboid> withImages(const SolidMask& m, const std::vector<Cuboid>& plates, const PeriodicAxes& periodic) {
+  std::vector<Cuboid> all;
+  for (const Cuboid& c : plates)
+    detail::forEachImage(m, 3, c.centre, detail::boundingHalfExtents(c), periodic, 2.0 * m.dx, [&](const Vec3& centre) {
+      all.push_back(c);
+      all.back().centre = centre;
+      return 1;
+    });
+  return all;
 }
 
 /// Calls f(site index triple) for every site within one site of body b's bounding box, the
@@ -37,12 +62,15 @@ void sitesNear(const SolidMask& m, int dim, const Sphere& b, const std::array<in
 }
 
 /// The particles of a set on the lattice of mask: the column's sites plus the innermost boundary
-/// layer at each end (the only ones whose pair boxes reach into the column).
+/// layer at each end (the only ones whose pair boxes reach into the column). Site indices wrap
+/// along the periodic axes other than the gradient axis (whose ends hold the boundary layers).
 class SiteIndex {
  public:
   /// Sets every fluid particle's volume to phi dx^dim; throws std::invalid_argument when a fluid
   /// particle is not on a site of the column.
-  SiteIndex(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi) : axis_(p.axis) {
+  SiteIndex(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const PeriodicAxes& periodic)
+      : axis_(p.axis), wrap_(periodic) {
+    wrap_[std::size_t(axis_)] = false;
     const int dim = p.dim;
     const double cell = std::pow(m.dx, dim);
     ext_ = {m.dims[0], m.dims[1], m.dims[2]};
@@ -73,27 +101,32 @@ class SiteIndex {
   long dense(const std::array<int, 3>& s) const {
     std::array<long, 3> t{s[0], s[1], s[2]};
     t[std::size_t(axis_)] += 1;
-    for (std::size_t a = 0; a < 3; ++a)
+    for (std::size_t a = 0; a < 3; ++a) {
+      if (wrap_[a]) t[a] = ((t[a] % ext_[a]) + ext_[a]) % ext_[a];
       if (t[a] < 0 || t[a] >= ext_[a]) return -1L;
+    }
     return t[0] + ext_[0] * (t[1] + ext_[1] * t[2]);
   }
   int axis_;
+  PeriodicAxes wrap_;
   std::array<long, 3> ext_{};
   std::vector<std::int64_t> at_;
   std::vector<std::array<int, 3>> site_;
 };
 
 /// The box between site s and site s + o: centre to centre where they differ, the cell
-/// elsewhere, clipped along the gradient axis to the column (solid lies in it only). False when
+/// elsewhere, clipped along the gradient axis to the column (solid lies in it only) unless the
+/// geometry is periodic along it (the box then meets the images beyond the end). False when
 /// nothing of it is in the column.
-bool pairBox(const SolidMask& m, int dim, int axis, const std::array<int, 3>& s, const std::array<int, 3>& o, Vec3& lo,
-             Vec3& hi) {
+bool pairBox(const SolidMask& m, int dim, int axis, bool periodic_axis, const std::array<int, 3>& s,
+             const std::array<int, 3>& o, Vec3& lo, Vec3& hi) {
   lo = {0, 0, 0};
   hi = {0, 0, 0};
   for (int a = 0; a < dim; ++a) {
     lo[a] = m.origin[a] + (o[a] == 0 ? s[a] : std::min(s[a], s[a] + o[a]) + 0.5) * m.dx;
     hi[a] = lo[a] + m.dx;
   }
+  if (periodic_axis) return true;
   lo[axis] = std::max(lo[axis], m.origin[axis]);
   hi[axis] = std::min(hi[axis], m.origin[axis] + m.dims[axis] * m.dx);
   return lo[axis] < hi[axis];
@@ -117,8 +150,7 @@ struct PlatesNear {
         const Cuboid& c = plates[b];
         std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
         for (int a = 0; a < 3; ++a) {
-          double ext = 0.0;
-          for (int k = 0; k < 3; ++k) ext += c.half[std::size_t(k)] * std::abs(c.axis[std::size_t(k)][std::size_t(a)]);
+          const double ext = detail::boundingHalfExtents(c)[std::size_t(a)];
           const double u0 = (c.centre[a] - ext - m.origin[a]) / m.dx, u1 = (c.centre[a] + ext - m.origin[a]) / m.dx;
           lo[a] = int(std::max(0.0, std::floor(u0) - 2.0));
           hi[a] = int(std::min(double(m.dims[a] - 1), std::floor(u1) + 2.0));
@@ -148,7 +180,9 @@ struct PlatesNear {
 
 }  // namespace
 
-std::vector<double> cellFluidFractions(const SolidMask& m, int dim, const std::vector<Sphere>& bodies) {
+std::vector<double> cellFluidFractions(const SolidMask& m, int dim, const std::vector<Sphere>& given,
+                                       const PeriodicAxes& periodic) {
+  const std::vector<Sphere> bodies = withImages(m, dim, given, periodic);
   std::vector<double> phi(m.sites(), 1.0);
   const double cell = std::pow(m.dx, dim);
   const std::array<int, 3> first{0, 0, 0}, last{m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1};
@@ -169,11 +203,13 @@ SolidMask cutCellMask(const SolidMask& m, const std::vector<double>& phi, double
   return cut;
 }
 
-void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Sphere>& bodies) {
+void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Sphere>& given,
+                   const PeriodicAxes& periodic) {
   if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
   const int dim = p.dim, axis = p.axis;
   const double cell = std::pow(m.dx, dim);
-  const SiteIndex index(p, m, phi);
+  const std::vector<Sphere> bodies = withImages(m, dim, given, periodic);
+  const SiteIndex index(p, m, phi, periodic);
   const int slots = apertureSlots(dim);
   p.aperture.assign(p.size() * std::size_t(slots), 1.0f);
   std::vector<double> solid(p.size() * std::size_t(slots), 0.0);
@@ -189,14 +225,15 @@ void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>
         const std::array<int, 3> o = apertureOffset(dim, slot);
         if (index.particleAt({s[0] + o[0], s[1] + o[1], s[2] + o[2]}) < 0) continue;  // no such pair
         Vec3 lo, hi;
-        if (!pairBox(m, dim, axis, s, o, lo, hi)) continue;
+        if (!pairBox(m, dim, axis, periodic[std::size_t(axis)], s, o, lo, hi)) continue;
         solid[i * std::size_t(slots) + std::size_t(slot)] += solidIn(dim, b, lo, hi) / cell;
       }
     });
   for (std::size_t k = 0; k < solid.size(); ++k) p.aperture[k] = float(std::clamp(1.0 - solid[k], 0.0, 1.0));
 }
 
-std::vector<double> cellFluidFractions(const SolidMask& m, const std::vector<Cuboid>& plates) {
+std::vector<double> cellFluidFractions(const SolidMask& m, const std::vector<Cuboid>& given, const PeriodicAxes& periodic) {
+  const std::vector<Cuboid> plates = withImages(m, given, periodic);
   const PlatesNear near(m, plates);
   std::vector<double> phi(m.sites(), 1.0);
   const double cell = m.dx * m.dx * m.dx;
@@ -216,11 +253,13 @@ std::vector<double> cellFluidFractions(const SolidMask& m, const std::vector<Cub
   return phi;
 }
 
-void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Cuboid>& plates) {
+void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Cuboid>& given,
+                   const PeriodicAxes& periodic) {
   if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
   if (p.dim != 3 || p.axis != 2) throw std::invalid_argument("subvoxel: plate media are 3-D with the gradient along z");
   const double cell = m.dx * m.dx * m.dx;
-  const SiteIndex index(p, m, phi);
+  const std::vector<Cuboid> plates = withImages(m, given, periodic);
+  const SiteIndex index(p, m, phi, periodic);
   const PlatesNear near(m, plates);
   const int slots = apertureSlots(3);
   p.aperture.assign(p.size() * std::size_t(slots), 1.0f);
@@ -242,7 +281,7 @@ void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>
         const std::array<int, 3> o = apertureOffset(3, slot);
         if (index.particleAt({s[0] + o[0], s[1] + o[1], s[2] + o[2]}) < 0) continue;  // no such pair
         Vec3 lo, hi;
-        if (!pairBox(m, 3, 2, s, o, lo, hi)) continue;
+        if (!pairBox(m, 3, 2, periodic[2], s, o, lo, hi)) continue;
         try {
           const double solid = cuboidUnionBoxVolume(cands, lo, hi) / cell;
           p.aperture[i * std::size_t(slots) + std::size_t(slot)] = float(std::clamp(1.0 - solid, 0.0, 1.0));

@@ -1,6 +1,8 @@
 // Exact voxelisation at lattice-site centres; see voxelise.hpp.
 #include "poresph/geom/voxelise.hpp"
 
+#include "periodic_images.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -72,28 +74,6 @@ std::size_t cuboidAt(SolidMask& m, const Cuboid& c, const Vec3& ext, std::vector
   }, changed);
 }
 
-/// Voxelises, through `at(centre)`, the body at `centre` and, along each periodic axis a < dim,
-/// each of its images shifted by n P_a (P_a = dims[a] dx) whose bounding box (centre +- ext)
-/// reaches into the column. Along other axes only the body itself: clipping is the faces' rule.
-template <class At>
-std::size_t forEachImage(const SolidMask& m, int dim, const Vec3& centre, const Vec3& ext, const PeriodicAxes& periodic,
-                         At at) {
-  int first[3] = {0, 0, 0}, last[3] = {0, 0, 0};
-  double period[3] = {0, 0, 0};
-  for (int a = 0; a < dim; ++a) {
-    if (!periodic[a]) continue;
-    period[a] = m.dims[a] * m.dx;
-    first[a] = int(std::ceil((m.origin[a] - centre[a] - ext[a]) / period[a]));
-    last[a] = int(std::floor((m.origin[a] + period[a] - centre[a] + ext[a]) / period[a]));
-  }
-  std::size_t added = 0;
-  for (int n2 = first[2]; n2 <= last[2]; ++n2)
-    for (int n1 = first[1]; n1 <= last[1]; ++n1)
-      for (int n0 = first[0]; n0 <= last[0]; ++n0)
-        added += at(Vec3{centre[0] + n0 * period[0], centre[1] + n1 * period[1], centre[2] + n2 * period[2]});
-  return added;
-}
-
 }  // namespace
 
 int sitesAlong(double length, double dx) {
@@ -120,15 +100,13 @@ SolidMask makeLattice(int dim, const Vec3& size, double dx) {
 
 std::size_t addSphere(SolidMask& m, int dim, const Sphere& s, std::vector<std::size_t>* changed,
                       const PeriodicAxes& periodic) {
-  return forEachImage(m, dim, s.centre, {s.radius, s.radius, s.radius}, periodic,
-                      [&](const Vec3& c) { return sphereAt(m, dim, c, s.radius, changed); });
+  return detail::forEachImage(m, dim, s.centre, {s.radius, s.radius, s.radius}, periodic, 0.0,
+                              [&](const Vec3& c) { return sphereAt(m, dim, c, s.radius, changed); });
 }
 
 std::size_t addCuboid(SolidMask& m, const Cuboid& c, std::vector<std::size_t>* changed, const PeriodicAxes& periodic) {
-  Vec3 ext{0, 0, 0};  // half-extents of the cuboid's axis-aligned bounding box
-  for (int e = 0; e < 3; ++e)
-    for (int a = 0; a < 3; ++a) ext[e] += c.half[a] * std::abs(c.axis[a][e]);
-  return forEachImage(m, 3, c.centre, ext, periodic, [&](const Vec3& centre) {
+  const Vec3 ext = detail::boundingHalfExtents(c);
+  return detail::forEachImage(m, 3, c.centre, ext, periodic, 0.0, [&](const Vec3& centre) {
     Cuboid image = c;
     image.centre = centre;
     return cuboidAt(m, image, ext, changed);

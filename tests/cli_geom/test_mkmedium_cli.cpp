@@ -19,6 +19,7 @@
 #include "poresph/connectivity.hpp"
 #include "poresph/medium_file.hpp"
 #include "poresph/steady.hpp"
+#include "poresph/tensor.hpp"
 #include "poresph/version.hpp"
 #include "write_test_tiff.hpp"
 
@@ -216,9 +217,7 @@ INSTANTIATE_TEST_SUITE_P(
                       "--plates --bogus",
                       "--spheres --sphere-count 100000000",                      // months of DEM: refused up front
                       "--spheres --porosity 0.15",                               // below random close packing
-                      "--inline --subvoxel maybe",                               // not on or off
-                      "--plates --size 4mm,4mm,6mm --periodic all --subvoxel on", // no apertures across the wrap
-                      "--inline --periodic lateral --subvoxel on"));             // no apertures across the wrap
+                      "--inline --subvoxel maybe"));                             // not on or off
 
 // Hopeless or unreachable sphere columns are refused before the DEM runs, saying what is accepted.
 TEST(MkmediumCli, HopelessSphereColumnsAreRefusedUpFront) {
@@ -634,6 +633,36 @@ TEST(MkmediumCli, PlatesWithSubvoxelOnAreCutCellsWithApertures) {
   std::printf("plates tau_ss: staircase %.4f, sub-voxel %.4f\n", tau_off, tau_on);
   EXPECT_TRUE(std::isfinite(tau_on));
   EXPECT_LT(tau_on, tau_off);
+}
+
+// Sub-voxel media can be periodic: the 2-D circle array with periodic sides meets the exact value
+// as between walls (its walls are mirror planes), and a plate medium periodic along every axis
+// gives the tensor its cut cells across the cell's faces.
+TEST(MkmediumCli, PeriodicSubvoxelMediaSolveWrappedAndAsATensor) {
+  const std::string lateral = tmp("sv_lateral.vdb"), all = tmp("sv_all.vdb");
+  ASSERT_EQ(mkmedium("--inline -q --periodic lateral --subvoxel on -o " + lateral).status, 0);
+  const Result r = mkmedium("--plates --size 4mm,4mm,6mm --count 40 --seed 2 -q --periodic all --subvoxel on -o " + all);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const poresph::Medium a = poresph::readMedium(lateral), b = poresph::readMedium(all);
+  EXPECT_TRUE(a.particles.periodic[0]);
+  EXPECT_FALSE(a.particles.aperture.empty());
+  poresph::SteadySettings s;
+  s.threads = 1;
+  s.wrap = {true, false, false};
+  const double pmm = 1.353975, tau = poresph::solveSteady(a.particles, s).tau;
+  std::printf("circle array, periodic sides, sub-voxel: tau_ss %.5f (%+.2f %% vs PMM)\n", tau, 100 * (tau / pmm - 1));
+  EXPECT_NEAR(tau / pmm, 1.0, 0.01);
+  poresph::TensorSettings t;
+  t.threads = 1;
+  const poresph::TensorResult cell = poresph::solveTensor(b.particles, t);
+  std::printf("periodic sub-voxel plates: principal tau %.4f %.4f %.4f\n", cell.principal_tau[0], cell.principal_tau[1],
+              cell.principal_tau[2]);
+  EXPECT_FALSE(cell.seamed);
+  for (double x : cell.principal_tau) EXPECT_TRUE(x > 1.0 && std::isfinite(x)) << x;
+  // Mirrored faces stay refused: no apertures are computed across a mirror.
+  s.wrap = {false, false, false};
+  s.mirror = {true, false, false};
+  EXPECT_THROW(poresph::solveSteady(a.particles, s), std::invalid_argument);
 }
 
 TEST(MkmediumCli, SubvoxelOffIsTheStaircaseAndOnMeetsTheExactReference) {

@@ -1,11 +1,13 @@
 // Sub-voxel geometry (geom/subvoxel.hpp, cut_cell.hpp): cut volumes that sum to the exact body,
 // and the exact references the treatment is for: the 2-D in-line circle array against Perrins,
 // McKenzie & McPhedran (1979) at dx = 0.1 mm, simple cubic spheres at radius / dx = 5 against the
-// converged cell value (docs/RESULTS.md section 5.2).
+// converged cell value (docs/RESULTS.md section 5.2); periodic media: cut cells and apertures
+// that follow the geometry across the faces (translation invariance) and the tensor of the cell.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <type_traits>
 
 #include "poresph/geom/cut_cell.hpp"
 #include "poresph/geom/emit_particles.hpp"
@@ -15,6 +17,7 @@
 #include "poresph/geom/voxelise.hpp"
 #include "poresph/pair_aperture.hpp"
 #include "poresph/steady.hpp"
+#include "poresph/tensor.hpp"
 
 namespace g = poresph::geom;
 
@@ -145,4 +148,142 @@ TEST(Subvoxel, SimpleCubicSpheresAtFiveSpacingsPerRadius) {
   std::printf("n = %.4f, r/dx = 5: sub-voxel tau_ss %.5f (%+.2f %% vs 1.1579), %d CG iterations\n", n, tau,
               100 * (tau / 1.1579 - 1), r.iterations);
   EXPECT_NEAR(tau / 1.1579, 1.0, 0.02);
+}
+
+namespace {
+/// A sub-voxel medium of `bodies` (spheres or plates) periodic along `periodic`, every pore kept.
+template <class Bodies>
+poresph::Medium periodicSubvoxel(const poresph::Vec3& size, double dx, const Bodies& bodies,
+                                 const g::PeriodicAxes& periodic) {
+  poresph::SolidMask mask = g::makeLattice(3, size, dx);
+  std::vector<double> phi;
+  if constexpr (std::is_same_v<Bodies, std::vector<g::Cuboid>>) {
+    for (const g::Cuboid& c : bodies) g::addCuboid(mask, c, nullptr, periodic);
+    phi = g::cellFluidFractions(mask, bodies, periodic);
+  } else {
+    g::addSpheres(mask, 3, bodies, periodic);
+    phi = g::cellFluidFractions(mask, 3, bodies, periodic);
+  }
+  const poresph::SolidMask sites = g::cutCellMask(mask, phi);
+  g::EmitSettings e;
+  e.keep_closed = true;
+  e.periodic = periodic;
+  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, 3, 2, 1.0, periodic), e);
+  if constexpr (std::is_same_v<Bodies, std::vector<g::Cuboid>>) g::applySubvoxel(m.particles, mask, phi, bodies, periodic);
+  else g::applySubvoxel(m.particles, mask, phi, bodies, periodic);
+  return m;
+}
+
+/// Fluid particle index by site (x, y, z) of a medium's dims.
+std::vector<long> fluidBySite(const poresph::ParticleSet& p, const std::array<int, 3>& dims) {
+  std::vector<long> at(std::size_t(dims[0]) * dims[1] * dims[2], -1);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.kind[i] != poresph::Kind::Fluid) continue;
+    std::array<int, 3> s{};
+    for (int a = 0; a < 3; ++a) s[a] = int(std::floor((p.position[i][a] - p.lo[a]) / p.dx));
+    at[std::size_t(s[0] + dims[0] * (s[1] + dims[1] * s[2]))] = long(i);
+  }
+  return at;
+}
+
+/// Shifting the bodies of a medium periodic along every axis by whole sites must shift its cut
+/// cells and pair apertures alike, the pairs across the faces (and the end slices' pairs with the
+/// boundary layers) included: else the wrap has its own geometry.
+template <class Bodies>
+void expectTranslationInvariant(const Bodies& bodies, const Bodies& shifted, const std::array<int, 3>& by) {
+  const poresph::Vec3 size{16e-4, 14e-4, 18e-4};
+  const std::array<int, 3> dims{16, 14, 18};
+  const g::PeriodicAxes all{true, true, true};
+  const poresph::Medium a = periodicSubvoxel(size, 1e-4, bodies, all), b = periodicSubvoxel(size, 1e-4, shifted, all);
+  const std::vector<long> at_a = fluidBySite(a.particles, dims), at_b = fluidBySite(b.particles, dims);
+  const int slots = poresph::apertureSlots(3);
+  std::size_t compared = 0, cut = 0, across = 0;
+  for (int z = 0; z < dims[2]; ++z)
+    for (int y = 0; y < dims[1]; ++y)
+      for (int x = 0; x < dims[0]; ++x) {
+        const long i = at_a[std::size_t(x + dims[0] * (y + dims[1] * z))];
+        const int xs = (x + by[0]) % dims[0], ys = (y + by[1]) % dims[1], zs = (z + by[2]) % dims[2];
+        const long j = at_b[std::size_t(xs + dims[0] * (ys + dims[1] * zs))];
+        ASSERT_EQ(i < 0, j < 0) << "site " << x << " " << y << " " << z;
+        if (i < 0) continue;
+        EXPECT_NEAR(a.particles.volume[std::size_t(i)], b.particles.volume[std::size_t(j)], 1e-9 * 1e-12);
+        const bool face = x == dims[0] - 1 || y == dims[1] - 1 || z == dims[2] - 1;
+        for (int k = 0; k < slots; ++k) {
+          // Only pairs of the periodic cell: the partner site (wrapped) holds a particle. (A slot
+          // without a partner is never read; the end slices' partners are the boundary layers.)
+          const std::array<int, 3> o = poresph::apertureOffset(3, k);
+          const int px = (x + o[0] + dims[0]) % dims[0], py = (y + o[1] + dims[1]) % dims[1], pz = (z + o[2] + dims[2]) % dims[2];
+          if (at_a[std::size_t(px + dims[0] * (py + dims[1] * pz))] < 0) continue;
+          const float ca = a.particles.aperture[std::size_t(i) * slots + k], cb = b.particles.aperture[std::size_t(j) * slots + k];
+          EXPECT_NEAR(ca, cb, 2e-6f) << "site " << x << " " << y << " " << z << " slot " << k;
+          cut += ca < 0.999f;
+          across += face && ca < 0.999f;
+          ++compared;
+        }
+      }
+  std::printf("%zu apertures compared, %zu cut, %zu of them on pairs across a face\n", compared, cut, across);
+  EXPECT_GT(across, 20u);  // the wrap is really exercised
+}
+}  // namespace
+
+TEST(Subvoxel, PeriodicSpheresCutCellsAreTranslationInvariant) {
+  std::vector<g::Sphere> bodies, shifted;
+  const std::array<int, 3> by{5, 3, 7};
+  for (const auto& [c, r] : std::vector<std::pair<poresph::Vec3, double>>{
+           {{1.0e-4, 2.0e-4, 3.0e-4}, 3.3e-4}, {{9.3e-4, 12.7e-4, 16.1e-4}, 4.1e-4}, {{15.2e-4, 6.6e-4, 9.4e-4}, 2.7e-4},
+           {{5.5e-4, 8.1e-4, 0.4e-4}, 3.6e-4}, {{12.0e-4, 0.6e-4, 12.5e-4}, 2.9e-4}}) {
+    bodies.push_back({c, r});
+    shifted.push_back({{c[0] + by[0] * 1e-4, c[1] + by[1] * 1e-4, c[2] + by[2] * 1e-4}, r});
+  }
+  expectTranslationInvariant(bodies, shifted, by);
+}
+
+TEST(Subvoxel, PeriodicPlatesCutCellsAreTranslationInvariant) {
+  std::vector<g::Cuboid> plates, shifted;
+  const std::array<int, 3> by{9, 4, 11};
+  int k = 0;
+  for (const poresph::Vec3& c : {poresph::Vec3{0.5e-4, 3.0e-4, 4.0e-4}, poresph::Vec3{10.0e-4, 13.5e-4, 17.5e-4},
+                                 poresph::Vec3{15.5e-4, 7.0e-4, 9.0e-4}}) {
+    const double t = 0.4 + 0.5 * k++, ct = std::cos(t), st = std::sin(t);
+    g::Cuboid p;
+    p.centre = c;
+    p.axis = {poresph::Vec3{ct, 0, -st}, poresph::Vec3{0, 1, 0}, poresph::Vec3{st, 0, ct}};  // tilted about y
+    p.half = {5e-4, 3.5e-4, 1.1e-4};
+    plates.push_back(p);
+    p.centre = {c[0] + by[0] * 1e-4, c[1] + by[1] * 1e-4, c[2] + by[2] * 1e-4};
+    shifted.push_back(p);
+  }
+  expectTranslationInvariant(plates, shifted, by);
+}
+
+// Simple cubic spheres as in SimpleCubicSpheresAtFiveSpacingsPerRadius, now as the periodic cell:
+// the tensor of 2 x 2 x 2 cells is isotropic, within 2 % of 1.1579, and the same when the array
+// is shifted by half a pitch (the cell's faces then cut through the spheres).
+TEST(Subvoxel, TensorOfPeriodicSimpleCubicSpheres) {
+  const double n = 1.0 - 4.0 / 3.0 * kPi * std::pow(5.0 / 12.0, 3);
+  g::InlineSettings s;
+  s.dim = 3;
+  s.size = {24e-4, 24e-4, 24e-4};
+  s.pitch = 12e-4;
+  s.radius = g::inlineRadiusForPorosity(3, s.pitch, n);
+  const std::vector<g::Sphere> bodies = g::inlineArray(s);
+  std::vector<g::Sphere> shifted = bodies;
+  for (g::Sphere& b : shifted)
+    for (double& x : b.centre) x += 6e-4;
+  poresph::TensorSettings ts;
+  ts.threads = 1;
+  std::array<double, 2> tau{};
+  for (int k = 0; k < 2; ++k) {
+    const poresph::Medium m = periodicSubvoxel(s.size, 1e-4, k == 0 ? bodies : shifted, {true, true, true});
+    const poresph::TensorResult t = poresph::solveTensor(m.particles, ts);
+    std::printf("%s: principal tau %.6f %.6f %.6f (%+.2f %% vs 1.1579), porosity %.5f, seamed %d\n",
+                k == 0 ? "spheres inside the cell" : "shifted by half a pitch", t.principal_tau[0], t.principal_tau[1],
+                t.principal_tau[2], 100 * (t.principal_tau[0] / 1.1579 - 1), t.porosity, int(t.seamed));
+    EXPECT_FALSE(t.seamed);
+    EXPECT_NEAR(t.porosity, n, 1e-9);
+    EXPECT_NEAR(t.principal_tau[2], t.principal_tau[0], 1e-6 * t.principal_tau[0]);  // cubic symmetry
+    EXPECT_NEAR(t.principal_tau[0] / 1.1579, 1.0, 0.02);
+    tau[std::size_t(k)] = t.principal_tau[0];
+  }
+  EXPECT_NEAR(tau[1], tau[0], 1e-6 * tau[0]);
 }

@@ -346,7 +346,8 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   // takes the cell's fluid volume and its pairs the apertures of the exact geometry.
   std::vector<double> phi;
   if (o.subvoxel) {
-    phi = o.mode == Mode::Plates ? g::cellFluidFractions(b.mask, b.plates) : g::cellFluidFractions(b.mask, o.dim, b.bodies);
+    phi = o.mode == Mode::Plates ? g::cellFluidFractions(b.mask, b.plates, o.periodic_axes)
+                                 : g::cellFluidFractions(b.mask, o.dim, b.bodies, o.periodic_axes);
     c.cut_sites = g::cutCellMask(b.mask, phi);
   }
   const poresph::SolidMask& sites = c.sites(b);
@@ -362,8 +363,8 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   es.periodic = o.periodic_axes;
   c.medium = g::makeMedium(sites, c.fill, es);
   if (o.subvoxel) {
-    if (o.mode == Mode::Plates) g::applySubvoxel(c.medium.particles, b.mask, phi, b.plates);
-    else g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies);
+    if (o.mode == Mode::Plates) g::applySubvoxel(c.medium.particles, b.mask, phi, b.plates, o.periodic_axes);
+    else g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies, o.periodic_axes);
     // Porosities are the exact fluid volumes: every cell's, and the open particles'.
     double total = 0.0, open = 0.0;
     for (double f : phi) total += f;

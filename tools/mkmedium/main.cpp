@@ -272,8 +272,6 @@ int run(int argc, char** argv) {
   if (o.subvoxel && o.mode == Mode::Image)
     throw BadInput("--subvoxel on: available for --inline, --spheres and --plates (exact cut cells of the shapes); "
                    "an image is voxelised as a staircase only");
-  if (o.subvoxel && o.periodic != mkmedium::Periodic::None)
-    throw BadInput("--subvoxel on: not with --periodic (the pair apertures are not computed across periodic faces)");
 
   o.auto_sphere_count = sphere_opts[0]->count() == 0;
   if (!dx.empty()) o.dx = poresph::cli::parseLength(dx, "--dx");

@@ -15,6 +15,7 @@
 #include "discretisation/operator.hpp"
 #include "linear/system_solve.hpp"
 #include "poresph/kernel.hpp"
+#include "poresph/pair_aperture.hpp"
 #include "poresph/stencil.hpp"
 
 namespace poresph {
@@ -22,11 +23,15 @@ namespace poresph {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// The fluid particles alone: the cell.
+/// The fluid particles alone, with their sub-voxel apertures if any: the cell.
 ParticleSet fluidCell(const ParticleSet& p) {
   ParticleSet c = p.frame();
+  const std::size_t slots = p.aperture.empty() ? 0 : std::size_t(apertureSlots(p.dim));
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == Kind::Fluid) c.add(p.position[i], p.volume[i], p.diffusivity[i], Kind::Fluid);
+    if (p.kind[i] == Kind::Fluid) {
+      c.add(p.position[i], p.volume[i], p.diffusivity[i], Kind::Fluid);
+      c.aperture.insert(c.aperture.end(), p.aperture.begin() + long(i * slots), p.aperture.begin() + long((i + 1) * slots));
+    }
   return c;
 }
 }  // namespace
@@ -51,8 +56,11 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
   if (settings.max_iterations < 0) throw std::invalid_argument("tensor max_iterations must be >= 0");
   detail::validateParticles(particles);
   if (!particles.aperture.empty())
-    throw std::invalid_argument("tensor: a medium with sub-voxel pair apertures has none across periodic faces (make it "
-                                "with mkmedium --subvoxel off)");
+    for (int a = 0; a < particles.dim; ++a)
+      if (!particles.periodic[std::size_t(a)])
+        throw std::invalid_argument(std::string("tensor: a medium with sub-voxel pair apertures must be periodic along every "
+                                                "axis (its apertures across the cell's faces come from the geometry; not ") +
+                                    "xyz"[a] + ": mkmedium --periodic all)");
   const ParticleSet cell = fluidCell(particles);
   if (cell.size() == 0) throw std::invalid_argument("tensor: the particle set has no fluid particles");
   const int dim = cell.dim;

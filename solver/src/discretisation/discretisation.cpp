@@ -22,13 +22,19 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
   if (s.h_factor > 8.0)  // the solvers accept up to 4 (requireMeaningful); the flood fill up to 8
     throw std::invalid_argument("h_factor = " + detail::num(s.h_factor) + " must be at most 8");
   detail::requireWrappable(p, s.wrap, s.mirror);
-  if (!p.aperture.empty()) {  // sub-voxel apertures: the h = dx stencil, computed for walls only
+  if (!p.aperture.empty()) {  // sub-voxel apertures: the h = dx stencil, across the geometry's periodic faces
     if (h() > p.dx * (1.0 + 1e-12))
       throw std::invalid_argument("h_factor = " + detail::num(s.h_factor) +
                                   ": a medium with sub-voxel pair apertures needs h <= dx (its apertures cover the 3^dim stencil)");
-    if (s.imagesAny())
-      throw std::invalid_argument("a medium with sub-voxel pair apertures is solved between walls only (no periodic or "
-                                  "mirrored faces: its apertures are not computed across them)");
+    for (int a = 0; a < p.dim; ++a) {
+      const std::string axis(1, "xyz"[a]);
+      if (s.mirror[std::size_t(a)])
+        throw std::invalid_argument("a medium with sub-voxel pair apertures cannot be mirrored (axis " + axis +
+                                    "): its apertures are not computed across a mirror");
+      if (s.wrap[std::size_t(a)] && !p.periodic[std::size_t(a)])
+        throw std::invalid_argument("a medium with sub-voxel pair apertures is wrapped only along the axes its geometry is "
+                                    "periodic along (not " + axis + "; mkmedium --periodic)");
+    }
   }
   threads_ = detail::threadsFor(p.size(), detail::resolveThreads(s.threads));
   if (!s.general_path && p.aperture.empty())  // the lattice operator has one weight per neighbour class

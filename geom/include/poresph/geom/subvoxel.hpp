@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "poresph/geom/shapes.hpp"
+#include "poresph/geom/voxelise.hpp"  // PeriodicAxes
 #include "poresph/medium_file.hpp"
 
 namespace poresph::geom {
@@ -30,8 +31,10 @@ namespace poresph::geom {
 inline constexpr double kSubvoxelFloor = 1e-3;
 
 /// Fluid fraction of every cell of the lattice (index as mask.solid), the bodies cut exactly.
-/// In 2-D a Sphere is a circle. Bodies are clipped at the column faces (no periodic images).
-std::vector<double> cellFluidFractions(const SolidMask& mask, int dim, const std::vector<Sphere>& bodies);
+/// In 2-D a Sphere is a circle. Bodies are clipped at the column faces, except along the
+/// `periodic` axes, where their images across the faces are cut too (as voxelise.hpp does).
+std::vector<double> cellFluidFractions(const SolidMask& mask, int dim, const std::vector<Sphere>& bodies,
+                                       const PeriodicAxes& periodic = {false, false, false});
 
 /// The mask of the sub-voxel medium: solid where phi < floor (so sites whose centre is solid but
 /// whose cell holds fluid become particles).
@@ -39,17 +42,23 @@ SolidMask cutCellMask(const SolidMask& mask, const std::vector<double>& phi, dou
 
 /// Turns a particle set emitted on cutCellMask(mask, phi) (geom/emit_particles.hpp) into the
 /// sub-voxel one: fluid particles get V = phi dx^dim, every particle its pair apertures (the
-/// boundary layers' cells are fluid; solid exists inside the column only). Throws
-/// std::invalid_argument when a fluid particle is not on a site of mask or phi has the wrong size.
+/// boundary layers' cells are fluid; solid exists inside the column only). Along a `periodic`
+/// lateral axis a particle's pairs across the face are those with the particle on the opposite
+/// face, their boxes cut by the bodies' images; along a periodic gradient axis the pairs of the
+/// end slices with the boundary layers see the images beyond the end (what the periodic cell of
+/// the tensor couples across its wrap), in the column solve too. Throws std::invalid_argument when
+/// a fluid particle is not on a site of mask or phi has the wrong size.
 void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
-                   const std::vector<Sphere>& bodies);
+                   const std::vector<Sphere>& bodies, const PeriodicAxes& periodic = {false, false, false});
 
 /// The same for plates (3-D, gradient along z): each cell's and each pair box's solid is the
 /// volume of the union of the plates inside it (cuboidUnionBoxVolume), so overlaps count once.
-/// Plates are clipped at the column faces (no periodic images). Runs on the OpenMP threads.
-/// Throws std::invalid_argument when too many plates cut one box (kMaxCuboidsPerBox).
-std::vector<double> cellFluidFractions(const SolidMask& mask, const std::vector<Cuboid>& plates);
+/// Plates are clipped at the column faces except along the `periodic` axes, as for spheres.
+/// Runs on the OpenMP threads. Throws std::invalid_argument when too many plates cut one box
+/// (kMaxCuboidsPerBox).
+std::vector<double> cellFluidFractions(const SolidMask& mask, const std::vector<Cuboid>& plates,
+                                       const PeriodicAxes& periodic = {false, false, false});
 void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
-                   const std::vector<Cuboid>& plates);
+                   const std::vector<Cuboid>& plates, const PeriodicAxes& periodic = {false, false, false});
 
 }  // namespace poresph::geom
