@@ -118,3 +118,19 @@ def test_a_generated_medium_goes_to_tortuosity_as_it_is():
     assert r["tau"] > 1.0
     with pytest.raises(ValueError, match="^dx: a Medium carries its own dx"):
         poresph.tortuosity(m, dx=1e-4)
+
+
+def test_subvoxel_circles_meet_the_exact_value_where_the_staircase_reads_high():
+    # The 2-D in-line array at n = 1 - pi/9 and dx = 0.1 mm (RESULTS.md 5.2): cut cells within 1 %
+    # of Perrins, McKenzie & McPhedran, the staircase about 4 % high; the choice is recorded.
+    pmm = 1.353975
+    kw = dict(dim=2, size=[12e-3, 12e-3], dx=0.1e-3, radius=1e-3, pitch=3e-3)
+    cut, stair = poresph.inline(subvoxel=True, **kw), poresph.inline(**kw)
+    assert cut.info["generator_params"]["subvoxel"] == "on"
+    assert stair.info["generator_params"]["subvoxel"] == "off"
+    tau_cut = poresph.tortuosity(cut, method="steady")["tau"]
+    tau_stair = poresph.tortuosity(stair, method="steady")["tau"]
+    assert tau_cut == pytest.approx(pmm, rel=0.01)
+    assert tau_stair / pmm - 1 > 0.03
+    with pytest.raises(ValueError, match="heun"):  # the explicit step is refused on cut cells
+        poresph.tortuosity(cut, method="transient")

@@ -210,9 +210,10 @@ PyMedium plates(const std::optional<std::vector<double>>& size, const std::optio
                 const py::object& spin, const std::pair<double, double>& plate_length,
                 const std::pair<double, double>& plate_width, const std::pair<double, double>& plate_thickness,
                 const std::string& centres, const std::string& periodic, std::uint64_t seed, double h_factor,
-                bool keep_closed) {
+                bool keep_closed, bool subvoxel) {
   mkmedium::Options o;
   o.mode = mkmedium::Mode::Plates;
+  o.subvoxel = subvoxel;
   sizeAndDx(o, size, dx);
   o.porosity = porosity;
   o.plates.count = count;
@@ -233,7 +234,7 @@ PyMedium plates(const std::optional<std::vector<double>>& size, const std::optio
                           {"angle", angle}, {"azimuth", angleJson(azimuth)}, {"spin", angleJson(spin)},
                           {"plate_length", plate_length}, {"plate_width", plate_width},
                           {"plate_thickness", plate_thickness}, {"centres", centres}, {"periodic", periodic},
-                          {"seed", seed}, {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+                          {"seed", seed}, {"h_factor", h_factor}, {"keep_closed", keep_closed}, {"subvoxel", subvoxel}};
   return build(o, std::nullopt, "poresph.plates", arguments);
 }
 
@@ -241,9 +242,10 @@ PyMedium spheres(const std::optional<std::vector<double>>& size, const std::opti
                  const std::optional<double>& porosity, const std::optional<int>& sphere_count,
                  const std::pair<double, double>& diameter, const std::string& distribution, double friction,
                  double restitution, const std::string& periodic, std::uint64_t seed, double h_factor,
-                 bool keep_closed) {
+                 bool keep_closed, bool subvoxel) {
   mkmedium::Options o;
   o.mode = mkmedium::Mode::Spheres;
+  o.subvoxel = subvoxel;
   sizeAndDx(o, size, dx);
   o.porosity = porosity;
   o.auto_sphere_count = !sphere_count;
@@ -265,15 +267,16 @@ PyMedium spheres(const std::optional<std::vector<double>>& size, const std::opti
                           {"sphere_count", orNull(sphere_count)},
                           {"diameter", diameter}, {"distribution", distribution}, {"friction", friction},
                           {"restitution", restitution}, {"periodic", periodic}, {"seed", seed},
-                          {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+                          {"h_factor", h_factor}, {"keep_closed", keep_closed}, {"subvoxel", subvoxel}};
   return build(o, std::nullopt, "poresph.spheres", arguments);
 }
 
 PyMedium inlineArray(int dim, const std::optional<std::vector<double>>& size, const std::optional<double>& dx,
                      const std::optional<double>& radius, const std::optional<double>& porosity, double pitch,
-                     const std::string& periodic, double h_factor, bool keep_closed) {
+                     const std::string& periodic, double h_factor, bool keep_closed, bool subvoxel) {
   mkmedium::Options o;
   o.mode = mkmedium::Mode::Inline;
+  o.subvoxel = subvoxel;
   o.dim = dim;
   sizeAndDx(o, size, dx);
   o.radius = radius;
@@ -286,7 +289,8 @@ PyMedium inlineArray(int dim, const std::optional<std::vector<double>>& size, co
   const json arguments = {{"dim", dim}, {"size", orNull(size)},
                           {"dx", orNull(dx)}, {"radius", orNull(radius)},
                           {"porosity", orNull(porosity)}, {"pitch", pitch},
-                          {"periodic", periodic}, {"h_factor", h_factor}, {"keep_closed", keep_closed}};
+                          {"periodic", periodic}, {"h_factor", h_factor}, {"keep_closed", keep_closed},
+                          {"subvoxel", subvoxel}};
   return build(o, std::nullopt, "poresph.inline", arguments);
 }
 
@@ -513,15 +517,17 @@ PYBIND11_MODULE(poresph, m) {
         py::arg("plate_width") = std::make_pair(1.6e-3, 2.4e-3),
         py::arg("plate_thickness") = std::make_pair(0.4e-3, 0.8e-3), py::arg("centres") = "dilated",
         py::arg("periodic") = "none", py::arg("seed") = 1, py::arg("h_factor") = 1.0,
-        py::arg("keep_closed") = false, "mkmedium --plates (lengths in metres, angles in degrees): a Medium.");
+        py::arg("keep_closed") = false, py::arg("subvoxel") = false,
+        "mkmedium --plates (lengths in metres, angles in degrees; subvoxel=True: --subvoxel on): a Medium.");
   m.def("spheres", &spheres, py::kw_only(), py::arg("size") = py::none(), py::arg("dx") = py::none(),
         py::arg("porosity") = py::none(), py::arg("sphere_count") = py::none(),
         py::arg("diameter") = std::make_pair(1e-3, 2.5e-3), py::arg("distribution") = "uniform",
         py::arg("friction") = 0.5, py::arg("restitution") = 0.5, py::arg("periodic") = "none", py::arg("seed") = 1,
-        py::arg("h_factor") = 1.0, py::arg("keep_closed") = false,
-        "mkmedium --spheres (a DEM-packed sphere column, lengths in metres): a Medium.");
+        py::arg("h_factor") = 1.0, py::arg("keep_closed") = false, py::arg("subvoxel") = false,
+        "mkmedium --spheres (a DEM-packed sphere column, lengths in metres; subvoxel=True: --subvoxel on): a Medium.");
   m.def("inline", &inlineArray, py::kw_only(), py::arg("dim") = 2, py::arg("size") = py::none(),
         py::arg("dx") = py::none(), py::arg("radius") = py::none(), py::arg("porosity") = py::none(),
         py::arg("pitch") = 3e-3, py::arg("periodic") = "none", py::arg("h_factor") = 1.0,
-        py::arg("keep_closed") = false, "mkmedium --inline (circles or spheres on a square lattice): a Medium.");
+        py::arg("keep_closed") = false, py::arg("subvoxel") = false,
+        "mkmedium --inline (circles or spheres on a square lattice; subvoxel=True: --subvoxel on): a Medium.");
 }
