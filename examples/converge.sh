@@ -162,11 +162,11 @@ drop_option() {
 if ((IMAGE)); then LADDER_GEN=("${GEN[@]}"); else read -ra LADDER_GEN <<<"$(drop_option --size "${GEN[@]}") --size $PROBE_COLUMN"; fi
 # Peak bytes per open particle (docs/PERFORMANCE.md): the steady solve or the tensor on the
 # lattice, 372 with margin (measured 258 to 368); with --subvoxel on, the general operator and
-# its multigrid, 1250 (measured 1150 on a plate medium at 0.1 mm). With --jobs above 1 the levels run
+# its multigrid, 1100 (measured 950 on a plate medium at 0.1 mm). With --jobs above 1 the levels run
 # side by side (finest first), so the estimate sums the JOBS finest levels; mkmedium's 24 bytes a
 # site is smaller at any open porosity above 0.07.
 BPP=372
-[[ " ${GEN[*]} " == *" --subvoxel on "* || " ${GEN[*]} " == *" --subvoxel=on "* ]] && BPP=1250
+[[ " ${GEN[*]} " == *" --subvoxel on "* || " ${GEN[*]} " == *" --subvoxel=on "* ]] && BPP=1100
 read -r NEED_GB HAVE_GB FINE_SITES FINE_OPEN FITS < <(awk -v s="$PROBE_SITES" -v d="$PROBE_DIM" -v n="$PROBE_NOPEN" -v L="$LEVELS" -v bpp="$BPP" \
   -v jobs="${JOBS_PRE:-$(nproc)}" -v avail="$(awk '/^MemAvailable:/ { print $2 * 1024 }' /proc/meminfo)" 'BEGIN {
     fine = s * 2 ^ (d * (L - 1)); need = 0

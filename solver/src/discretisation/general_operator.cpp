@@ -116,7 +116,10 @@ GeneralOperator::GeneralOperator(const ParticleSet& p, const std::vector<bool>& 
   const long n = sys_.A.rows();
   v_.resize(n);
   for (long r = 0; r < n; ++r) v_[r] = p.volume[sys_.particle[std::size_t(r)]];
-  K_ = sys_.A;
+  // Heun's explicit step is refused on sub-voxel cut cells (transient.cpp), so nothing reads A
+  // there: K takes its storage instead of a copy.
+  if (p.aperture.empty()) K_ = sys_.A;
+  else K_.swap(sys_.A);  // Eigen 3.4 copies on a move assignment
   for (long r = 0; r < n; ++r)
     for (RowMatrix::InnerIterator it(K_, r); it; ++it) it.valueRef() *= -v_[r];
   kdiag_ = K_.diagonal();

@@ -41,7 +41,8 @@ class GeneralOperator final : public Operator {
   GeneralOperator(const ParticleSet& particles, const std::vector<bool>& dynamic, double D_e, double h, int threads,
                   const Wrap& wrap = {});
 
-  /// dC/dt = A C + b on the unknowns, A in the particles' own form (Heun's explicit step uses it).
+  /// dC/dt = A C + b on the unknowns, A in the particles' own form (Heun's explicit step uses it);
+  /// empty (0 x 0) for a set with sub-voxel apertures, on which Heun is refused.
   const RowMatrix& A() const { return sys_.A; }
   /// K = -diag(V) A assembled, and its diagonal (what the multigrid aggregates and smooths with).
   const RowMatrix& K() const { return K_; }
@@ -50,7 +51,7 @@ class GeneralOperator final : public Operator {
   const ParticleSet& particles() const { return *particles_; }
   const std::vector<std::size_t>& unknownParticles() const { return sys_.particle; }
 
-  std::size_t size() const override { return std::size_t(sys_.A.rows()); }
+  std::size_t size() const override { return std::size_t(K_.rows()); }
   std::size_t begin() const override { return 0; }
   std::size_t end() const override { return size(); }
   int threads() const override { return threads_; }

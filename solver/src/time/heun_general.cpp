@@ -18,6 +18,7 @@ class SparseStepper final : public Stepper {
  public:
   SparseStepper(const GeneralOperator& op, const std::vector<double>& c)
       : op_(op), threads_(threadsFor(op.size(), op.threads())), b_(op.heldSource(c)), c_(op.scatter(c)) {
+    if (std::size_t(op.A().rows()) != op.size()) throw std::logic_error("Heun on an operator without its explicit form");
     ct_.setZero(long(op.size()));
   }
 
