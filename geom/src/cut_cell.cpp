@@ -79,6 +79,15 @@ double sphereBoxVolume(const Vec3& c, double r, const Vec3& lo, const Vec3& hi) 
   const double x0 = lo[0] - c[0], x1 = hi[0] - c[0], y0 = lo[1] - c[1], y1 = hi[1] - c[1];
   const double a = std::max(lo[2] - c[2], -r), b = std::min(hi[2] - c[2], r);
   if (!(a < b) || r <= 0.0 || !(x0 < r && x1 > -r && y0 < r && y1 > -r)) return 0.0;
+  // Most boxes near a sphere lie wholly outside or wholly inside it (a DEM column's cut cells at
+  // 0.05 mm are a few % of them): those need no quadrature.
+  const double z0 = lo[2] - c[2], z1 = hi[2] - c[2];
+  auto nearest = [](double l, double h) { return l > 0.0 ? l : h < 0.0 ? -h : 0.0; };
+  auto farthest = [](double l, double h) { return std::max(std::abs(l), std::abs(h)); };
+  const double n2 = nearest(x0, x1) * nearest(x0, x1) + nearest(y0, y1) * nearest(y0, y1) + nearest(z0, z1) * nearest(z0, z1);
+  if (n2 >= r * r) return 0.0;
+  const double f2 = farthest(x0, x1) * farthest(x0, x1) + farthest(y0, y1) * farthest(y0, y1) + farthest(z0, z1) * farthest(z0, z1);
+  if (f2 <= r * r) return (x1 - x0) * (y1 - y0) * (z1 - z0);
   if (x0 <= -r && x1 >= r && y0 <= -r && y1 >= r)  // every slice whole: the spherical segment
     return kPi * (r * r * (b - a) - (b * b * b - a * a * a) / 3.0);
   // The slice's area is smooth in z except where its circle (radius sqrt(r^2 - z^2)) touches an
