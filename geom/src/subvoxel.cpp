@@ -17,11 +17,6 @@
 namespace poresph::geom {
 namespace {
 
-/// Volume (area in 2-D) of body b inside the box [lo, hi].
-double solidIn(int dim, const Sphere& b, const Vec3& lo, const Vec3& hi) {
-  return dim == 2 ? circleBoxArea(b.centre, b.radius, lo, hi) : sphereBoxVolume(b.centre, b.radius, lo, hi);
-}
-
 /// The bodies and, along the periodic axes, their images within two cells of the column (a pair
 /// box reaches half a cell past a face, sitesNear one cell beyond a body).
 std::vector<Sphere> withImages(const SolidMask& m, int dim, const std::vector<Sphere>& bodies,
@@ -43,22 +38,6 @@ std::vector<Cuboid> withImages(const SolidMask& m, const std::vector<Cuboid>& pl
       return 1;
     });
   return all;
-}
-
-/// Calls f(site index triple) for every site within one site of body b's bounding box, the
-/// range along each axis clamped to [first[a], last[a]].
-template <class F>
-void sitesNear(const SolidMask& m, int dim, const Sphere& b, const std::array<int, 3>& first,
-               const std::array<int, 3>& last, F&& f) {
-  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (int a = 0; a < dim; ++a) {
-    const double u0 = (b.centre[a] - b.radius - m.origin[a]) / m.dx, u1 = (b.centre[a] + b.radius - m.origin[a]) / m.dx;
-    lo[a] = int(std::max(double(first[a]), std::floor(u0) - 1.0));
-    hi[a] = int(std::min(double(last[a]), std::floor(u1) + 1.0));
-  }
-  for (int k = lo[2]; k <= hi[2]; ++k)
-    for (int j = lo[1]; j <= hi[1]; ++j)
-      for (int i = lo[0]; i <= hi[0]; ++i) f(std::array<int, 3>{i, j, k});
 }
 
 /// The particles of a set on the lattice of mask: the column's sites plus the innermost boundary
@@ -132,12 +111,27 @@ bool pairBox(const SolidMask& m, int dim, int axis, bool periodic_axis, const st
   return lo[axis] < hi[axis];
 }
 
-/// For every site of the column, the plates that may reach into [s - dx/2, s + 3 dx/2] along
-/// every axis: the cell and all its pair boxes (cuboidMayTouchBox). Compressed rows: the plates
-/// of site k are list[first[k] .. first[k + 1]).
-struct PlatesNear {
+/// Half-extents of a body's axis-aligned bounding box, and whether it may reach into the box
+/// [lo, hi] (conservative: true may be a miss, false never is).
+Vec3 boundingExtent(const Sphere& b) { return {b.radius, b.radius, b.radius}; }
+Vec3 boundingExtent(const Cuboid& c) { return detail::boundingHalfExtents(c); }
+bool mayTouch(int dim, const Sphere& b, const Vec3& lo, const Vec3& hi) {
+  double d2 = 0.0;
+  for (int a = 0; a < dim; ++a) {
+    const double d = std::max({lo[a] - b.centre[a], 0.0, b.centre[a] - hi[a]});
+    d2 += d * d;
+  }
+  return d2 < b.radius * b.radius;
+}
+bool mayTouch(int, const Cuboid& c, const Vec3& lo, const Vec3& hi) { return cuboidMayTouchBox(c, lo, hi); }
+
+/// For every site of the column, the bodies that may reach into [s - dx/2, s + 3 dx/2] along
+/// every axis: the cell and all its pair boxes. Compressed rows: the bodies of site k are
+/// list[first[k] .. first[k + 1]).
+template <class Body>
+struct BodiesNear {
   std::vector<std::uint32_t> first, list;
-  PlatesNear(const SolidMask& m, const std::vector<Cuboid>& plates) {
+  BodiesNear(const SolidMask& m, int dim, const std::vector<Body>& bodies) {
     first.assign(m.sites() + 1, 0);
     for (int pass = 0; pass < 2; ++pass) {
       std::vector<std::uint32_t> fill;
@@ -146,12 +140,12 @@ struct PlatesNear {
         list.resize(first[m.sites()]);
         fill.assign(first.begin(), first.end() - 1);
       }
-      for (std::size_t b = 0; b < plates.size(); ++b) {
-        const Cuboid& c = plates[b];
+      for (std::size_t b = 0; b < bodies.size(); ++b) {
+        const Vec3 ext = boundingExtent(bodies[b]);
         std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};
-        for (int a = 0; a < 3; ++a) {
-          const double ext = detail::boundingHalfExtents(c)[std::size_t(a)];
-          const double u0 = (c.centre[a] - ext - m.origin[a]) / m.dx, u1 = (c.centre[a] + ext - m.origin[a]) / m.dx;
+        for (int a = 0; a < dim; ++a) {
+          const double u0 = (bodies[b].centre[a] - ext[a] - m.origin[a]) / m.dx;
+          const double u1 = (bodies[b].centre[a] + ext[a] - m.origin[a]) / m.dx;
           lo[a] = int(std::max(0.0, std::floor(u0) - 2.0));
           hi[a] = int(std::min(double(m.dims[a] - 1), std::floor(u1) + 2.0));
         }
@@ -160,8 +154,8 @@ struct PlatesNear {
             for (int i = lo[0]; i <= hi[0]; ++i) {
               const std::array<int, 3> s{i, j, k};
               Vec3 rlo{0, 0, 0}, rhi{0, 0, 0};
-              for (int a = 0; a < 3; ++a) rlo[a] = m.origin[a] + (s[a] - 0.5) * m.dx, rhi[a] = rlo[a] + 2.0 * m.dx;
-              if (!cuboidMayTouchBox(c, rlo, rhi)) continue;
+              for (int a = 0; a < dim; ++a) rlo[a] = m.origin[a] + (s[a] - 0.5) * m.dx, rhi[a] = rlo[a] + 2.0 * m.dx;
+              if (!mayTouch(dim, bodies[b], rlo, rhi)) continue;
               const std::size_t site = m.index(i, j, k);
               if (pass == 0) ++first[site + 1];
               else list[fill[site]++] = std::uint32_t(b);
@@ -169,121 +163,87 @@ struct PlatesNear {
       }
     }
   }
-  /// The plates near site s (a site of the column).
-  void of(const SolidMask& m, const std::array<int, 3>& s, const std::vector<Cuboid>& plates,
-          std::vector<const Cuboid*>& out) const {
+  /// The bodies near site s (a site of the column).
+  void of(const SolidMask& m, const std::array<int, 3>& s, const std::vector<Body>& bodies,
+          std::vector<const Body*>& out) const {
     out.clear();
     const std::size_t k = m.index(s[0], s[1], s[2]);
-    for (std::uint32_t e = first[k]; e < first[k + 1]; ++e) out.push_back(&plates[list[e]]);
+    for (std::uint32_t e = first[k]; e < first[k + 1]; ++e) out.push_back(&bodies[list[e]]);
   }
 };
 
-}  // namespace
+/// Solid of the bodies in [lo, hi]: spheres (circles) summed, each cut exactly (an overlap counts
+/// twice), plates as their union.
+double solidIn(int dim, const std::vector<const Sphere*>& bodies, const Vec3& lo, const Vec3& hi) {
+  double v = 0.0;
+  for (const Sphere* b : bodies)
+    v += dim == 2 ? circleBoxArea(b->centre, b->radius, lo, hi) : sphereBoxVolume(b->centre, b->radius, lo, hi);
+  return v;
+}
+double solidIn(int, const std::vector<const Cuboid*>& plates, const Vec3& lo, const Vec3& hi) {
+  return cuboidUnionBoxVolume(plates, lo, hi);
+}
 
-std::vector<double> cellFluidFractions(const SolidMask& m, int dim, const std::vector<Sphere>& given,
-                                       const PeriodicAxes& periodic) {
-  const std::vector<Sphere> bodies = withImages(m, dim, given, periodic);
+/// Fluid fraction of every cell, on the OpenMP threads.
+template <class Body>
+std::vector<double> fluidFractions(const SolidMask& m, int dim, const std::vector<Body>& bodies) {
+  const BodiesNear<Body> near(m, dim, bodies);
   std::vector<double> phi(m.sites(), 1.0);
   const double cell = std::pow(m.dx, dim);
-  const std::array<int, 3> first{0, 0, 0}, last{m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1};
-  for (const Sphere& b : bodies)
-    sitesNear(m, dim, b, first, last, [&](const std::array<int, 3>& s) {
+  // Exceptions must not leave an OpenMP region: the first one is kept and rethrown.
+  std::string failure;
+#pragma omp parallel
+  {
+    std::vector<const Body*> cands;
+#pragma omp for schedule(dynamic, 256)
+    for (long k = 0; k < long(m.sites()); ++k) {
+      if (near.first[std::size_t(k)] == near.first[std::size_t(k) + 1]) continue;
+      const std::array<int, 3> s{int(k % m.dims[0]), int((k / m.dims[0]) % m.dims[1]), int(k / (long(m.dims[0]) * m.dims[1]))};
+      near.of(m, s, bodies, cands);
       Vec3 lo{0, 0, 0}, hi{0, 0, 0};
       for (int a = 0; a < dim; ++a) lo[a] = m.origin[a] + s[a] * m.dx, hi[a] = lo[a] + m.dx;
-      phi[m.index(s[0], s[1], s[2])] -= solidIn(dim, b, lo, hi) / cell;
-    });
-  for (double& f : phi) f = std::clamp(f, 0.0, 1.0);
+      try {
+        phi[std::size_t(k)] = std::clamp(1.0 - solidIn(dim, cands, lo, hi) / cell, 0.0, 1.0);
+      } catch (const std::exception& e) {
+#pragma omp critical(subvoxel_failure)
+        if (failure.empty()) failure = e.what();
+      }
+    }
+  }
+  if (!failure.empty()) throw std::invalid_argument(failure);
   return phi;
 }
 
-SolidMask cutCellMask(const SolidMask& m, const std::vector<double>& phi, double floor) {
-  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
-  SolidMask cut = m;
-  for (std::size_t s = 0; s < m.sites(); ++s) cut.solid[s] = phi[s] < floor ? 1 : 0;
-  return cut;
-}
-
-void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Sphere>& given,
+/// Every particle's pair apertures from the bodies, on the OpenMP threads.
+template <class Body>
+void pairApertures(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Body>& bodies,
                    const PeriodicAxes& periodic) {
-  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
   const int dim = p.dim, axis = p.axis;
   const double cell = std::pow(m.dx, dim);
-  const std::vector<Sphere> bodies = withImages(m, dim, given, periodic);
   const SiteIndex index(p, m, phi, periodic);
+  const BodiesNear<Body> near(m, dim, bodies);
   const int slots = apertureSlots(dim);
   p.aperture.assign(p.size() * std::size_t(slots), 1.0f);
-  std::vector<double> solid(p.size() * std::size_t(slots), 0.0);
-  std::array<int, 3> first{0, 0, 0}, last{m.dims[0] - 1, m.dims[1] - 1, m.dims[2] - 1};
-  first[std::size_t(axis)] = -1;
-  last[std::size_t(axis)] = m.dims[axis];
-  for (const Sphere& b : bodies)
-    sitesNear(m, dim, b, first, last, [&](const std::array<int, 3>& s) {
-      const std::int64_t at = index.particleAt(s);
-      if (at < 0) return;
-      const std::size_t i = std::size_t(at);
+  std::string failure;
+#pragma omp parallel
+  {
+    std::vector<const Body*> cands;
+#pragma omp for schedule(dynamic, 256)
+    for (long li = 0; li < long(p.size()); ++li) {
+      const std::size_t i = std::size_t(li);
+      const std::array<int, 3> s = index.siteOf(i);
+      if (index.particleAt(s) != std::int64_t(i) || s[axis] < -1 || s[axis] >= m.dims[axis]) continue;
+      std::array<int, 3> own = s;  // the inlet layer's boxes lie within the first slice's reach
+      own[axis] = std::max(own[axis], 0);
+      near.of(m, own, bodies, cands);
+      if (cands.empty()) continue;
       for (int slot = 0; slot < slots; ++slot) {
         const std::array<int, 3> o = apertureOffset(dim, slot);
         if (index.particleAt({s[0] + o[0], s[1] + o[1], s[2] + o[2]}) < 0) continue;  // no such pair
         Vec3 lo, hi;
         if (!pairBox(m, dim, axis, periodic[std::size_t(axis)], s, o, lo, hi)) continue;
-        solid[i * std::size_t(slots) + std::size_t(slot)] += solidIn(dim, b, lo, hi) / cell;
-      }
-    });
-  for (std::size_t k = 0; k < solid.size(); ++k) p.aperture[k] = float(std::clamp(1.0 - solid[k], 0.0, 1.0));
-}
-
-std::vector<double> cellFluidFractions(const SolidMask& m, const std::vector<Cuboid>& given, const PeriodicAxes& periodic) {
-  const std::vector<Cuboid> plates = withImages(m, given, periodic);
-  const PlatesNear near(m, plates);
-  std::vector<double> phi(m.sites(), 1.0);
-  const double cell = m.dx * m.dx * m.dx;
-#pragma omp parallel
-  {
-    std::vector<const Cuboid*> cands;
-#pragma omp for schedule(dynamic, 256)
-    for (long k = 0; k < long(m.sites()); ++k) {
-      if (near.first[std::size_t(k)] == near.first[std::size_t(k) + 1]) continue;
-      const std::array<int, 3> s{int(k % m.dims[0]), int((k / m.dims[0]) % m.dims[1]), int(k / (long(m.dims[0]) * m.dims[1]))};
-      near.of(m, s, plates, cands);
-      Vec3 lo{0, 0, 0}, hi{0, 0, 0};
-      for (int a = 0; a < 3; ++a) lo[a] = m.origin[a] + s[a] * m.dx, hi[a] = lo[a] + m.dx;
-      phi[std::size_t(k)] = std::clamp(1.0 - cuboidUnionBoxVolume(cands, lo, hi) / cell, 0.0, 1.0);
-    }
-  }
-  return phi;
-}
-
-void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Cuboid>& given,
-                   const PeriodicAxes& periodic) {
-  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
-  if (p.dim != 3 || p.axis != 2) throw std::invalid_argument("subvoxel: plate media are 3-D with the gradient along z");
-  const double cell = m.dx * m.dx * m.dx;
-  const std::vector<Cuboid> plates = withImages(m, given, periodic);
-  const SiteIndex index(p, m, phi, periodic);
-  const PlatesNear near(m, plates);
-  const int slots = apertureSlots(3);
-  p.aperture.assign(p.size() * std::size_t(slots), 1.0f);
-  // Exceptions must not leave an OpenMP region: the first one is kept and rethrown.
-  std::string failure;
-#pragma omp parallel
-  {
-    std::vector<const Cuboid*> cands;
-#pragma omp for schedule(dynamic, 256)
-    for (long li = 0; li < long(p.size()); ++li) {
-      const std::size_t i = std::size_t(li);
-      std::array<int, 3> s = index.siteOf(i);
-      if (index.particleAt(s) != std::int64_t(i) || s[2] < -1 || s[2] >= m.dims[2]) continue;
-      std::array<int, 3> own = s;  // the boundary layer's boxes lie within the first site's reach
-      own[2] = std::max(own[2], 0);
-      near.of(m, own, plates, cands);
-      if (cands.empty()) continue;
-      for (int slot = 0; slot < slots; ++slot) {
-        const std::array<int, 3> o = apertureOffset(3, slot);
-        if (index.particleAt({s[0] + o[0], s[1] + o[1], s[2] + o[2]}) < 0) continue;  // no such pair
-        Vec3 lo, hi;
-        if (!pairBox(m, 3, 2, periodic[2], s, o, lo, hi)) continue;
         try {
-          const double solid = cuboidUnionBoxVolume(cands, lo, hi) / cell;
+          const double solid = solidIn(dim, cands, lo, hi) / cell;
           p.aperture[i * std::size_t(slots) + std::size_t(slot)] = float(std::clamp(1.0 - solid, 0.0, 1.0));
         } catch (const std::exception& e) {
 #pragma omp critical(subvoxel_failure)
@@ -293,6 +253,37 @@ void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>
     }
   }
   if (!failure.empty()) throw std::invalid_argument(failure);
+}
+
+}  // namespace
+
+std::vector<double> cellFluidFractions(const SolidMask& m, int dim, const std::vector<Sphere>& bodies,
+                                       const PeriodicAxes& periodic) {
+  return fluidFractions(m, dim, withImages(m, dim, bodies, periodic));
+}
+
+SolidMask cutCellMask(const SolidMask& m, const std::vector<double>& phi, double floor) {
+  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
+  SolidMask cut = m;
+  for (std::size_t s = 0; s < m.sites(); ++s) cut.solid[s] = phi[s] < floor ? 1 : 0;
+  return cut;
+}
+
+void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Sphere>& bodies,
+                   const PeriodicAxes& periodic) {
+  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
+  pairApertures(p, m, phi, withImages(m, p.dim, bodies, periodic), periodic);
+}
+
+std::vector<double> cellFluidFractions(const SolidMask& m, const std::vector<Cuboid>& plates, const PeriodicAxes& periodic) {
+  return fluidFractions(m, 3, withImages(m, plates, periodic));
+}
+
+void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi, const std::vector<Cuboid>& plates,
+                   const PeriodicAxes& periodic) {
+  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
+  if (p.dim != 3 || p.axis != 2) throw std::invalid_argument("subvoxel: plate media are 3-D with the gradient along z");
+  pairApertures(p, m, phi, withImages(m, plates, periodic), periodic);
 }
 
 }  // namespace poresph::geom
