@@ -25,8 +25,11 @@ inline double pairWeight(const ParticleSet& p, const CubicSpline& kernel, double
   const double w = p.volume[j] * pairDiffusivity(Di, D_e * p.diffusivity[j]) * kernel.F(dist);
   if (p.aperture.empty()) return w;
   std::array<int, 3> o{0, 0, 0};
-  for (int a = 0; a < p.dim; ++a) o[std::size_t(a)] = int(std::lround(d[std::size_t(a)] / p.dx));
-  const double cell = std::pow(p.dx, p.dim);
+  double cell = 1.0;  // dx^dim, without pow: this runs for every pair, several times
+  for (int a = 0; a < p.dim; ++a) {
+    o[std::size_t(a)] = int(std::lround(d[std::size_t(a)] / p.dx));
+    cell *= p.dx;
+  }
   return w * pairAperture(p, i, j, o) * cell * cell / (p.volume[i] * p.volume[j]);
 }
 }  // namespace
