@@ -34,6 +34,12 @@ PORE = np.ones((6, 6, 8), dtype=bool)
     (lambda: poresph.plates(size=[2e-3, 2e-3, 2e-3], dx=0.2e-3, porosity=1.5), "porosity"),
     (lambda: poresph.spheres(periodic="all"), "periodic"),
     (lambda: poresph.inline(dim=4), "dim"),
+    (lambda: poresph.tortuosity(PORE, dx=1e-4, crop="0:4"), "crop"),
+    (lambda: poresph.tortuosity(PORE, dx=1e-4, crop=[(0, 4), "y"]), "crop"),
+    (lambda: poresph.tortuosity(PORE, dx=1e-4, crop=((0, 4), (0, 4))), "crop"),  # 2 ranges for a 3-D image
+    (lambda: poresph.tortuosity(PORE, dx=1e-4, coarsen=0), "coarsen"),
+    (lambda: poresph.tortuosity(PORE, dx=1e-4, raw_dims=(6, 6, 8)), "raw_dims"),
+    (lambda: poresph.medium_from_image("sample.png", dx=1e-4), "image"),
 ])
 def test_bad_argument_raises_value_error_naming_it(call, name):
     with pytest.raises(ValueError) as e:

@@ -116,3 +116,31 @@ def test_no_percolating_path_gives_tau_none_and_a_warning():
     with pytest.warns(UserWarning, match="no open path"):
         r = poresph.tortuosity(pore, dx=1e-4)
     assert r["connected"] is False and r["tau"] is None
+
+
+def test_an_image_file_reads_as_its_array_with_crop_coarsening_and_raw_layout(tmp_path):
+    # The path of a .npy or raw file goes through mkmedium --image's readers: the same medium as
+    # the array; crop= and coarsen= act as --crop and --coarsen; raw_dims/raw_type as --raw-*.
+    labels = porous_labels((14, 12, 16), seed=4).astype(np.uint16)
+    npy, raw = tmp_path / "labels.npy", tmp_path / "labels.raw"
+    np.save(npy, labels)
+    labels.ravel(order="F").astype("<u2").tofile(raw)  # x fastest
+    from_array = poresph.medium_from_image(labels, 1e-4, pore_value=1)
+    for m in (poresph.medium_from_image(npy, 1e-4, pore_value=1),
+              poresph.medium_from_image(str(raw), 1e-4, pore_value=1, raw_dims=(14, 12, 16), raw_type="u16")):
+        assert np.array_equal(m.pore, from_array.pore)
+        assert m.info["porosity_open"] == from_array.info["porosity_open"]
+    cropped = poresph.medium_from_image(npy, 1e-4, pore_value=1, crop=((2, 12), (0, 8), (1, 15)))
+    assert np.array_equal(cropped.pore, poresph.medium_from_image(labels[2:12, 0:8, 1:15], 1e-4, pore_value=1).pore)
+    assert cropped.info["generator_params"]["python"]["arguments"]["crop"] == [[2, 12], [0, 8], [1, 15]]
+    coarse = poresph.medium_from_image(labels, 1e-4, pore_value=1, coarsen="2")
+    assert coarse.pore.shape == (7, 6, 8) and coarse.dx == pytest.approx(2e-4)
+    r_file = poresph.tortuosity(npy, 1e-4, pore_value=1)
+    assert r_file["tau"] == poresph.tortuosity(labels, 1e-4, pore_value=1)["tau"]
+    assert r_file["python"]["arguments"]["image"]["path"] == str(npy)
+    with pytest.raises(ValueError, match="^dx"):  # a .npy file carries no voxel size
+        poresph.medium_from_image(npy, pore_value=1)
+    with pytest.raises(ValueError, match="^raw_type"):
+        poresph.medium_from_image(npy, 1e-4, pore_value=1, raw_type="u8")
+    with pytest.raises(ValueError, match="missing.npy"):
+        poresph.medium_from_image(tmp_path / "missing.npy", 1e-4, pore_value=1)

@@ -73,62 +73,19 @@ std::string thousands(std::size_t n) {
   return s;
 }
 
-// Splits "a,b,c" (at most three parts).
-std::vector<std::string> splitList(const std::string& text, char sep) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  for (std::size_t at; (at = text.find(sep, start)) != std::string::npos; start = at + 1) parts.push_back(text.substr(start, at - start));
-  parts.push_back(text.substr(start));
-  return parts;
-}
-
-long parseCount(const std::string& text, const std::string& flag) {
-  std::size_t used = 0;
-  long v = -1;
-  try {
-    v = std::stol(text, &used);
-  } catch (const std::exception&) {
-  }
-  if (used != text.size() || text.empty() || v < 0) throw BadInput(flag + ": '" + text + "' is not a whole number >= 0");
-  return v;
-}
-
 void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const std::string& image,
-                       const std::string& raw_dims, const std::string& raw_type, const std::string& raw_endian,
-                       const std::string& axis, const std::string& crop, const std::string& coarsen,
-                       double pore_value, double threshold, bool pore_below, bool pore_above) {
+                       const mkmedium::ImageFileText& text, const std::string& axis, double pore_value, double threshold,
+                       bool pore_below, bool pore_above) {
   for (const char* flag : {"--size", "--porosity", "--periodic", "--seed"})
     if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": does not apply to --image (the image defines the medium)");
-  if (image.empty()) throw BadInput("--image: give the image file");
-  io.path = image;
-  std::string ext = fs::path(image).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  const bool tiff = ext == ".tif" || ext == ".tiff" || fs::is_directory(image);  // a file, a glob or a directory of slices
-  io.format = !raw_dims.empty() ? "raw" : tiff ? "tiff" : ext == ".npy" ? "npy" : "";
-  if (io.format.empty())
-    throw BadInput("--image: '" + image + "' is neither .tif/.tiff (or a directory of slices), .npy nor a raw volume (give --raw-dims)");
+  try {
+    io = mkmedium::imageFileOptions(image, text, [](const std::string& option) { return "--" + option; });
+  } catch (const std::invalid_argument& e) {
+    throw BadInput(e.what());
+  }
   if (io.format != "raw")
     for (const char* flag : {"--raw-type", "--raw-endian"})
       if (app.count(flag) > 0) throw BadInput(std::string(flag) + ": applies to raw images (--raw-dims) only");
-  if (io.format == "raw") {
-    const auto parts = splitList(raw_dims, ',');
-    if (parts.size() != 2 && parts.size() != 3) throw BadInput("--raw-dims: give X,Y or X,Y,Z voxels");
-    for (std::size_t a = 0; a < parts.size(); ++a) {
-      io.raw_dims[a] = parseCount(parts[a], "--raw-dims");
-      if (io.raw_dims[a] < 1) throw BadInput("--raw-dims: every axis needs at least one voxel");
-    }
-    const std::pair<const char*, poresph::geom::RawType> types[] = {
-        {"u8", poresph::geom::RawType::U8},   {"u16", poresph::geom::RawType::U16}, {"i16", poresph::geom::RawType::I16},
-        {"u32", poresph::geom::RawType::U32}, {"i32", poresph::geom::RawType::I32}, {"f32", poresph::geom::RawType::F32},
-        {"f64", poresph::geom::RawType::F64}};
-    bool known = false;
-    for (const auto& [name, t] : types)
-      if (raw_type == name) io.raw_type = t, known = true;
-    if (!known) throw BadInput("--raw-type: '" + raw_type + "' is not one of u8, u16, i16, u32, i32, f32, f64");
-    io.raw_type_name = raw_type;
-    if (raw_endian != "little" && raw_endian != "big") throw BadInput("--raw-endian: must be little or big");
-    io.big_endian = raw_endian == "big";
-  }
   const bool by_value = app.count("--pore-value") > 0, by_threshold = app.count("--threshold") > 0;
   if (by_value && by_threshold) throw BadInput("--pore-value and --threshold: give one of them");
   if (by_threshold && pore_below == pore_above)
@@ -140,24 +97,6 @@ void parseImageOptions(const CLI::App& app, mkmedium::ImageOptions& io, const st
     if (axis != "x" && axis != "y" && axis != "z") throw BadInput("--axis: must be x, y or z");
     io.axis = axis[0] - 'x';
   }
-  if (!crop.empty()) {
-    const auto parts = splitList(crop, ',');
-    if (parts.size() != 2 && parts.size() != 3) throw BadInput("--crop: give X0:X1,Y0:Y1[,Z0:Z1]");
-    std::array<std::array<long, 2>, 3> c{};
-    for (std::size_t a = 0; a < 3; ++a) c[a] = {0, 1};
-    for (std::size_t a = 0; a < parts.size(); ++a) {
-      const auto r = splitList(parts[a], ':');
-      if (r.size() != 2) throw BadInput("--crop: '" + parts[a] + "' is not START:END");
-      c[a] = {parseCount(r[0], "--crop"), parseCount(r[1], "--crop")};
-    }
-    io.crop = c;
-    io.crop_axes = int(parts.size());
-  }
-  if (!coarsen.empty()) {
-    const long f = parseCount(coarsen, "--coarsen");
-    if (f < 1 || f > 1024) throw BadInput("--coarsen: '" + coarsen + "' must be a whole number from 1 to 1024");
-    io.coarsen = int(f);
-  }
 }
 
 int run(int argc, char** argv) {
@@ -166,7 +105,8 @@ int run(int argc, char** argv) {
   app.set_version_flag("--version", std::string(poresph::kVersion));
   Options o;
   bool spheres = false, plates = false, inline_ = false;
-  std::string image, raw_dims, raw_type = "u8", raw_endian = "little", axis, crop, coarsen;
+  std::string image, axis;
+  mkmedium::ImageFileText image_text;
   double pore_value = 0.0, threshold = 0.0;
   bool pore_below = false, pore_above = false;
   std::string dx = "", size = "", azimuth = "0", spin = "random", plen = "2mm:3mm", pwid = "1.6mm:2.4mm",
@@ -228,13 +168,13 @@ int run(int argc, char** argv) {
       app.add_flag("--pore-below", pore_below, "image: values below --threshold are pore"),
       app.add_flag("--pore-above", pore_above, "image: values above --threshold are pore"),
       app.add_option("--axis", axis, "image: the gradient axis x, y or z (default: the image's last axis)"),
-      app.add_option("--crop", crop, "image: keep voxels X0:X1,Y0:Y1[,Z0:Z1] (end exclusive)"),
-      app.add_option("--coarsen", coarsen,
+      app.add_option("--crop", image_text.crop, "image: keep voxels X0:X1,Y0:Y1[,Z0:Z1] (end exclusive)"),
+      app.add_option("--coarsen", image_text.coarsen,
                      "image: merge each block of N^dim voxels (after --crop) into one site of N voxel sizes, pore when at "
                      "least half the block is (default 1)"),
-      app.add_option("--raw-dims", raw_dims, "raw image: voxels X,Y[,Z] (x fastest in the file)"),
-      app.add_option("--raw-type", raw_type, "raw image: u8, u16, i16, u32, i32, f32 or f64"),
-      app.add_option("--raw-endian", raw_endian, "raw image: little or big")};
+      app.add_option("--raw-dims", image_text.raw_dims, "raw image: voxels X,Y[,Z] (x fastest in the file)"),
+      app.add_option("--raw-type", image_text.raw_type, "raw image: u8, u16, i16, u32, i32, f32 or f64"),
+      app.add_option("--raw-endian", image_text.raw_endian, "raw image: little or big")};
 
   try {
     app.parse(argc, argv);
@@ -257,8 +197,8 @@ int run(int argc, char** argv) {
   only(sphere_opts, Mode::Spheres, "--spheres");
   only(inline_opts, Mode::Inline, "--inline");
   only(image_opts, Mode::Image, "--image");
-  if (o.mode == Mode::Image) parseImageOptions(app, o.image, image, raw_dims, raw_type, raw_endian, axis, crop,
-                                               coarsen, pore_value, threshold, pore_below, pore_above);
+  if (o.mode == Mode::Image)
+    parseImageOptions(app, o.image, image, image_text, axis, pore_value, threshold, pore_below, pore_above);
 
   if (periodic == "none") o.periodic = mkmedium::Periodic::None;
   else if (periodic == "lateral") o.periodic = mkmedium::Periodic::Lateral;

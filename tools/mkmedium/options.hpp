@@ -2,6 +2,7 @@
 // mkmedium's parsed command line (lengths already in metres) and the medium it builds.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -32,6 +33,23 @@ struct ImageOptions {
   int crop_axes = 0;                       ///< ranges given in --crop (must match the image's dimension)
   int coarsen = 1;                         ///< --coarsen: voxels per site along each axis
 };
+
+/// The text of an image file's options, as mkmedium's --raw-dims, --raw-type, --raw-endian,
+/// --crop and --coarsen take them ("" where not given).
+struct ImageFileText {
+  std::string raw_dims, raw_type = "u8", raw_endian = "little", crop, coarsen;
+};
+
+/// Spells an option in messages: "--crop" on mkmedium's command line, "crop" in Python.
+using OptionName = std::function<std::string(const std::string& option)>;
+
+/// The ImageOptions of the file `path`: its format from the name (.tif/.tiff, a directory or glob
+/// of 2-D slices, .npy) or raw when raw_dims is given, and the raw layout, crop and coarsening
+/// from `text`; the pore rule and the axis are the caller's. Throws std::invalid_argument whose
+/// message starts with name(option).
+ImageOptions imageFileOptions(const std::string& path, const ImageFileText& text, const OptionName& name);
+/// The crop and coarsening of `text` into io: what any image takes, a file's or an array's.
+void cropAndCoarsening(const ImageFileText& text, const OptionName& name, ImageOptions& io);
 
 /// --periodic: which faces the shapes wrap across. Lateral: every axis but the gradient axis.
 enum class Periodic { None, Lateral, All };

@@ -105,7 +105,8 @@ void requirePositive(double v, const char* name) {
 }
 
 /// mkmedium's pore-rule options, spelled as keyword arguments.
-g::PoreRule ruleFrom(const py::array& image, const std::optional<double>& pore_value,
+/// `image`: the array, whose dtype says whether a rule is needed; nullptr for a file (its reader says).
+g::PoreRule ruleFrom(const py::array* image, const std::optional<double>& pore_value,
                      const std::optional<double>& threshold, bool pore_below, bool pore_above) {
   g::PoreRule rule;
   if (pore_value && threshold) throw std::invalid_argument("pore_value and threshold: give one of them");
@@ -114,8 +115,8 @@ g::PoreRule ruleFrom(const py::array& image, const std::optional<double>& pore_v
   if (!threshold && (pore_below || pore_above)) throw std::invalid_argument("pore_below/pore_above: need threshold");
   if (pore_value) rule.value = *pore_value;
   if (threshold) rule.threshold = *threshold, rule.below = pore_below;
-  if (!pore_value && !threshold && image.dtype().kind() != 'b')
-    throw std::invalid_argument("pore_value: a non-boolean image (dtype " + py::str(image.dtype()).cast<std::string>() +
+  if (image && !pore_value && !threshold && image->dtype().kind() != 'b')
+    throw std::invalid_argument("pore_value: a non-boolean image (dtype " + py::str(image->dtype()).cast<std::string>() +
                                 ") needs pore_value= or threshold= to say which voxels are pore");
   return rule;
 }
@@ -156,29 +157,103 @@ PyMedium build(mkmedium::Options& o, std::optional<g::PoreImage> image, const st
   return PyMedium{std::move(c.medium), call.str()};
 }
 
-PyMedium mediumFromImage(const py::array& image, double dx, const py::object& axis,
+/// What medium_from_image and tortuosity take besides the array or file: the file's layout
+/// (raw_*), and the crop and coarsening any image takes, as mkmedium's --crop, --coarsen, ...
+struct ImageKeywords {
+  py::object crop, coarsen, raw_dims, raw_type, raw_endian;
+  bool any() const { return !crop.is_none() || !coarsen.is_none() || !raw_dims.is_none() || !raw_type.is_none() || !raw_endian.is_none(); }
+};
+
+/// "X0:X1,Y0:Y1[,Z0:Z1]" from a string or a sequence of (start, end) pairs; "" for None.
+std::string cropText(const py::object& crop) {
+  if (crop.is_none()) return "";
+  if (py::isinstance<py::str>(crop)) return crop.cast<std::string>();
+  std::string text;
+  try {
+    for (const py::handle range : crop) {
+      const auto [a, b] = range.cast<std::pair<long, long>>();
+      text += (text.empty() ? "" : ",") + std::to_string(a) + ":" + std::to_string(b);
+    }
+  } catch (const py::cast_error&) {
+    throw std::invalid_argument("crop: give 'X0:X1,Y0:Y1[,Z0:Z1]' or ((x0, x1), (y0, y1)[, (z0, z1)]) in voxels");
+  }
+  return text;
+}
+
+mkmedium::ImageFileText imageText(const ImageKeywords& k) {
+  mkmedium::ImageFileText t;
+  t.crop = cropText(k.crop);
+  if (!k.coarsen.is_none()) t.coarsen = py::str(k.coarsen).cast<std::string>();
+  if (!k.raw_dims.is_none())
+    t.raw_dims = py::isinstance<py::str>(k.raw_dims) ? k.raw_dims.cast<std::string>()
+                                                     : py::str(",").attr("join")(py::module_::import("builtins").attr("map")(
+                                                                  py::module_::import("builtins").attr("str"), k.raw_dims)).cast<std::string>();
+  if (!k.raw_type.is_none()) t.raw_type = k.raw_type.cast<std::string>();
+  if (!k.raw_endian.is_none()) t.raw_endian = k.raw_endian.cast<std::string>();
+  return t;
+}
+
+json imageKeywordsJson(const ImageKeywords& k) {
+  return {{"crop", toJson(k.crop)}, {"coarsen", toJson(k.coarsen)}, {"raw_dims", toJson(k.raw_dims)},
+          {"raw_type", toJson(k.raw_type)}, {"raw_endian", toJson(k.raw_endian)}};
+}
+
+/// A path (str or os.PathLike) as a string, or nullopt for anything else.
+std::optional<std::string> pathOf(const py::object& image) {
+  if (!py::isinstance<py::str>(image) && !py::hasattr(image, "__fspath__")) return std::nullopt;
+  return py::module_::import("os").attr("fspath")(image).cast<std::string>();
+}
+
+/// mkmedium --image of an array or of an image file (TIFF, a directory or glob of slices, .npy,
+/// raw with raw_dims); `dx` may be None for a TIFF whose tags (or ImageJ calibration) state it.
+PyMedium mediumFromImage(const py::object& image, const std::optional<double>& dx, const py::object& axis,
                          const std::optional<double>& pore_value, const std::optional<double>& threshold,
                          bool pore_below, bool pore_above, const std::string& periodic, double h_factor,
-                         bool keep_closed) {
-  requirePositive(dx, "dx");
+                         bool keep_closed, const ImageKeywords& keywords) {
+  auto python_name = [](const std::string& option) {
+    std::string n = option;
+    std::replace(n.begin(), n.end(), '-', '_');
+    return n;
+  };
+  const mkmedium::ImageFileText text = imageText(keywords);
   mkmedium::Options o;
   o.mode = mkmedium::Mode::Image;
-  o.dx = dx;
-  o.image.path = "<numpy array>";
-  o.image.format = "array";
-  o.image.rule = ruleFrom(image, pore_value, threshold, pore_below, pore_above);
+  std::optional<py::array> array;
+  json described;
+  if (const std::optional<std::string> path = pathOf(image)) {
+    o.image = mkmedium::imageFileOptions(*path, text, python_name);
+    if (o.image.format != "raw" && (!keywords.raw_type.is_none() || !keywords.raw_endian.is_none()))
+      throw std::invalid_argument("raw_type/raw_endian: apply to a raw image file (with raw_dims) only");
+    described = {{"path", *path}, {"format", o.image.format}};
+  } else {
+    array = py::array::ensure(image);
+    if (!*array) throw std::invalid_argument("image: not an array, a path or a poresph.Medium");
+    if (!keywords.raw_dims.is_none() || !keywords.raw_type.is_none() || !keywords.raw_endian.is_none())
+      throw std::invalid_argument("raw_dims: applies to a raw image file; an array has its own shape and dtype");
+    o.image.path = "<numpy array>";
+    o.image.format = "array";
+    mkmedium::cropAndCoarsening(text, python_name, o.image);
+    described = describeArray(*array);
+  }
+  if (dx) requirePositive(*dx, "dx");
+  else if (array) throw std::invalid_argument("dx: give the voxel size in metres (an array carries none)");
+  o.dx = dx.value_or(0.0);
+  o.image.rule = ruleFrom(array ? &*array : nullptr, pore_value, threshold, pore_below, pore_above);
   o.image.axis = axisFrom(axis);
   o.periodic = periodicFrom(periodic);
   o.h_factor = h_factor;
   o.keep_closed = keep_closed;
   json arguments = ruleArguments(pore_value, threshold, pore_below, pore_above);
-  arguments.update({{"image", describeArray(image)},
-                    {"dx", dx},
+  arguments.update({{"image", described},
+                    {"dx", orNull(dx)},
                     {"axis", o.image.axis < 0 ? json(nullptr) : json(std::string(1, "xyz"[o.image.axis]))},
                     {"periodic", periodic},
                     {"h_factor", h_factor},
                     {"keep_closed", keep_closed}});
-  return build(o, poreImageFrom(image, o.image.rule), "poresph.medium_from_image", arguments);
+  arguments.update(imageKeywordsJson(keywords));
+  std::optional<g::PoreImage> pores;
+  if (array) pores = poreImageFrom(*array, o.image.rule);
+  return build(o, std::move(pores), "poresph.medium_from_image", arguments);
 }
 
 g::LengthRange rangeFrom(const std::pair<double, double>& r, const char* name) {
@@ -352,7 +427,8 @@ py::object tortuosity(const py::object& image, const std::optional<double>& dx, 
                       const std::string& method, const std::optional<double>& pore_value,
                       const std::optional<double>& threshold, bool pore_below, bool pore_above,
                       const std::string& periodic, double h_factor, double De, const std::optional<std::string>& lateral,
-                      const std::string& integrator, const std::optional<std::vector<double>>& tv, int threads) {
+                      const std::string& integrator, const std::optional<std::vector<double>>& tv, int threads,
+                      const ImageKeywords& keywords) {
   json arguments = ruleArguments(pore_value, threshold, pore_below, pore_above);
   arguments.update({{"dx", orNull(dx)},
                     {"axis", axis.is_none() ? json(nullptr) : toJson(axis)},
@@ -365,19 +441,17 @@ py::object tortuosity(const py::object& image, const std::optional<double>& dx, 
                     {"tv", orNull(tv)},
                     {"threads", threads}});
   if (py::isinstance<PyMedium>(image)) {
-    if (dx || !axis.is_none() || pore_value || threshold || pore_below || pore_above || periodic != "none")
+    if (dx || !axis.is_none() || pore_value || threshold || pore_below || pore_above || periodic != "none" || keywords.any())
       throw std::invalid_argument("dx: a Medium carries its own dx, axis, pore space and periodicity; "
                                   "give those arguments with an image only");
     const PyMedium& pm = image.cast<const PyMedium&>();
     arguments["image"] = {{"medium", pm.source}};
     return analyseMedium(pm, method, De, h_factor, lateral.value_or(""), integrator, tv, threads, arguments);
   }
-  const py::array array = py::array::ensure(image);
-  if (!array) throw std::invalid_argument("image: not an array or a poresph.Medium");
-  if (!dx) throw std::invalid_argument("dx: give the voxel size in metres (an array carries none)");
-  arguments["image"] = describeArray(array);
-  const PyMedium pm = mediumFromImage(array, *dx, axis, pore_value, threshold, pore_below, pore_above, periodic,
-                                      h_factor, false);
+  const PyMedium pm = mediumFromImage(image, dx, axis, pore_value, threshold, pore_below, pore_above, periodic, h_factor,
+                                      false, keywords);
+  arguments["image"] = json::parse(pm.medium.info.generator_params).at("python").at("arguments").at("image");
+  arguments.update(imageKeywordsJson(keywords));
   return analyseMedium(pm, method, De, h_factor, lateral.value_or(""), integrator, tv, threads, arguments);
 }
 
@@ -477,21 +551,45 @@ PYBIND11_MODULE(poresph, m) {
         return s.str();
       });
 
-  m.def("tortuosity", &tortuosity, py::arg("image"), py::arg("dx") = py::none(), py::kw_only(),
-        py::arg("axis") = py::none(), py::arg("method") = "steady", py::arg("pore_value") = py::none(),
-        py::arg("threshold") = py::none(), py::arg("pore_below") = false, py::arg("pore_above") = false,
-        py::arg("periodic") = "none", py::arg("h_factor") = 1.0, py::arg("De") = 1e-9,
-        py::arg("lateral") = py::none(), py::arg("integrator") = "heun", py::arg("tv") = py::none(),
-        py::arg("threads") = 0,
-        "Tortuosity of a segmented image (2-D or 3-D array indexed [x, y, z], any dtype and memory order) or a "
-        "poresph.Medium, by mkmedium --image's and sphdiff's path: a dict with report.json's keys.\n"
-        "method: 'steady' (sphdiff --steady-only), 'transient' (sphdiff's default: fitted tau and tau_steady) or "
-        "'tensor' (the steady column and the tensor of a medium periodic along every axis: periodic='all').");
-  m.def("medium_from_image", &mediumFromImage, py::arg("image"), py::arg("dx"), py::kw_only(),
-        py::arg("axis") = py::none(), py::arg("pore_value") = py::none(), py::arg("threshold") = py::none(),
-        py::arg("pore_below") = false, py::arg("pore_above") = false, py::arg("periodic") = "none",
-        py::arg("h_factor") = 1.0, py::arg("keep_closed") = false,
-        "The medium mkmedium --image makes of an array (the gradient axis becomes the column's last).");
+  m.def(
+      "tortuosity",
+      [](const py::object& image, const std::optional<double>& dx, const py::object& axis, const std::string& method,
+         const std::optional<double>& pore_value, const std::optional<double>& threshold, bool pore_below,
+         bool pore_above, const std::string& periodic, double h_factor, double De,
+         const std::optional<std::string>& lateral, const std::string& integrator,
+         const std::optional<std::vector<double>>& tv, int threads, const py::object& crop, const py::object& coarsen,
+         const py::object& raw_dims, const py::object& raw_type, const py::object& raw_endian) {
+        return tortuosity(image, dx, axis, method, pore_value, threshold, pore_below, pore_above, periodic, h_factor, De,
+                          lateral, integrator, tv, threads, {crop, coarsen, raw_dims, raw_type, raw_endian});
+      },
+      py::arg("image"), py::arg("dx") = py::none(), py::kw_only(), py::arg("axis") = py::none(),
+      py::arg("method") = "steady", py::arg("pore_value") = py::none(), py::arg("threshold") = py::none(),
+      py::arg("pore_below") = false, py::arg("pore_above") = false, py::arg("periodic") = "none",
+      py::arg("h_factor") = 1.0, py::arg("De") = 1e-9, py::arg("lateral") = py::none(), py::arg("integrator") = "heun",
+      py::arg("tv") = py::none(), py::arg("threads") = 0, py::arg("crop") = py::none(), py::arg("coarsen") = py::none(),
+      py::arg("raw_dims") = py::none(), py::arg("raw_type") = py::none(), py::arg("raw_endian") = py::none(),
+      "Tortuosity of a segmented image (2-D or 3-D array indexed [x, y, z], any dtype and memory order; or the path "
+      "of an image file as mkmedium --image takes it) or a poresph.Medium, by mkmedium --image's and sphdiff's path: "
+      "a dict with report.json's keys.\n"
+      "method: 'steady' (sphdiff --steady-only), 'transient' (sphdiff's default: fitted tau and tau_steady) or "
+      "'tensor' (the steady column and the tensor of a medium periodic along every axis: periodic='all').");
+  m.def(
+      "medium_from_image",
+      [](const py::object& image, const std::optional<double>& dx, const py::object& axis,
+         const std::optional<double>& pore_value, const std::optional<double>& threshold, bool pore_below,
+         bool pore_above, const std::string& periodic, double h_factor, bool keep_closed, const py::object& crop,
+         const py::object& coarsen, const py::object& raw_dims, const py::object& raw_type, const py::object& raw_endian) {
+        return mediumFromImage(image, dx, axis, pore_value, threshold, pore_below, pore_above, periodic, h_factor,
+                               keep_closed, {crop, coarsen, raw_dims, raw_type, raw_endian});
+      },
+      py::arg("image"), py::arg("dx") = py::none(), py::kw_only(), py::arg("axis") = py::none(),
+      py::arg("pore_value") = py::none(), py::arg("threshold") = py::none(), py::arg("pore_below") = false,
+      py::arg("pore_above") = false, py::arg("periodic") = "none", py::arg("h_factor") = 1.0,
+      py::arg("keep_closed") = false, py::arg("crop") = py::none(), py::arg("coarsen") = py::none(),
+      py::arg("raw_dims") = py::none(), py::arg("raw_type") = py::none(), py::arg("raw_endian") = py::none(),
+      "The medium mkmedium --image makes of an array or an image file (TIFF, a directory or glob of 2-D TIFF slices, "
+      ".npy, raw with raw_dims=(X, Y[, Z]), raw_type=, raw_endian=); crop=((x0, x1), (y0, y1)[, (z0, z1)]) and "
+      "coarsen=N as --crop and --coarsen; the gradient axis becomes the column's last.");
   m.def(
       "read_medium",
       [](const std::string& path) {
