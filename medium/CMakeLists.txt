@@ -1,7 +1,7 @@
 # poresph::medium: the particle set, the medium.vdb reader/writer and the lattice stencil: the
 # contract that geom (which writes media) and the solver (which reads them) both link. Its headers
 # are its own include folder, so a program linking only poresph::medium sees no solver header.
-add_library(poresph_medium src/medium_file.cpp src/mask_particles.cpp src/output_file.cpp)
+add_library(poresph_medium src/medium_file.cpp src/lattice_box.cpp src/mask_particles.cpp src/output_file.cpp)
 add_library(poresph::medium ALIAS poresph_medium)
 set_target_properties(poresph_medium PROPERTIES EXPORT_NAME medium)
 target_include_directories(poresph_medium PUBLIC

@@ -1,6 +1,7 @@
 // medium.vdb reader and writer. The schema is docs/MEDIUM_FORMAT.md; every rule there is checked
 // in readMedium() so that the solver can trust what it gets.
 #include "poresph/medium_file.hpp"
+#include "medium_header.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/pair_aperture.hpp"
 
@@ -30,41 +31,20 @@
 #include <optional>
 
 namespace poresph {
+
+void detail::initialiseOpenVdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
 namespace {
+using namespace detail;
 
 namespace vdb = openvdb;
 namespace vp = openvdb::points;
 
-constexpr const char* kSolidGrid = "solid";
-constexpr const char* kParticleGrid = "particles";
-constexpr const char* kFluidGrid = "fluid";
-// The boundary layers a lattice medium's `fluid` grid implies at each end (docs/MEDIUM_FORMAT.md).
-constexpr int kImpliedLayers = 3;
 
-void initialiseOpenVdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { vdb::initialize(); });
-}
 
-// A damaged file can put anything into a message (a type name of 100 MB, control bytes), so every
-// message is cut to one printable line.
-constexpr std::size_t kMaxWhat = 240;
-
-std::string printable(const std::string& s, std::size_t limit) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (out.size() >= limit) {
-      out += "...";
-      break;
-    }
-    out += (c >= 0x20 && c < 0x7f) ? char(c) : '?';
-  }
-  return out;
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw MediumError(printable(path, 4096) + ": " + printable(what, kMaxWhat));
-}
 
 // Lattice site (i, j, k) sits at the centre of voxel (i, j, k): index space is the lattice.
 vdb::math::Transform::Ptr latticeTransform(double dx, const Vec3& origin) {
@@ -206,15 +186,6 @@ vdb::MetaMap fileMetadata(const Medium& m, const vdb::GridPtrVec& grids) {
   return meta;
 }
 
-template <typename MetaT>
-auto requireMeta(const vdb::MetaMap& meta, const std::string& path, const std::string& key) {
-  auto value = meta.getMetadata<MetaT>(key);
-  if (!value) {
-    if (meta[key]) fail(path, "metadata '" + key + "' has type " + meta[key]->typeName() + ", expected " + MetaT::staticTypeName());
-    fail(path, "metadata '" + key + "' is missing");
-  }
-  return value->value();
-}
 
 void checkParticleSet(const ParticleSet& p, const std::string& path) {
   if (p.dim != 2 && p.dim != 3) fail(path, "dimension = " + std::to_string(p.dim) + ", expected 2 or 3");
@@ -261,17 +232,6 @@ void checkLatticeDims(const vdb::Vec3i& dims, const ParticleSet& p, const std::s
   }
 }
 
-// Calls fn(c) for each active voxel c of a mask grid, refusing tiles and voxels outside lattice_dims.
-template <class Fn>
-void forEachLatticeVoxel(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const std::string& path, Fn&& fn) {
-  for (auto it = grid.cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue()) fail(path, "grid '" + grid.getName() + "' has tile values; expected voxels only");
-    const vdb::Coord c = it.getCoord();
-    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
-      fail(path, "grid '" + grid.getName() + "' has a voxel outside lattice_dims");
-    fn(c);
-  }
-}
 
 SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
   SolidMask mask;
@@ -373,6 +333,57 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
 }
 
 }  // namespace
+
+MediumHeader detail::readHeader(vdb::io::File& file, const std::string& path) {
+  const vdb::MetaMap::Ptr meta = file.getMetadata();
+  if (!meta->getMetadata<vdb::Int32Metadata>("poresph_schema_version"))
+    fail(path, "not a poresph medium (metadata 'poresph_schema_version' is missing)");
+
+  MediumHeader h;
+  h.meta = meta;
+  Medium& m = h.medium;
+  m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
+  if (m.info.schema_version < 1 || m.info.schema_version > kMediumSchemaVersion)
+    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 to " +
+                   std::to_string(kMediumSchemaVersion) + ")");
+  ParticleSet& p = m.particles;
+  if (m.info.schema_version == 1) {
+    if ((*meta)["periodic_axes"]) fail(path, "metadata 'periodic_axes' is not part of schema version 1");
+  } else {
+    p.periodic = readPeriodic(*meta, path);
+  }
+  p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
+  p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
+  p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");
+  const vdb::Vec3d lo = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_lo");
+  const vdb::Vec3d hi = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_hi");
+  p.lo = {lo[0], lo[1], lo[2]};
+  p.hi = {hi[0], hi[1], hi[2]};
+  checkParticleSet(p, path);
+  const double length = requireMeta<vdb::DoubleMetadata>(*meta, path, "column_length");
+  if (std::abs(length - p.length()) > 1e-9 * length) fail(path, "column_length disagrees with column_lo/column_hi");
+
+  MediumInfo& info = m.info;
+  info.porosity = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity");
+  info.porosity_open = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity_open");
+  info.closed_pore_fraction = requireMeta<vdb::DoubleMetadata>(*meta, path, "closed_pore_fraction");
+  info.closed_pore_count = requireMeta<vdb::Int64Metadata>(*meta, path, "closed_pore_count");
+  info.flood_filled = requireMeta<vdb::BoolMetadata>(*meta, path, "flood_filled");
+  info.generator = requireMeta<vdb::StringMetadata>(*meta, path, "generator");
+  info.generator_version = requireMeta<vdb::StringMetadata>(*meta, path, "generator_version");
+  info.generator_params = requireMeta<vdb::StringMetadata>(*meta, path, "generator_params");
+  const std::string seed = requireMeta<vdb::StringMetadata>(*meta, path, "seed");
+  try {
+    info.seed = std::stoull(seed);
+  } catch (const std::exception&) {
+    fail(path, "metadata 'seed' = '" + seed + "' is not an unsigned integer");
+  }
+  if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
+
+  h.dims = requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims");
+  checkLatticeDims(h.dims, p, path);
+  return h;
+}
 
 void writeMedium(const std::string& path, const Medium& m) {
   initialiseOpenVdb();
@@ -662,51 +673,11 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   } catch (const std::exception& e) {
     fail(path, std::string("not a readable OpenVDB file (") + e.what() + ")");
   }
-  const vdb::MetaMap::Ptr meta = file.getMetadata();
-  if (!meta->getMetadata<vdb::Int32Metadata>("poresph_schema_version"))
-    fail(path, "not a poresph medium (metadata 'poresph_schema_version' is missing)");
-
-  Medium m;
-  m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
-  if (m.info.schema_version < 1 || m.info.schema_version > kMediumSchemaVersion)
-    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 to " +
-                   std::to_string(kMediumSchemaVersion) + ")");
+  MediumHeader header = readHeader(file, path);
+  Medium m = std::move(header.medium);
   ParticleSet& p = m.particles;
-  if (m.info.schema_version == 1) {
-    if ((*meta)["periodic_axes"]) fail(path, "metadata 'periodic_axes' is not part of schema version 1");
-  } else {
-    p.periodic = readPeriodic(*meta, path);
-  }
-  p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
-  p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
-  p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");
-  const vdb::Vec3d lo = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_lo");
-  const vdb::Vec3d hi = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_hi");
-  p.lo = {lo[0], lo[1], lo[2]};
-  p.hi = {hi[0], hi[1], hi[2]};
-  checkParticleSet(p, path);
-  const double length = requireMeta<vdb::DoubleMetadata>(*meta, path, "column_length");
-  if (std::abs(length - p.length()) > 1e-9 * length) fail(path, "column_length disagrees with column_lo/column_hi");
-
-  MediumInfo& info = m.info;
-  info.porosity = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity");
-  info.porosity_open = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity_open");
-  info.closed_pore_fraction = requireMeta<vdb::DoubleMetadata>(*meta, path, "closed_pore_fraction");
-  info.closed_pore_count = requireMeta<vdb::Int64Metadata>(*meta, path, "closed_pore_count");
-  info.flood_filled = requireMeta<vdb::BoolMetadata>(*meta, path, "flood_filled");
-  info.generator = requireMeta<vdb::StringMetadata>(*meta, path, "generator");
-  info.generator_version = requireMeta<vdb::StringMetadata>(*meta, path, "generator_version");
-  info.generator_params = requireMeta<vdb::StringMetadata>(*meta, path, "generator_params");
-  const std::string seed = requireMeta<vdb::StringMetadata>(*meta, path, "seed");
-  try {
-    info.seed = std::stoull(seed);
-  } catch (const std::exception&) {
-    fail(path, "metadata 'seed' = '" + seed + "' is not an unsigned integer");
-  }
-  if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
-
-  const vdb::Vec3i dims = requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims");
-  checkLatticeDims(dims, p, path);
+  const vdb::Vec3i dims = header.dims;
+  const vdb::MetaMap::Ptr meta = header.meta;
   if (inChild) limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * std::size_t(dims[0]) * dims[1] * dims[2]);
 
   if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");

@@ -1,0 +1,127 @@
+// readLatticeLayout / readLatticeBox (lattice_box.hpp): the metadata section shared with readMedium
+// (medium_header.hpp), then the two mask grids clipped to one box by OpenVDB's partial read.
+#include "poresph/lattice_box.hpp"
+
+#include <openvdb/openvdb.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "medium_header.hpp"
+
+namespace poresph {
+
+using namespace detail;
+
+namespace {
+
+std::string boxText(const SiteBox& b) {
+  std::string t;
+  for (int a = 0; a < 3; ++a)
+    t += (a ? " x " : "") + std::to_string(b.lo[std::size_t(a)]) + ".." + std::to_string(b.hi[std::size_t(a)]);
+  return t;
+}
+
+void openFile(vdb::io::File& file, const std::string& path) {
+  try {
+    file.open(false);
+  } catch (const std::exception& e) {
+    fail(path, std::string("not a readable OpenVDB file (") + e.what() + ")");
+  }
+}
+
+void requireVoxelSize(const vdb::GridBase& grid, double dx, const std::string& path) {
+  if (std::abs(grid.voxelSize()[0] - dx) > 1e-9 * dx)
+    fail(path, "grid '" + grid.getName() + "' voxel size disagrees with dx");
+}
+
+// The mask grid `name` clipped to the sites of `box`: its world box runs from the centre of the
+// first site to that of the last, which OpenVDB rounds to exactly those index coordinates.
+vdb::BoolGrid::Ptr readClipped(vdb::io::File& file, const LatticeLayout& l, const char* name, const SiteBox& box) {
+  const ParticleSet& p = l.frame;
+  vdb::Vec3d lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = p.lo[std::size_t(a)] + (box.lo[std::size_t(a)] + 0.5) * p.dx;
+    hi[a] = p.lo[std::size_t(a)] + (box.hi[std::size_t(a)] - 0.5) * p.dx;
+  }
+  const auto grid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(name, vdb::BBoxd(lo, hi)));
+  if (!grid) fail(l.path, std::string("grid '") + name + "' is not a BoolGrid");
+  requireVoxelSize(*grid, p.dx, l.path);
+  return grid;
+}
+
+}  // namespace
+
+LatticeLayout readLatticeLayout(const std::string& path) {
+  initialiseOpenVdb();
+  vdb::io::File file(path);
+  openFile(file, path);
+  MediumHeader h = readHeader(file, path);
+  LatticeLayout l;
+  l.path = path;
+  l.info = h.medium.info;
+  l.frame = h.medium.particles.frame();
+  l.dims = {h.dims[0], h.dims[1], h.dims[2]};
+  if (l.info.schema_version < 3 || !file.hasGrid(kFluidGrid) || file.hasGrid(kParticleGrid))
+    fail(path, "not a lattice medium (schema 3 with grid 'fluid'): its particles are a point list; read it whole");
+  if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
+  l.boundary_layers = kImpliedLayers;
+  l.fluid_site_count = requireMeta<vdb::Int64Metadata>(*h.meta, path, "fluid_site_count");
+  l.solid_site_count = requireMeta<vdb::Int64Metadata>(*h.meta, path, "solid_site_count");
+  const std::int64_t sites = std::int64_t(l.sites());
+  if (l.fluid_site_count < 0 || l.solid_site_count < 0 || l.fluid_site_count + l.solid_site_count > sites)
+    fail(path, "fluid_site_count " + std::to_string(l.fluid_site_count) + " and solid_site_count " +
+                   std::to_string(l.solid_site_count) + " do not fit the lattice's " + std::to_string(sites) + " sites");
+  for (const char* name : {kFluidGrid, kSolidGrid}) requireVoxelSize(*file.readGridMetadata(name), l.frame.dx, path);
+  file.close();
+  return l;
+}
+
+LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int halo) {
+  initialiseOpenVdb();
+  if (halo < 0) fail(l.path, "a box's halo must be >= 0 sites, not " + std::to_string(halo));
+  for (int a = 0; a < 3; ++a)
+    if (box.lo[std::size_t(a)] < 0 || box.hi[std::size_t(a)] > l.dims[std::size_t(a)] ||
+        box.lo[std::size_t(a)] >= box.hi[std::size_t(a)])
+      fail(l.path, "box " + boxText(box) + " is empty or not inside the lattice (" + std::to_string(l.dims[0]) + " x " +
+                       std::to_string(l.dims[1]) + " x " + std::to_string(l.dims[2]) + " sites)");
+  LatticeBoxSites out;
+  out.box = box;
+  for (int a = 0; a < 3; ++a) {
+    out.read.lo[std::size_t(a)] = std::max(0, box.lo[std::size_t(a)] - halo);
+    out.read.hi[std::size_t(a)] = std::min(l.dims[std::size_t(a)], box.hi[std::size_t(a)] + halo);
+  }
+  out.site_fluid.assign(out.read.sites(), 0);
+
+  vdb::io::File file(l.path);
+  openFile(file, l.path);
+  const vdb::Vec3i dims(l.dims[0], l.dims[1], l.dims[2]);
+  const auto fluid = readClipped(file, l, kFluidGrid, out.read);
+  forEachLatticeVoxel(*fluid, dims, l.path, [&](const vdb::Coord& c) {
+    if (!out.read.contains(c.x(), c.y(), c.z())) return;  // a clipped leaf may keep a voxel on its edge
+    const std::size_t nx = std::size_t(out.read.hi[0] - out.read.lo[0]), ny = std::size_t(out.read.hi[1] - out.read.lo[1]);
+    out.site_fluid[std::size_t(c.x() - out.read.lo[0]) + nx * (std::size_t(c.y() - out.read.lo[1]) + ny * std::size_t(c.z() - out.read.lo[2]))] = 1;
+    ++out.voxels_read;
+    if (box.contains(c.x(), c.y(), c.z())) ++out.box_fluid_sites;
+  });
+  const auto solid = readClipped(file, l, kSolidGrid, out.read);
+  forEachLatticeVoxel(*solid, dims, l.path, [&](const vdb::Coord& c) {
+    if (!out.read.contains(c.x(), c.y(), c.z())) return;
+    if (out.fluid(c.x(), c.y(), c.z()))
+      fail(l.path, "damaged: site (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) +
+                       ") is both fluid and solid");
+    ++out.voxels_read;
+    if (box.contains(c.x(), c.y(), c.z())) ++out.box_solid_sites;
+  });
+  file.close();
+  return out;
+}
+
+void checkPartitionCounts(const LatticeLayout& l, std::int64_t fluid_sites, std::int64_t solid_sites) {
+  if (fluid_sites != l.fluid_site_count || solid_sites != l.solid_site_count)
+    fail(l.path, "damaged or truncated: its boxes hold " + std::to_string(fluid_sites) + " fluid and " +
+                     std::to_string(solid_sites) + " solid sites, metadata 'fluid_site_count' and 'solid_site_count' say " +
+                     std::to_string(l.fluid_site_count) + " and " + std::to_string(l.solid_site_count));
+}
+
+}  // namespace poresph
