@@ -121,6 +121,12 @@ AnalysisResult analyse(const Medium& medium, AnalysisSettings settings);
 /// the held planes do not enclose the fluid (no inlet or outlet particle, or one inside the column).
 SlabFrame slabFrame(const ParticleSet& particles, SlabFaces faces, FreeDiffusivity free, double h_factor);
 
+/// The steady-only estimate as analyse() reports it (transient_estimate = false) from a steady
+/// result obtained elsewhere (sphdiff's distributed solve): connected, tau = the steady tau,
+/// basis, D_p, D_eff,total (from r.porosity_open) and F; when the steady result is not
+/// connected, tau = F = +infinity and no steady result, as analyse() gives a disconnected medium.
+void reportSteadyOnly(AnalysisResult& r, const SteadyResult& steady, double D_e);
+
 /// Checks every setting (and the particles) the way analyse() does, without running anything.
 void validateAnalysis(const ParticleSet& particles, const AnalysisSettings& settings);
 

@@ -60,6 +60,10 @@ struct SteadyResult {
 
 SteadyResult solveSteady(const ParticleSet& particles, const SteadySettings& settings);
 
+/// Throws std::invalid_argument (one line) for settings no steady solve takes (D_e, h_factor,
+/// tolerance, max_iterations, exclude_closed): what solveSteady checks before any work.
+void validateSteadySettings(const SteadySettings& settings);
+
 /// The same on a discretisation already built (analyse() shares one with the transient); its
 /// settings must equal the DiscretisationSettings part of `settings` (std::invalid_argument).
 SteadyResult solveSteady(const Discretisation& discretisation, const SteadySettings& settings);

@@ -31,7 +31,30 @@ SteadyResult steadyOn(const Discretisation& disc, const ParticleSet& p, const An
   return s.transient.exclude_closed ? solveSteady(disc, ss) : solveSteady(p, ss);
 }
 
+void markNotConnected(AnalysisResult& r) {
+  const double inf = std::numeric_limits<double>::infinity();
+  r.connected = false;
+  r.tau = inf;
+  r.formation_factor = inf;
+  r.basis = r.rule.basis = "not connected: no open path from inlet to outlet, tau is infinite";
+}
+
 }  // namespace
+
+void reportSteadyOnly(AnalysisResult& r, const SteadyResult& steady, double D_e) {
+  if (!steady.connected) {
+    r.steady.reset();
+    markNotConnected(r);
+    return;
+  }
+  r.connected = true;
+  r.steady = steady;
+  r.tau = steady.tau;
+  r.basis = r.rule.basis = "steady only: the steady-state tau (no transient run)";
+  r.d_p = D_e / r.tau;
+  r.d_eff_total = r.porosity_open * r.d_p;
+  r.formation_factor = D_e / r.d_eff_total;
+}
 
 std::vector<double> tvRange(double start, double stop, double step) {
   if (!std::isfinite(start) || !std::isfinite(stop) || !std::isfinite(step) || !(start > 0.0) || stop < start ||
@@ -95,8 +118,6 @@ void validateAnalysis(const ParticleSet& p, const AnalysisSettings& s) {
 AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
   const auto start = std::chrono::steady_clock::now();
   validateAnalysis(p, s);
-  const double inf = std::numeric_limits<double>::infinity();
-
   AnalysisResult r;
   const Discretisation disc(p, s.transient);
   const Connectivity& conn = disc.connectivity();
@@ -128,21 +149,14 @@ AnalysisResult analyse(const ParticleSet& p, const AnalysisSettings& s) {
 
   r.connected = conn.spans;
   if (!r.connected) {
-    r.tau = inf;
-    r.formation_factor = inf;
-    r.basis = r.rule.basis = "not connected: no open path from inlet to outlet, tau is infinite";
+    markNotConnected(r);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }
 
   r.slab = slabFrame(p, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
   if (!s.transient_estimate) {
-    r.steady = steadyOn(disc, p, s);
-    r.tau = r.steady->tau;
-    r.basis = r.rule.basis = "steady only: the steady-state tau (no transient run)";
-    r.d_p = s.transient.D_e / r.tau;
-    r.d_eff_total = r.porosity_open * r.d_p;
-    r.formation_factor = s.transient.D_e / r.d_eff_total;
+    reportSteadyOnly(r, steadyOn(disc, p, s), s.transient.D_e);
     r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return r;
   }

@@ -3,6 +3,7 @@
 // (discretisation/operator.hpp) by preconditioned CG. Closed pores are left out (they would make
 // the system singular). J_open comes from the same operator on the solid-free column.
 #include "poresph/steady.hpp"
+#include "poresph/steady_tau.hpp"
 
 #include <algorithm>
 #include <array>
@@ -57,35 +58,6 @@ FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
   return out;
 }
 
-/// Outlet flow of the solid-free column at h <= dx in closed form: the steady profile is linear,
-/// C = (N - k) / (N + 1) on plane k, so only the last fluid plane (C = 1 / (N + 1)) feeds the
-/// first outlet plane, through every lattice offset that reaches it:
-///   flow = V / (N + 1) sum_offsets w(offset) prod_lateral (n_a - |d_a|)
-/// (n_a along a wrapped or mirrored lateral axis, where every site has all its neighbours or
-/// their images).
-double openColumnFlowLinear(const ParticleSet& p, double D_e, double h, const std::array<bool, 3>& wrap,
-                            const std::array<bool, 3>& mirror) {
-  const CubicSpline kernel(p.dim, h);
-  const double lim = kernel.support() * (1.0 - kSupportTolerance), D = D_e;
-  const double v = std::pow(p.dx, p.dim);
-  std::array<long, 3> n{1, 1, 1};
-  for (int a = 0; a < p.dim; ++a) n[a] = std::max(1L, std::lround((p.hi[a] - p.lo[a]) / p.dx));
-  const long N = n[p.axis];
-  double flow = 0.0;
-  for (const StencilOffset& o : interactionStencil(p.dim, h / p.dx)) {
-    if (o.d[p.axis] != 1) continue;  // the offsets one plane downstream
-    double pairs = 1.0;
-    for (int a = 0; a < p.dim; ++a)
-      if (a != p.axis) {
-        const bool images = wrap[std::size_t(a)] || mirror[std::size_t(a)];
-        pairs *= double(images ? n[a] : std::max(0L, n[a] - std::abs(o.d[a])));
-      }
-    const double r = std::sqrt(double(o.r2)) * p.dx;
-    if (r < lim) flow += v * v * pairDiffusivity(D, D) * kernel.F(r) * pairs;
-  }
-  return flow / double(N + 1);
-}
-
 /// The same box and dx with no solid: fluid on every lattice site, free diffusivity, and as many
 /// boundary layers as the kernel reaches (at least METHOD.md's three) beyond each end.
 ParticleSet openColumn(const ParticleSet& p, double h_factor) {
@@ -110,6 +82,8 @@ ParticleSet openColumn(const ParticleSet& p, double h_factor) {
   return o;
 }
 
+}  // namespace
+
 void validateSteadySettings(const SteadySettings& s) {
   detail::requireMeaningful(s);
   detail::requirePositive(s.tolerance, "steady tolerance");
@@ -121,7 +95,38 @@ void validateSteadySettings(const SteadySettings& s) {
     throw std::invalid_argument("steady solve: exclude_closed must be true (closed pores make the system singular)");
 }
 
-}  // namespace
+// J_open at h <= dx in closed form: the steady profile is linear,
+// C = (N - k) / (N + 1) on plane k, so only the last fluid plane (C = 1 / (N + 1)) feeds the
+// first outlet plane, through every lattice offset that reaches it:
+//   flow = V / (N + 1) sum_offsets w(offset) prod_lateral (n_a - |d_a|)
+// (n_a along a wrapped or mirrored lateral axis, where every site has all its neighbours or
+// their images).
+double openColumnFluxLinear(const ParticleSet& p, double D_e, double h, const std::array<bool, 3>& wrap,
+                            const std::array<bool, 3>& mirror) {
+  const CubicSpline kernel(p.dim, h);
+  const double lim = kernel.support() * (1.0 - kSupportTolerance), D = D_e;
+  const double v = std::pow(p.dx, p.dim);
+  std::array<long, 3> n{1, 1, 1};
+  for (int a = 0; a < p.dim; ++a) n[a] = std::max(1L, std::lround((p.hi[a] - p.lo[a]) / p.dx));
+  const long N = n[p.axis];
+  double flow = 0.0;
+  for (const StencilOffset& o : interactionStencil(p.dim, h / p.dx)) {
+    if (o.d[p.axis] != 1) continue;  // the offsets one plane downstream
+    double pairs = 1.0;
+    for (int a = 0; a < p.dim; ++a)
+      if (a != p.axis) {
+        const bool images = wrap[std::size_t(a)] || mirror[std::size_t(a)];
+        pairs *= double(images ? n[a] : std::max(0L, n[a] - std::abs(o.d[a])));
+      }
+    const double r = std::sqrt(double(o.r2)) * p.dx;
+    if (r < lim) flow += v * v * pairDiffusivity(D, D) * kernel.F(r) * pairs;
+  }
+  return flow / double(N + 1) / (p.columnVolume() / p.length());
+}
+
+double steadyTau(double porosity_open, double flux_open, double flux) {
+  return flux > 0.0 ? porosity_open * flux_open / flux : std::numeric_limits<double>::infinity();
+}
 
 SteadyResult solveSteady(const ParticleSet& p, const SteadySettings& s) {
   validateSteadySettings(s);  // the discretisation checks the particles
@@ -148,7 +153,7 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
     // At h <= dx only neighbouring planes interact and every particle's neighbourhood is symmetric
     // along the axis, so the solid-free column's steady state is exactly linear between the held
     // planes at -dx/2 (C = 1) and L + dx/2 (C = 0): no solve needed.
-    r.flux_open = openColumnFlowLinear(p, s.D_e, d.h(), s.wrap, s.mirror) / area;
+    r.flux_open = openColumnFluxLinear(p, s.D_e, d.h(), s.wrap, s.mirror);
   } else {
     const ParticleSet open = openColumn(p, s.h_factor);
     SteadySettings os = s;
@@ -171,7 +176,7 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
         r.flux_direction[std::size_t(b)] = f.pair_flux[std::size_t(b)] / f.pair_flux[std::size_t(p.axis)];
     r.connected = r.flux > 0.0;
   }
-  r.tau = r.connected ? r.porosity_open * r.flux_open / r.flux : std::numeric_limits<double>::infinity();
+  r.tau = r.connected ? steadyTau(r.porosity_open, r.flux_open, r.flux) : std::numeric_limits<double>::infinity();
   r.wall_seconds = r.connectivity_seconds + since(start);
   return r;
 }

@@ -10,6 +10,18 @@
 
 namespace poresph::detail {
 
+std::array<double, 3> latticePairWeights(int dim, double dx, double h, double volume, double D) {
+  // K = pairDiffusivity(D, D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
+  const CubicSpline kernel(dim, h);
+  const double lim = kernel.support() * (1.0 - kSupportTolerance);
+  std::array<double, 3> w{0, 0, 0};
+  for (int cls = 1; cls <= 3; ++cls) {
+    const double r = std::sqrt(double(cls)) * dx;
+    if (r * r < lim * lim) w[std::size_t(cls - 1)] = volume * pairDiffusivity(D, D) * kernel.F(r);
+  }
+  return w;
+}
+
 std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double D_e, const std::array<bool, 3>& wrap,
                                          const std::array<bool, 3>& mirror) {
   const double dx = p.dx;
@@ -62,13 +74,7 @@ std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double 
                                   " sit on the same lattice site (a particle set listed twice?)");
     }
   }
-  // K = pairDiffusivity(D, D) = 2 D; pairs at r >= 2h do not interact (as in the cell list).
-  const CubicSpline kernel(p.dim, h);
-  const double D = D_e * d0, lim = kernel.support() * (1.0 - kSupportTolerance);
-  for (int cls = 1; cls <= 3; ++cls) {
-    const double r = std::sqrt(double(cls)) * dx;
-    if (r * r < lim * lim) g.w[std::size_t(cls - 1)] = v0 * pairDiffusivity(D, D) * kernel.F(r);
-  }
+  g.w = latticePairWeights(p.dim, dx, h, v0, D_e * d0);
   g.volume = v0;
   g.diffusivity = d0;
   return g;

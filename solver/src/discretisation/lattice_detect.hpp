@@ -57,6 +57,12 @@ struct LatticeGrid {
   }
 };
 
+/// Pair weights V K F(r) [1/s] of the face, edge and corner neighbours (LatticeGrid::w) of lattice
+/// particles of volume `volume` and diffusivity D [m^2/s] (D_e times the relative one) at spacing
+/// dx and smoothing length h: the one computation behind every lattice path, the distributed
+/// steady solve (solver/petsc) included.
+std::array<double, 3> latticePairWeights(int dim, double dx, double h, double volume, double D);
+
 /// The dense-box description of a uniform lattice set, or nothing (h > dx, off-lattice positions,
 /// mixed volumes or diffusivities, a box too sparse to be worth it). Throws std::invalid_argument
 /// when two particles of a lattice set sit on one site. `wrap`: the periodic axes (the caller has
