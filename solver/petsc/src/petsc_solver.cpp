@@ -4,7 +4,6 @@
 // is the operator's own (to the image's site), so the matrix needs no periodic stencil.
 #include "poresph/petsc_solver.hpp"
 
-#include <petscdmda.h>
 #include <petscmat.h>
 #include <petscksp.h>
 
@@ -17,8 +16,11 @@
 #include <utility>
 #include <vector>
 
+#include "box_split.hpp"
 #include "discretisation/lattice_operator.hpp"
+#include "ksp_solve.hpp"
 #include "petsc_error.hpp"
+#include "split_csr.hpp"
 
 namespace poresph::petsc {
 
@@ -27,57 +29,29 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// BoomerAMG's settings for this operator, where the options do not say otherwise: PMIS coarsening
-// with one level of aggressive coarsening (two paths), extended+i interpolation of at most 4
-// entries a row, and relaxation in the natural order: 16 to 17 CG iterations from 64^3 to 256^3
-// on porous columns. hypre's defaults take 8 to 9 at 64^3 to 128^3 with each iteration and the
-// set-up several times dearer; HMIS instead of PMIS 11 to 14, with a set-up twice as long
-// (docs/PERFORMANCE.md, PETSc engine).
-constexpr std::pair<const char*, const char*> kBoomerAmgSettings[] = {
-    {"-pc_hypre_boomeramg_coarsen_type", "PMIS"}, {"-pc_hypre_boomeramg_agg_nl", "1"},
-    {"-pc_hypre_boomeramg_agg_num_paths", "2"},   {"-pc_hypre_boomeramg_interp_type", "ext+i"},
-    {"-pc_hypre_boomeramg_P_max", "4"},           {"-pc_hypre_boomeramg_no_CF", "true"}};
-
-// True when the options leave the preconditioner at BoomerAMG (PETSc's -pc_type and -pc_hypre_type).
-bool boomerAmgChosen() {
-  char value[64] = "";
-  PetscBool set = PETSC_FALSE;
-  PetscOptionsGetString(nullptr, nullptr, "-pc_type", value, sizeof value, &set);
-  if (set && std::strcmp(value, PCHYPRE) != 0) return false;
-  PetscOptionsGetString(nullptr, nullptr, "-pc_hypre_type", value, sizeof value, &set);
-  return !set || std::strcmp(value, "boomeramg") == 0;
-}
 }  // namespace
 
 struct PetscSolver::State {
   Mat A = nullptr;
-  KSP ksp = nullptr;
-  Vec b = nullptr, x = nullptr, r = nullptr, all = nullptr;
+  Vec b = nullptr, x = nullptr, all = nullptr;
   VecScatter to_all = nullptr;
+  std::unique_ptr<detail::KspSolve> ksp;
   std::vector<PetscInt> unknown;  // per dense site: its row of A, or -1 (not an unknown)
   std::vector<long> rows;         // this rank's rows: their dense sites, in row order
-  struct Csr {
-    std::vector<PetscInt> start, column;
-    std::vector<PetscScalar> value;
-  } own, other;  // A's storage (MatCreateMPIAIJWithSplitArrays): the blocks of this rank's columns and the rest
+  detail::SplitCsr csr;           // A's storage
   // What the assembled system is (a solve on the same operator and shift reuses it: the tensor's axes).
   const poresph::detail::Operator* op = nullptr;
   double shift = std::nan("");
   std::vector<double> diag;
-  std::vector<std::string> settings;  // options this solver put in PETSc's database (kBoomerAmgSettings)
   PetscSolveStats stats;
 
   ~State() { release(); }
   void release() {
-    for (const std::string& name : settings) PetscOptionsClearValue(nullptr, name.c_str());
-    settings.clear();
+    ksp.reset();
     VecScatterDestroy(&to_all);
     VecDestroy(&all);
-    VecDestroy(&r);
     VecDestroy(&x);
     VecDestroy(&b);
-    KSPDestroy(&ksp);
     MatDestroy(&A);
     op = nullptr;
   }
@@ -102,32 +76,11 @@ void PetscSolver::State::number(const poresph::detail::LatticeOperator& lop) {
   int ranks = 1, rank = 0;
   MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
   MPI_Comm_rank(PETSC_COMM_WORLD, &rank);
-  const std::string box = std::to_string(n[0]) + " x " + std::to_string(n[1]) + (dim == 3 ? " x " + std::to_string(n[2]) : "");
-  const std::string split_what = "the lattice box " + box + " cannot be split over " + std::to_string(ranks) + " ranks";
-  DM da = nullptr;
-  if (dim == 3)
-    check<std::invalid_argument>(DMDACreate3d(PETSC_COMM_WORLD, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE,
-                                              DMDA_STENCIL_STAR, n[0], n[1], n[2], PETSC_DECIDE, PETSC_DECIDE,
-                                              PETSC_DECIDE, 1, 0, nullptr, nullptr, nullptr, &da),
-                                 split_what);
-  else
-    check<std::invalid_argument>(DMDACreate2d(PETSC_COMM_WORLD, DM_BOUNDARY_NONE, DM_BOUNDARY_NONE, DMDA_STENCIL_STAR,
-                                              n[0], n[1], PETSC_DECIDE, PETSC_DECIDE, 1, 0, nullptr, nullptr, &da),
-                                 split_what);
-  check<std::invalid_argument>(DMSetFromOptions(da), "DMDA options");
-  check<std::invalid_argument>(DMSetUp(da), split_what);
-  PetscInt m = 1, mn = 1, mp = 1;
-  check(DMDAGetInfo(da, nullptr, nullptr, nullptr, nullptr, &m, &mn, &mp, nullptr, nullptr, nullptr, nullptr, nullptr,
-                    nullptr),
-        "DMDAGetInfo");
-  const PetscInt *lx = nullptr, *ly = nullptr, *lz = nullptr;
-  check(DMDAGetOwnershipRanges(da, &lx, &ly, &lz), "DMDAGetOwnershipRanges");
-  const std::array<std::vector<PetscInt>, 3> widths{std::vector<PetscInt>(lx, lx + m), std::vector<PetscInt>(ly, ly + mn),
-                                                    dim == 3 ? std::vector<PetscInt>(lz, lz + mp) : std::vector<PetscInt>{1}};
-  DMDestroy(&da);
+  const detail::BoxSplit split = detail::splitBox(n, dim);
+  const std::array<std::vector<PetscInt>, 3>& widths = split.widths;
   stats.ranks = ranks;
   stats.grid = {n[0], n[1], n[2]};
-  stats.split = {int(m), int(mn), int(mp)};
+  stats.split = split.ranks_per_axis;
 
   const Eigen::VectorXd& diag_k = lop.diag();
   const long nx = dims[0], ny = dims[1];
@@ -163,91 +116,22 @@ void PetscSolver::State::assemble(const poresph::detail::LatticeOperator& lop, d
   const auto t0 = Clock::now();
   release();
   number(lop);
-  // This rank's rows in the split CSR form MATMPIAIJ keeps (the columns this rank owns, numbered
-  // from its first row, and the others by their global row), which PETSc takes without a copy.
-  // Columns are sorted within a row; a column reached twice (two images of one site, or a site's
-  // own mirror image on the diagonal) is one entry with the weights summed.
+  // This rank's rows, each the operator's own couplings (detail::SplitCsr merges a column met twice).
   const Eigen::VectorXd& diag_k = lop.diag();
   const PetscInt local = PetscInt(rows.size());
   const PetscInt first = local > 0 ? unknown[std::size_t(rows.front())] : 0;
-  const std::size_t most = rows.size() * (lop.neighbours().size() + 1);  // reserved, touched only as filled
-  for (Csr* c : {&own, &other}) {
-    c->start.assign(1, 0);
-    c->start.reserve(rows.size() + 1);
-    c->column.clear();
-    c->value.clear();
-  }
-  own.column.reserve(most + 1);  // never a null array, also for a rank without unknowns
-  own.value.reserve(most + 1);
-  other.column.reserve(1);
-  other.value.reserve(1);
-  std::vector<std::pair<PetscInt, double>> row;
+  csr.reset(first, local, lop.neighbours().size() + 1);
   for (long site : rows) {
-    row.assign(1, {unknown[std::size_t(site)], diag_k[site] + s});
-    lop.forEachCoupling(site, [&](long j, const std::array<int, 3>&, double w) {
-      // insertion into the sorted row: the couplings come nearly in column order
-      const PetscInt c = unknown[std::size_t(j)];
-      std::size_t at = row.size();
-      while (at > 0 && row[at - 1].first > c) --at;
-      if (at > 0 && row[at - 1].first == c)
-        row[at - 1].second -= w;
-      else
-        row.insert(row.begin() + std::ptrdiff_t(at), {c, -w});
-    });
-    for (const auto& [c, v] : row) {
-      const bool mine = c >= first && c < first + local;
-      Csr& to = mine ? own : other;
-      to.column.push_back(mine ? c - first : c);
-      to.value.push_back(v);
-    }
-    own.start.push_back(PetscInt(own.column.size()));
-    other.start.push_back(PetscInt(other.column.size()));
+    csr.beginRow(unknown[std::size_t(site)], diag_k[site] + s);
+    lop.forEachCoupling(site, [&](long j, const std::array<int, 3>&, double w) { csr.add(unknown[std::size_t(j)], -w); });
+    csr.endRow();
   }
-  check(MatCreateMPIAIJWithSplitArrays(PETSC_COMM_WORLD, local, local, PETSC_DETERMINE, PETSC_DETERMINE,
-                                       own.start.data(), own.column.data(), own.value.data(), other.start.data(),
-                                       other.column.data(), other.value.data(), &A),
-        "MatCreateMPIAIJWithSplitArrays");
-  check(MatSetOption(A, MAT_SPD, PETSC_TRUE), "MatSetOption");
+  A = csr.create();
   check(MatCreateVecs(A, &x, &b), "MatCreateVecs");
-  check(VecDuplicate(b, &r), "VecDuplicate");
   check(VecScatterCreateToAll(x, &to_all, &all), "VecScatterCreateToAll");
   stats.assembly_seconds += since(t0);
 
-  const auto t1 = Clock::now();
-  check(KSPCreate(PETSC_COMM_WORLD, &ksp), "KSPCreate");
-  check(KSPSetOperators(ksp, A, A), "KSPSetOperators");
-  check(KSPSetType(ksp, KSPCG), "KSPSetType");
-  PC pc;
-  check(KSPGetPC(ksp, &pc), "KSPGetPC");
-  // BoomerAMG where PETSc has hypre, else GAMG: on these media GAMG's defaults need 83 to 149
-  // iterations from 64^3 to 128^3 (docs/PERFORMANCE.md, PETSc engine).
-  stats.engine_options.clear();
-  if (PCSetType(pc, PCHYPRE) != 0) {
-    detail::takeError();
-    check(PCSetType(pc, PCGAMG), "PCSetType");
-  } else if (boomerAmgChosen()) {
-    // Set as options, PETSc's only way to them; each given option wins. Cleared with the solver.
-    for (const auto& [name, value] : kBoomerAmgSettings) {
-      PetscBool given = PETSC_FALSE;
-      check(PetscOptionsHasName(nullptr, nullptr, name, &given), "PetscOptionsHasName");
-      if (given) continue;
-      check(PetscOptionsSetValue(nullptr, name, value), "PetscOptionsSetValue");
-      settings.emplace_back(name);
-      stats.engine_options += (stats.engine_options.empty() ? "" : " ") + std::string(name) + " " + value;
-    }
-  }
-  // The built-in's stopping rule is on the true residual.
-  check(KSPSetNormType(ksp, KSP_NORM_UNPRECONDITIONED), "KSPSetNormType");
-  check(KSPSetInitialGuessNonzero(ksp, PETSC_TRUE), "KSPSetInitialGuessNonzero");
-  check<std::invalid_argument>(KSPSetFromOptions(ksp), "PETSc solver options");
-  check<std::invalid_argument>(KSPSetUp(ksp), "PETSc solver set-up");
-  KSPType kt;
-  PCType pt;
-  check(KSPGetType(ksp, &kt), "KSPGetType");
-  check(PCGetType(pc, &pt), "PCGetType");
-  stats.ksp_type = kt ? kt : "";
-  stats.pc_type = pt ? pt : "";
-  stats.setup_seconds += since(t1);
+  ksp = std::make_unique<detail::KspSolve>(A, stats);
   op = &lop;
   shift = s;
   diag.assign(diag_k.data(), diag_k.data() + diag_k.size());
@@ -280,38 +164,7 @@ SystemSolve PetscSolver::solve(const poresph::detail::Operator& op, double shift
     check(VecRestoreArray(st.b, &bv), "VecRestoreArray");
   }
   const PetscInt max_it = PetscInt(max_iterations > 0 ? max_iterations : op.defaultMaxIterations());
-  check(KSPSetTolerances(st.ksp, tolerance, 0.0, PETSC_DEFAULT, max_it), "KSPSetTolerances");
-  // Options given for the tolerances still win over the call's.
-  check<std::invalid_argument>(KSPSetFromOptions(st.ksp), "PETSc solver options");
-
-  SystemSolve out;
-  PetscReal bnorm = 0.0;
-  check(VecNorm(st.b, NORM_2, &bnorm), "VecNorm");
-  const auto t0 = Clock::now();
-  if (bnorm == 0.0) {
-    check(VecSet(st.x, 0.0), "VecSet");
-    out.converged = true;
-    st.stats.converged_reason = "ZERO_RHS";
-  } else {
-    check(KSPSolve(st.ksp, st.b, st.x), "KSPSolve");
-    PetscInt it = 0;
-    KSPConvergedReason reason;
-    check(KSPGetIterationNumber(st.ksp, &it), "KSPGetIterationNumber");
-    check(KSPGetConvergedReason(st.ksp, &reason), "KSPGetConvergedReason");
-    out.iterations = int(it);
-    out.converged = reason > 0;
-    st.stats.converged_reason = KSPConvergedReasons[reason];
-    if (!out.converged) out.failure = "PETSc " + st.stats.ksp_type + "/" + st.stats.pc_type + ": " + st.stats.converged_reason;
-    // The residual as the built-in measures it, whatever norm the KSP was told to watch.
-    PetscReal rnorm = 0.0;
-    check(MatMult(st.A, st.x, st.r), "MatMult");
-    check(VecAYPX(st.r, -1.0, st.b), "VecAYPX");
-    check(VecNorm(st.r, NORM_2, &rnorm), "VecNorm");
-    out.residual = double(rnorm / bnorm);
-  }
-  st.stats.solve_seconds += since(t0);
-  st.stats.iterations = out.iterations;
-  st.stats.total_iterations += out.iterations;
+  const SystemSolve out = st.ksp->solve(st.b, st.x, tolerance, max_it, st.stats);
 
   // The whole solution on every rank, in the operator's layout.
   check(VecScatterBegin(st.to_all, st.x, st.all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
