@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <cstdlib>
 #include <stdexcept>
+#include <optional>
 #include <thread>
 
 #ifdef PORESPH_WITH_PETSC
+#include "poresph/petsc_box_steady.hpp"
 #include "poresph/petsc_session.hpp"
 #include "poresph/petsc_solver.hpp"
 #endif
@@ -30,6 +32,7 @@ struct Engine::Petsc {
   explicit Petsc(const std::string& options) : session(options) {}
   petsc::Session session;  // first in, last out: the solver's PETSc objects go before PetscFinalize
   petsc::PetscSolver solver;
+  std::optional<petsc::PetscSolveStats> box_stats;  // of the distributed steady solve, when it ran
 };
 #else
 struct Engine::Petsc {};
@@ -73,13 +76,37 @@ int Engine::threads(int threads) const {
   return threads;
 }
 
+std::string Engine::boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) return petsc::boxSteadyRefusal(layout, settings);
+#endif
+  (void)layout, (void)settings;
+  return "--engine builtin reads the medium whole";
+}
+
+BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& settings) const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) {
+    const petsc::BoxSteadyResult r = petsc::solveSteadyByBox(path, settings);
+    petsc_->box_stats = r.stats;
+    nlohmann::json ranks = nlohmann::json::array();
+    for (const petsc::RankInput& in : r.ranks)
+      ranks.push_back({{"box_lo", in.lo}, {"box_hi", in.hi}, {"fluid_sites", in.fluid_sites},
+                       {"sites_read", in.sites_read}, {"voxels_read", in.voxels_read}});
+    return {r.steady, {{"read", "per rank"}, {"halo_sites", 1}, {"ranks", ranks}}};
+  }
+#endif
+  (void)path, (void)settings;
+  throw std::logic_error("steadyByBox needs --engine petsc");
+}
+
 void Engine::requireOptionsUsed() const {
 #ifdef PORESPH_WITH_PETSC
   if (!petsc_ || petsc_->session.listsUnusedOptionsAtExit()) return;
   const std::string unused = petsc_->session.unusedOptions();
   if (!unused.empty())
     throw std::invalid_argument("PETSc options not used by the solve (misspelt, or not for CG/" +
-                                petsc_->solver.stats().pc_type + "): " + unused);
+                                (petsc_->box_stats ? *petsc_->box_stats : petsc_->solver.stats()).pc_type + "): " + unused);
 #endif
 }
 
@@ -87,7 +114,7 @@ nlohmann::json Engine::report() const {
   nlohmann::json j{{"name", name_}, {"ranks", 1}};
 #ifdef PORESPH_WITH_PETSC
   if (petsc_) {
-    const petsc::PetscSolveStats& s = petsc_->solver.stats();
+    const petsc::PetscSolveStats& s = petsc_->box_stats ? *petsc_->box_stats : petsc_->solver.stats();
     j["ranks"] = petsc_->session.size();
     j["petsc_options"] = petsc_options_;
     j["ksp_type"] = s.ksp_type;

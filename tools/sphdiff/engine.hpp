@@ -2,7 +2,8 @@
 // sphdiff's --engine: who runs the steady and tensor linear solves. "builtin" is the solver
 // library's own CG; "petsc" (a build configured with -DPORESPH_WITH_PETSC=ON) is poresph::petsc
 // over the MPI ranks sphdiff was started on (mpirun -np N sphdiff ...): every rank reads the
-// medium and runs the analysis, rank 0 alone prints and writes.
+// medium and runs the analysis, rank 0 alone prints and writes; or, for the steady solve of a
+// lattice file, each rank reads only its box of it (steadyByBox).
 //
 //   Engine e("petsc", "-pc_type hypre");        // MPI and PETSc up until e is destroyed
 //   settings.solver = e.solver();
@@ -12,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "poresph/lattice_box.hpp"
+#include "poresph/steady.hpp"
 #include "poresph/system_solver.hpp"
 
 namespace poresph::sphdiff {
@@ -21,6 +24,12 @@ namespace poresph::sphdiff {
 bool leadProcess();
 /// The number of processes in the MPI job this one was started in (1 outside mpirun).
 int jobSize();
+
+/// The distributed steady solve's answer (Engine::steadyByBox).
+struct BoxSteady {
+  SteadyResult steady;
+  nlohmann::json input;  ///< the report's "input" entry: read per rank, each rank's box and sites
+};
 
 class Engine {
  public:
@@ -35,10 +44,15 @@ class Engine {
   bool writes() const;
   /// Threads per rank for a --threads of `threads` (0: the node's cores shared by its ranks).
   int threads(int threads) const;
+  /// Why the distributed steady solve does not take this lattice file with these settings, or ""
+  /// when it does (petsc only; "" never for builtin).
+  std::string boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const;
+  /// The steady solve of `path` with each rank reading only its box (petsc only; collective).
+  BoxSteady steadyByBox(const std::string& path, const SteadySettings& settings) const;
   /// Throws std::invalid_argument naming the PETSc options that no solve read (misspelt ones).
   void requireOptionsUsed() const;
   /// The report's "engine" entry: name, ranks, and for petsc the KSP/PC types, the DMDA split,
-  /// iterations and options.
+  /// iterations and options (of the distributed steady solve when it ran).
   nlohmann::json report() const;
 
  private:

@@ -5,7 +5,9 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <filesystem>
+#include <optional>
 #include <iostream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +15,7 @@
 #include "engine.hpp"
 #include "options.hpp"
 #include "outputs.hpp"
+#include "poresph/lattice_box.hpp"
 #include "poresph/medium_file.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/version.hpp"
@@ -109,6 +112,82 @@ void printSummary(const Options& o, const Medium& m, const AnalysisResult& r) {
   std::printf("  report: %s\ntau = %.6g\n", o.report.c_str(), r.tau);
 }
 
+// The summary on stdout and the exit status, once the report is written.
+int finish(const Options& o, const Medium& m, const AnalysisResult& r) {
+  printSummary(o, m, r);
+  if (!r.connected) {
+    std::fprintf(stderr, "sphdiff: %s: no open path from inlet to outlet, tau is infinite (report: %s)\n",
+                 o.medium.c_str(), o.report.c_str());
+    return kNotConnected;
+  }
+  return kOk;
+}
+
+SteadySettings steadySettings(const AnalysisSettings& s) {
+  SteadySettings ss;
+  static_cast<DiscretisationSettings&>(ss) = s.transient;
+  ss.tolerance = s.steady_tolerance;
+  ss.exclude_closed = true;
+  return ss;
+}
+
+// The medium's layout when its steady solve runs with each rank reading its box alone: --engine
+// petsc --steady-only without --tensor on a schema-3 lattice file the distributed solve takes
+// (with the lateral conditions set from it); nothing when the medium is to be read whole.
+std::optional<LatticeLayout> byBox(Options& o, const Engine& engine) {
+  if (o.engine != "petsc" || o.analysis.transient_estimate || o.analysis.tensor) return std::nullopt;
+  std::optional<LatticeLayout> layout;
+  try {
+    layout = readLatticeLayout(o.medium);
+  } catch (const MediumError&) {
+    return std::nullopt;  // a point list, an older schema, or a fault readMedium names
+  }
+  prepareBoxAnalysis(o, *layout);
+  if (!engine.boxRefusal(*layout, steadySettings(o.analysis)).empty()) return std::nullopt;
+  return layout;
+}
+
+// The innermost held planes and one fluid site: all that slabFrame reads of a lattice medium.
+ParticleSet heldPlanes(const LatticeLayout& l) {
+  ParticleSet p = l.frame;
+  const int a = p.axis;
+  const double v = std::pow(p.dx, p.dim);
+  Vec3 centre{0, 0, 0};
+  for (int b = 0; b < p.dim; ++b) centre[std::size_t(b)] = 0.5 * (p.lo[std::size_t(b)] + p.hi[std::size_t(b)]);
+  Vec3 in = centre, out = centre;
+  in[std::size_t(a)] = p.lo[std::size_t(a)] - 0.5 * p.dx;
+  out[std::size_t(a)] = p.hi[std::size_t(a)] + 0.5 * p.dx;
+  p.add(in, v, 1.0, Kind::Inlet);
+  p.add(centre, v, 1.0, Kind::Fluid);
+  p.add(out, v, 1.0, Kind::Outlet);
+  return p;
+}
+
+int runByBox(Options& o, const Engine& engine, const LatticeLayout& l) {
+  const AnalysisSettings& s = o.analysis;
+  const BoxSteady box = engine.steadyByBox(o.medium, steadySettings(s));
+  engine.requireOptionsUsed();
+  if (!engine.writes()) return box.steady.connected ? kOk : kNotConnected;
+  Medium m;
+  m.info = l.info;
+  m.particles = heldPlanes(l);
+  AnalysisResult r;
+  const std::size_t cross = l.sites() / std::size_t(l.dims[std::size_t(l.frame.axis)]);
+  r.n_fluid = r.n_fluid_open = std::size_t(l.fluid_site_count);
+  r.n_boundary = 2 * std::size_t(l.boundary_layers) * cross;
+  r.n_particles = r.n_fluid + r.n_boundary;
+  r.porosity_fluid = r.porosity_open = box.steady.porosity_open;
+  r.slab = slabFrame(m.particles, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
+  reportSteadyOnly(r, box.steady, s.transient.D_e);
+  r.wall_seconds = box.steady.wall_seconds;
+  const OutputPaths paths = outputPaths(o);
+  nlohmann::json report = buildReport(o, m, r, paths);
+  report["input"] = box.input;
+  report["engine"] = engine.report();
+  poresph::writeFileAtomically(o.report, report.dump(2) + "\n");
+  return finish(o, m, r);
+}
+
 int runMedium(Options& o, const Engine& engine) {
   // Everything that can be refused is refused before the run, so bad input writes nothing.
   {
@@ -122,8 +201,9 @@ int runMedium(Options& o, const Engine& engine) {
     poresph::cli::refuseClobbering({{o.medium, "the medium"}}, out);
     for (const auto& [path, what] : out) poresph::cli::checkWritable(path, what);
   }
-  const Medium m = readMedium(o.medium);
   AnalysisSettings& s = o.analysis;
+  if (std::optional<LatticeLayout> layout = byBox(o, engine)) return runByBox(o, engine, *layout);
+  const Medium m = readMedium(o.medium);
   prepareAnalysis(o, m);
   if (o.snapshot_format == "npy" && !s.transient.snapshot_tv.empty()) requireLatticeFluid(m.particles);
   s.solver = engine.solver();
@@ -146,15 +226,10 @@ int runMedium(Options& o, const Engine& engine) {
                                                            : snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
   }
   nlohmann::json report = buildReport(o, m, r, paths);
+  report["input"] = {{"read", "whole"}};
   report["engine"] = engine.report();
   poresph::writeFileAtomically(o.report, report.dump(2) + "\n");
-  printSummary(o, m, r);
-  if (!r.connected) {
-    std::fprintf(stderr, "sphdiff: %s: no open path from inlet to outlet, tau is infinite (report: %s)\n",
-                 o.medium.c_str(), o.report.c_str());
-    return kNotConnected;
-  }
-  return kOk;
+  return finish(o, m, r);
 }
 
 }  // namespace

@@ -33,6 +33,8 @@ void applyPeriodicity(Options& o, const ParticleSet& p) {
 
 }  // namespace
 
+void prepareBoxAnalysis(Options& o, const LatticeLayout& layout) { applyPeriodicity(o, layout.frame); }
+
 void prepareAnalysis(Options& o, const Medium& m) {
   applyPeriodicity(o, m.particles);
   // The file's flood fill wrapped where its geometry is periodic: walls there may close pores.

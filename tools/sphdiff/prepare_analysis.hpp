@@ -3,6 +3,7 @@
 // which lateral faces wrap (--lateral against the file's periodic axes), --tensor's periodicity
 // rule, and the refusal of closed pores in a flood-filled file.
 #include "options.hpp"
+#include "poresph/lattice_box.hpp"
 #include "poresph/medium_file.hpp"
 
 namespace poresph::sphdiff {
@@ -17,5 +18,9 @@ namespace poresph::sphdiff {
 ///   const AnalysisResult r = analyse(m.particles, o.analysis);
 /// \endcode
 void prepareAnalysis(Options& o, const Medium& m);
+
+/// The same for a lattice file read by box (its metadata alone): wrap, mirror and
+/// o.lateral_seamed from its periodic axes. The settings are checked by the solve.
+void prepareBoxAnalysis(Options& o, const LatticeLayout& layout);
 
 }  // namespace poresph::sphdiff
