@@ -35,14 +35,15 @@ void requireVoxelSize(const vdb::GridBase& grid, double dx, const std::string& p
     fail(path, "grid '" + grid.getName() + "' voxel size disagrees with dx");
 }
 
-// The mask grid `name` clipped to the sites of `box`: its world box runs from the centre of the
-// first site to that of the last, which OpenVDB rounds to exactly those index coordinates.
+// The mask grid `name` clipped to the sites of `box`: its world box runs from a quarter site past
+// the centre of the first site to a quarter past that of the last, which OpenVDB's conversion to
+// index space gives as exactly those sites whether it rounds or floors.
 vdb::BoolGrid::Ptr readClipped(vdb::io::File& file, const LatticeLayout& l, const char* name, const SiteBox& box) {
   const ParticleSet& p = l.frame;
   vdb::Vec3d lo, hi;
   for (int a = 0; a < 3; ++a) {
-    lo[a] = p.lo[std::size_t(a)] + (box.lo[std::size_t(a)] + 0.5) * p.dx;
-    hi[a] = p.lo[std::size_t(a)] + (box.hi[std::size_t(a)] - 0.5) * p.dx;
+    lo[a] = p.lo[std::size_t(a)] + (box.lo[std::size_t(a)] + 0.75) * p.dx;
+    hi[a] = p.lo[std::size_t(a)] + (box.hi[std::size_t(a)] - 0.25) * p.dx;
   }
   const auto grid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(name, vdb::BBoxd(lo, hi)));
   if (!grid) fail(l.path, std::string("grid '") + name + "' is not a BoolGrid");

@@ -1,0 +1,278 @@
+// The distributed steady solve (solveSteadyByBox: each rank reads only its box of a lattice file)
+// against the built-in solver on the same file read whole: tau, the flux and its direction within
+// 1e-6 relative, under mpirun -np 1 and -np 2 (ctest runs both). Media written as mkmedium
+// writes them (closed pores removed, flood_filled set): speckle with dead ends, a cavity the flow
+// must go round, a one-voxel throat; walls, periodic and mirror lateral faces; 2-D; gradient along
+// x. Also: each rank's read holds exactly its box and halo (not the medium); what it refuses
+// (a point list, a file not flood-filled, lateral walls on a periodic file, h > dx, a box that
+// cannot be split), alike on every rank.
+#include <gtest/gtest.h>
+#include <petscsys.h>
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+#include "poresph/discretisation.hpp"
+#include "poresph/lattice_box.hpp"
+#include "poresph/mask_particles.hpp"
+#include "poresph/medium_file.hpp"
+#include "poresph/petsc_box_steady.hpp"
+#include "poresph/petsc_session.hpp"
+#include "poresph/steady.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kDx = 1e-4;
+constexpr double kAgree = 1e-6;
+poresph::petsc::Session* session = nullptr;
+
+using SolidFn = std::function<bool(int, int, int)>;
+
+// About 40 % solid, no lattice symmetry: dead-end branches and closed pores.
+bool speckle(int i, int j, int k) {
+  const unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
+  return h % 5u < 2u;
+}
+// A solid shell sealing a 2 x 2 x 2 cavity, and a plate at z = 11 open only at x < 2.
+bool cavity(int i, int j, int k) {
+  const bool shell = i >= 3 && i <= 6 && j >= 3 && j <= 6 && k >= 5 && k <= 8;
+  const bool inside = i >= 4 && i <= 5 && j >= 4 && j <= 5 && k >= 6 && k <= 7;
+  return (shell && !inside) || (k == 11 && i >= 2);
+}
+// A solid plate across the column at z = 7 with one open site.
+bool throat(int i, int j, int k) { return k == 7 && !(i == 5 && j == 4); }
+
+poresph::SteadySettings steady(std::array<bool, 3> wrap, std::array<bool, 3> mirror) {
+  poresph::SteadySettings s;
+  s.wrap = wrap;
+  s.mirror = mirror;
+  s.tolerance = 1e-11;
+  s.threads = 1;
+  return s;
+}
+
+// Per rank count: ctest may run the -np 1 and -np 2 runs at once.
+fs::path tmp(const std::string& name) {
+  return fs::path(PORESPH_TEST_TMPDIR) / ("box_np" + std::to_string(session->size()) + "_" + name + ".vdb");
+}
+
+// The medium as mkmedium writes it: the pores that reach neither end (with the connectivity of
+// `fill`, i.e. its wrapped axes) made solid, flood_filled set, `periodic` the file's flag. Rank 0
+// writes; every rank returns once the file is there.
+fs::path writeFilled(const std::string& name, int dim, std::array<int, 3> n, int axis, const SolidFn& solid,
+                     const poresph::SteadySettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
+  const fs::path path = tmp(name);
+  if (session->rank() == 0) {
+    poresph::Medium m;
+    if (dim == 2) n[2] = 1;
+    m.solid = poresph::openMask(n, kDx);
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i)
+          if (solid(i, j, k)) m.solid.solid[m.solid.index(i, j, k)] = 1;
+    m.particles = poresph::particlesFromMask(m.solid, dim, axis);
+    if (flood_filled) {
+      const poresph::Discretisation d(m.particles, fill);
+      for (std::size_t q = 0; q < m.particles.size(); ++q)
+        if (m.particles.kind[q] == poresph::Kind::Fluid && !d.connectivity().open[q]) {
+          int c[3] = {0, 0, 0};
+          for (int a = 0; a < dim; ++a) c[a] = int(std::floor(m.particles.position[q][std::size_t(a)] / kDx));
+          m.solid.solid[m.solid.index(c[0], c[1], c[2])] = 1;
+        }
+      m.particles = poresph::particlesFromMask(m.solid, dim, axis);
+    }
+    m.particles.periodic = periodic;
+    std::size_t pore = 0;
+    for (auto v : m.solid.solid) pore += v == 0;
+    m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
+    m.info.flood_filled = flood_filled;
+    m.info.generator = "test_petsc_box_steady";
+    m.info.generator_params = "{\"h_factor\": 1}";
+    poresph::writeMedium(path.string(), m);
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  return path;
+}
+
+void expectSameTau(const fs::path& file, const poresph::SteadySettings& s, const std::string& what) {
+  const poresph::Medium m = poresph::readMedium(file.string());
+  const poresph::SteadyResult builtin = poresph::solveSteady(m.particles, s);
+  const poresph::petsc::BoxSteadyResult box = poresph::petsc::solveSteadyByBox(file.string(), s);
+  const poresph::SteadyResult& r = box.steady;
+  ASSERT_TRUE(builtin.connected) << what;
+  ASSERT_TRUE(r.connected) << what;
+  EXPECT_GT(builtin.tau, 1.0) << what;  // the medium does obstruct
+  EXPECT_NEAR(r.tau / builtin.tau - 1.0, 0.0, kAgree) << what << ": box " << r.tau << " builtin " << builtin.tau;
+  EXPECT_NEAR(r.flux / builtin.flux - 1.0, 0.0, kAgree) << what;
+  EXPECT_NEAR(r.flux_open / builtin.flux_open - 1.0, 0.0, 1e-12) << what;
+  EXPECT_NEAR(r.porosity_open / builtin.porosity_open - 1.0, 0.0, 1e-12) << what;
+  for (int b = 0; b < m.particles.dim; ++b)
+    EXPECT_NEAR(r.flux_direction[std::size_t(b)], builtin.flux_direction[std::size_t(b)], kAgree) << what << " " << b;
+  EXPECT_LE(r.residual, s.tolerance) << what;
+  EXPECT_EQ(box.stats.ranks, session->size());
+  EXPECT_EQ(box.stats.ksp_type, "cg");
+  EXPECT_EQ(box.stats.pc_type, "hypre");
+  // Every rank's rows are its box's fluid sites; together the file's.
+  ASSERT_EQ(box.ranks.size(), std::size_t(session->size()));
+  long long rows = 0;
+  for (const poresph::petsc::RankInput& in : box.ranks) rows += in.fluid_sites;
+  EXPECT_EQ(rows, box.layout.fluid_site_count) << what;
+  EXPECT_EQ(box.stats.unknowns, rows);
+}
+
+TEST(BoxSteady, DeadEndsBetweenWallsAndMirrors) {
+  const auto walls = steady({false, false, false}, {false, false, false});
+  const fs::path f = writeFilled("speckle", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false});
+  expectSameTau(f, walls, "speckle, walls");
+  expectSameTau(f, steady({false, false, false}, {true, true, false}), "speckle, mirror x y");
+}
+
+TEST(BoxSteady, PeriodicLateralFaces) {
+  const auto wrapped = steady({true, true, false}, {false, false, false});
+  const fs::path f = writeFilled("speckle_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
+  expectSameTau(f, wrapped, "speckle, periodic x y");
+  const auto half = steady({true, false, false}, {false, false, false});
+  const fs::path g = writeFilled("speckle_periodic_x", 3, {10, 9, 14}, 2, speckle, half, {true, false, false});
+  expectSameTau(g, half, "speckle, periodic x, walls y");
+  expectSameTau(g, steady({true, false, false}, {false, true, false}), "speckle, periodic x, mirror y");
+}
+
+TEST(BoxSteady, CavityAndOneVoxelThroat) {
+  const auto walls = steady({false, false, false}, {false, false, false});
+  expectSameTau(writeFilled("cavity", 3, {9, 9, 14}, 2, cavity, walls, {false, false, false}), walls, "cavity");
+  const fs::path t = writeFilled("throat", 3, {10, 9, 14}, 2, throat, walls, {false, false, false});
+  expectSameTau(t, walls, "throat, walls");
+  expectSameTau(t, steady({true, true, false}, {false, false, false}), "throat, wrapped (seamed)");
+}
+
+TEST(BoxSteady, TwoDimensionsAndGradientAlongX) {
+  const auto px = steady({true, false, false}, {false, false, false});
+  expectSameTau(writeFilled("speckle_2d", 2, {24, 30, 1}, 1, speckle, px, {true, false, false}), px, "2-D, periodic x");
+  const auto gx = steady({false, false, true}, {false, true, false});
+  expectSameTau(writeFilled("speckle_x", 3, {14, 9, 10}, 0, speckle, gx, {false, false, true}), gx,
+                "gradient x, mirror y, periodic z");
+}
+
+TEST(BoxSteady, EachRankReadsExactlyItsBoxAndHalo) {
+  const auto walls = steady({false, false, false}, {false, false, false});
+  const fs::path f = writeFilled("speckle_read", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false});
+  const poresph::Medium m = poresph::readMedium(f.string());
+  const poresph::LatticeLayout l = poresph::readLatticeLayout(f.string());
+  EXPECT_EQ(l.boundary_layers, 3);
+  EXPECT_EQ(l.dims, (std::array<int, 3>{10, 9, 14}));
+  std::size_t fluid = 0;
+  for (poresph::Kind k : m.particles.kind) fluid += k == poresph::Kind::Fluid;
+  EXPECT_EQ(std::size_t(l.fluid_site_count), fluid);
+
+  const poresph::petsc::BoxSteadyResult box = poresph::petsc::solveSteadyByBox(f.string(), walls);
+  const poresph::petsc::RankInput& mine = box.ranks[std::size_t(session->rank())];
+  const poresph::SiteBox own{mine.lo, mine.hi};
+  // The sites read: the box grown by one, clipped to the lattice; at two ranks half the medium and a plane.
+  poresph::SiteBox grown;
+  for (int a = 0; a < 3; ++a) {
+    grown.lo[std::size_t(a)] = std::max(0, own.lo[std::size_t(a)] - 1);
+    grown.hi[std::size_t(a)] = std::min(l.dims[std::size_t(a)], own.hi[std::size_t(a)] + 1);
+  }
+  EXPECT_EQ(std::size_t(mine.sites_read), grown.sites());
+  if (session->size() > 1) EXPECT_LT(std::size_t(mine.sites_read), l.sites());
+  // The voxels the clipped read kept are exactly the fluid and solid sites of that grown box.
+  std::size_t expected = 0, expected_fluid = 0;
+  for (std::size_t q = 0; q < m.particles.size(); ++q) {
+    if (m.particles.kind[q] != poresph::Kind::Fluid) continue;
+    int c[3];
+    for (int a = 0; a < 3; ++a) c[a] = int(std::floor(m.particles.position[q][std::size_t(a)] / kDx));
+    expected += grown.contains(c[0], c[1], c[2]);
+    expected_fluid += own.contains(c[0], c[1], c[2]);
+  }
+  for (int k = grown.lo[2]; k < grown.hi[2]; ++k)
+    for (int j = grown.lo[1]; j < grown.hi[1]; ++j)
+      for (int i = grown.lo[0]; i < grown.hi[0]; ++i) expected += m.solid.solid[m.solid.index(i, j, k)];
+  EXPECT_EQ(std::size_t(mine.voxels_read), expected);
+  EXPECT_EQ(std::size_t(mine.fluid_sites), expected_fluid);
+
+  const poresph::LatticeBoxSites b = poresph::readLatticeBox(l, own, 1);
+  EXPECT_EQ(b.read.lo, grown.lo);
+  EXPECT_EQ(b.read.hi, grown.hi);
+  for (int k = grown.lo[2]; k < grown.hi[2]; ++k)
+    for (int j = grown.lo[1]; j < grown.hi[1]; ++j)
+      for (int i = grown.lo[0]; i < grown.hi[0]; ++i)
+        if (m.solid.solid[m.solid.index(i, j, k)]) EXPECT_FALSE(b.fluid(i, j, k));
+  EXPECT_THROW(poresph::readLatticeBox(l, {{0, 0, 0}, {11, 9, 14}}), poresph::MediumError);
+  EXPECT_THROW(poresph::checkPartitionCounts(l, l.fluid_site_count - 1, l.solid_site_count), poresph::MediumError);
+}
+
+// Throws E on every rank with the same one-line message, containing `part`.
+template <class E, class Fn>
+void expectRefusedAlike(Fn&& fn, const std::string& part) {
+  std::string what;
+  try {
+    fn();
+    ADD_FAILURE() << "not refused: " << part;
+  } catch (const E& e) {
+    what = e.what();
+  }
+  EXPECT_NE(what.find(part), std::string::npos) << what;
+  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
+  int len = int(what.size()), all = 0;
+  MPI_Allreduce(&len, &all, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+  EXPECT_EQ(len, all) << "the same message on every rank: " << what;
+}
+
+TEST(BoxSteady, RefusesWhatItDoesNotTake) {
+  const auto walls = steady({false, false, false}, {false, false, false});
+  // A point list: not a lattice medium (volumes other than dx^3 keep a set off the mask).
+  const fs::path points = tmp("points");
+  if (session->rank() == 0) {
+    poresph::Medium m;
+    m.solid = poresph::openMask({6, 6, 8}, kDx);
+    m.particles = poresph::particlesFromMask(m.solid, 3, 2);
+    m.particles.volume[0] *= 0.5;
+    m.info.flood_filled = true;
+    poresph::writeMedium(points.string(), m);
+  }
+  MPI_Barrier(PETSC_COMM_WORLD);
+  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(points.string(), walls); },
+                                           "not a lattice medium");
+  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(tmp("absent").string(), walls); },
+                                           "absent");
+  const fs::path unfilled = writeFilled("unfilled", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false}, false);
+  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(unfilled.string(), walls); },
+                                            "not flood-filled");
+  const auto wrapped = steady({true, true, false}, {false, false, false});
+  const fs::path periodic = writeFilled("refuse_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
+  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), walls); },
+                                            "may close pores");
+  EXPECT_EQ(poresph::petsc::boxSteadyRefusal(poresph::readLatticeLayout(periodic.string()), wrapped), "");
+  auto wide = walls;
+  wide.h_factor = 1.3;
+  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), wide); },
+                                            "h <= dx");
+}
+
+TEST(BoxSteady, ABoxThatCannotBeSplitIsRefusedOnEveryRank) {
+  if (session->size() < 2) GTEST_SKIP() << "one rank takes any box";
+  const auto walls = steady({false, false, false}, {false, false, false});
+  const fs::path f = writeFilled("one_site", 3, {1, 1, 1}, 2, [](int, int, int) { return false; }, walls,
+                                 {false, false, false});
+  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(f.string(), walls); },
+                                            "cannot be split");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  poresph::petsc::Session s;
+  session = &s;
+  if (s.rank() != 0) {  // one rank prints; every rank's failures still fail its exit status
+    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
+    delete listeners.Release(listeners.default_result_printer());
+  }
+  const int status = RUN_ALL_TESTS();
+  return s.allOk(status == 0) ? 0 : 1;
+}
