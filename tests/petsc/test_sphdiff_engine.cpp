@@ -53,8 +53,9 @@ RunResult sphdiff(const fs::path& dir, int np, const std::string& args) {
 bool haveMpirun() { return std::string(MPIEXEC).size() > 0; }
 
 // 12 x 10 x 16 sites of 0.1 mm, gradient along z, periodic lateral geometry: a pseudo-random
-// speckle (dead ends) and a sealed one-site pore, written as mkmedium would.
-void writeSpeckle(const fs::path& path) {
+// speckle (dead ends) and a sealed one-site pore, written as mkmedium would with --keep-closed;
+// filled: the pore made solid and flood_filled set, as mkmedium writes by default.
+void writeSpeckle(const fs::path& path, bool filled = false) {
   poresph::Medium m;
   m.solid = poresph::openMask({12, 10, 16}, 1e-4);
   for (int k = 0; k < 16; ++k)
@@ -62,7 +63,7 @@ void writeSpeckle(const fs::path& path) {
       for (int i = 0; i < 12; ++i) {
         const unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
         const bool shell = std::abs(i - 6) <= 1 && std::abs(j - 5) <= 1 && std::abs(k - 8) <= 1;
-        const bool solid = shell ? !(i == 6 && j == 5 && k == 8) : h % 5u < 2u;
+        const bool solid = shell ? filled || !(i == 6 && j == 5 && k == 8) : h % 5u < 2u;
         if (solid) m.solid.solid[m.solid.index(i, j, k)] = 1;
       }
   m.particles = poresph::particlesFromMask(m.solid, 3, 2);
@@ -70,6 +71,7 @@ void writeSpeckle(const fs::path& path) {
   std::size_t pore = 0;
   for (auto s : m.solid.solid) pore += s == 0;
   m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
+  m.info.flood_filled = filled;
   m.info.generator = "test_sphdiff_engine";
   m.info.generator_params = "{}";
   m.info.seed = 1;
@@ -103,6 +105,61 @@ TEST(SphdiffEngine, PetscReportEqualsTheBuiltInOneAtOneAndTwoRanks) {
     EXPECT_LE(j["steady"]["residual"].get<double>(), 1e-10);
     EXPECT_EQ(j["porosity_open"], jb["porosity_open"]);
   }
+}
+
+TEST(SphdiffEngine, AFloodFilledLatticeFileIsReadByBoxOnEachRank) {
+  const fs::path dir = freshDir("box");
+  writeSpeckle(dir / "m.vdb", true);
+  const std::string m = (dir / "m.vdb").string();
+  const RunResult b = sphdiff(dir, 0, m + " --steady-only --threads 1 --report " + (dir / "b.json").string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json jb = nlohmann::json::parse(slurp(dir / "b.json"));
+  EXPECT_EQ(jb["input"]["read"], "whole");
+  for (int np : {1, 2}) {
+    const std::string report = (dir / ("p" + std::to_string(np) + ".json")).string();
+    const RunResult p = sphdiff(dir, np, m + " --steady-only --engine petsc --report " + report);
+    ASSERT_EQ(p.status, 0) << p.err;
+    EXPECT_EQ(linesStarting(p.out, "tau = "), 1) << "one summary, from rank 0:\n" << p.out;
+    const nlohmann::json j = nlohmann::json::parse(slurp(report));
+    EXPECT_NEAR(j["tau"].get<double>() / jb["tau"].get<double>() - 1.0, 0.0, 1e-6) << np;
+    EXPECT_GT(jb["tau"].get<double>(), 1.0);
+    for (const char* key : {"n_particles", "n_fluid", "n_boundary", "slab"}) EXPECT_EQ(j[key], jb[key]) << key;
+    // A count times V against a sum of the particles' V.
+    EXPECT_NEAR(j["porosity_open"].get<double>(), jb["porosity_open"].get<double>(), 1e-12);
+    EXPECT_NEAR(j["steady"]["flux_direction"][0].get<double>(), jb["steady"]["flux_direction"][0].get<double>(), 1e-6);
+    EXPECT_EQ(j["settings"]["lateral"], "periodic");
+    EXPECT_EQ(j["input"]["read"], "per rank");
+    ASSERT_EQ(j["input"]["ranks"].size(), std::size_t(np));
+    long long fluid = 0, read = 0;
+    for (const auto& r : j["input"]["ranks"]) fluid += r["fluid_sites"].get<long long>(), read += r["sites_read"].get<long long>();
+    EXPECT_EQ(fluid, j["n_fluid"].get<long long>());
+    // Each rank read its box and a halo of one plane each side it shares: 12 x 10 x (16 / np + 1 or 2).
+    EXPECT_LE(read, 12 * 10 * (16 + 2 * (np - 1)));
+    EXPECT_EQ(j["engine"]["ranks"], np);
+    EXPECT_EQ(j["engine"]["unknowns"], j["n_fluid"]);
+    EXPECT_EQ(j["engine"]["converged_reason"], "CONVERGED_RTOL");
+  }
+  // Walls on a periodic file may close pores the fill left open: that medium is read whole.
+  const RunResult w = sphdiff(dir, 2, m + " --steady-only --engine petsc --lateral walls --report " +
+                                          (dir / "w.json").string());
+  ASSERT_EQ(w.status, 0) << w.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "w.json"))["input"]["read"], "whole");
+}
+
+TEST(SphdiffEngine, ALatticeFileWhoseBoxCannotBeSplitExitsTwoWithOneLine) {
+  const fs::path dir = freshDir("box_split");
+  poresph::Medium m;
+  m.solid = poresph::openMask({1, 1, 1}, 1e-4);
+  m.particles = poresph::particlesFromMask(m.solid, 3, 2);
+  m.info.flood_filled = true;
+  m.info.porosity = m.info.porosity_open = 1.0;
+  poresph::writeMedium((dir / "m.vdb").string(), m);
+  const RunResult r = sphdiff(dir, 2, (dir / "m.vdb").string() + " --steady-only --engine petsc --report " +
+                                          (dir / "r.json").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(sphdiffLines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("cannot be split over 2 ranks"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "r.json"));
 }
 
 TEST(SphdiffEngine, BadPetscInputExitsTwoOnEveryRankWithOneLineAndNoReport) {
