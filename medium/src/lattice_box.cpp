@@ -48,6 +48,10 @@ vdb::BoolGrid::Ptr readClipped(vdb::io::File& file, const LatticeLayout& l, cons
   const auto grid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(name, vdb::BBoxd(lo, hi)));
   if (!grid) fail(l.path, std::string("grid '") + name + "' is not a BoolGrid");
   requireVoxelSize(*grid, p.dx, l.path);
+  // The clipped read prunes the tree, so a fully fluid (or solid) leaf comes back as a tile: its
+  // voxels again, at most the box's (the file's own tiles, which readMedium refuses, are then
+  // indistinguishable and taken as their sites).
+  grid->tree().voxelizeActiveTiles(false);
   return grid;
 }
 

@@ -7,8 +7,10 @@
 /// particle list anywhere. readLatticeLayout() reads the metadata alone (dims, dx, axis, layers,
 /// periodic axes, counts); readLatticeBox() then the sites of one index box and a halo around it.
 ///
-/// What is checked per box: every voxel read is a voxel (no tiles) inside lattice_dims, the grids'
-/// voxel size is dx, and no site is both fluid and solid. The grids' site counts (the metadata
+/// What is checked per box: every site read lies inside lattice_dims, the grids' voxel size is
+/// dx, and no site is both fluid and solid. (OpenVDB's clipped read prunes the tree, so a leaf
+/// that is all fluid comes back as a tile: tiles are taken as their sites here, where readMedium
+/// refuses a file that stores any.) The grids' site counts (the metadata
 /// that catches a truncated grid) cannot be checked on one box: the boxes of a partition of the
 /// lattice must together hold them, which checkPartitionCounts() checks once the caller has
 /// summed its boxes' counts (e.g. over MPI ranks).
