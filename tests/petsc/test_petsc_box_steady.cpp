@@ -148,6 +148,9 @@ TEST(BoxSteady, CavityAndOneVoxelThroat) {
   const fs::path t = writeFilled("throat", 3, {10, 9, 14}, 2, throat, walls, {false, false, false});
   expectSameTau(t, walls, "throat, walls");
   expectSameTau(t, steady({true, true, false}, {false, false, false}), "throat, wrapped (seamed)");
+  // Whole 8^3 leaves of fluid, which OpenVDB's clipped read returns as tiles.
+  expectSameTau(writeFilled("throat_wide", 3, {16, 16, 20}, 2, throat, walls, {false, false, false}), walls,
+                "throat, 16 x 16 x 20 (all-fluid leaves)");
 }
 
 TEST(BoxSteady, TwoDimensionsAndGradientAlongX) {
