@@ -114,8 +114,7 @@ struct Share {
 
   Share(const LatticeLayout& l, const SteadySettings& s) : layout(l), settings(s) {}
   ~Share() {
-    VecDestroy(&local);
-    VecDestroy(&global);
+    releaseVectors();
     DMDestroy(&da);
   }
 
@@ -132,13 +131,19 @@ struct Share {
                          split.ranks_per_axis[0], split.ranks_per_axis[1], 1, 1, w[0].data(), w[1].data(), &da),
             "DMDACreate2d");
     check(DMSetUp(da), "DMSetUp");
-    check(DMCreateGlobalVector(da, &global), "DMCreateGlobalVector");
-    check(DMCreateLocalVector(da, &local), "DMCreateLocalVector");
     check(DMDAGetGhostCorners(da, &gs[0], &gs[1], &gs[2], &gm[0], &gm[1], &gm[2]), "DMDAGetGhostCorners");
+  }
+  // The vectors over every box site are made for an exchange and let go during the solve,
+  // where PETSc's and hypre's memory peaks.
+  void releaseVectors() {
+    VecDestroy(&local);
+    VecDestroy(&global);
   }
 
   // The owned values (per box site, x fastest) into the ghosted local vector.
   void exchange(const std::function<double(std::size_t)>& value) {
+    if (!global) check(DMCreateGlobalVector(da, &global), "DMCreateGlobalVector");
+    if (!local) check(DMCreateLocalVector(da, &local), "DMCreateLocalVector");
     PetscScalar* g = nullptr;
     check(VecGetArray(global, &g), "VecGetArray");
     for (std::size_t q = 0; q < box.sites(); ++q) g[q] = value(q);
@@ -289,6 +294,8 @@ BoxSteadyResult solveSteadyByBox(const std::string& path, const SteadySettings& 
     check(VecRestoreArrayRead(sh.local, &ghost), "VecRestoreArrayRead");
     return 0;
   });
+  sh.releaseVectors();
+  sh.sites.site_fluid = std::vector<std::uint8_t>();
   Mat A = csr.create();
   struct DestroyAll {
     Mat& A;
@@ -333,7 +340,8 @@ BoxSteadyResult solveSteadyByBox(const std::string& path, const SteadySettings& 
   for (std::size_t q = 0; q < x_box.size(); ++q)
     if (sh.row[q] >= 0) x_box[q] = xv[sh.row[q] - sh.first];
   check(VecRestoreArrayRead(objects.x, &xv), "VecRestoreArrayRead");
-  // The neighbours' row numbers (which of them are fluid) are kept beside their solution values.
+  // The neighbours' row numbers (which of them are fluid) beside their solution values.
+  sh.exchange([&](std::size_t q) { return double(sh.row[q]); });
   Vec rows_local = nullptr;
   check(VecDuplicate(sh.local, &rows_local), "VecDuplicate");
   check(VecCopy(sh.local, rows_local), "VecCopy");
