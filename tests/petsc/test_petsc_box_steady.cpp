@@ -15,6 +15,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "lattice_media.hpp"
+#include "mpi_test_main.hpp"
 #include "poresph/discretisation.hpp"
 #include "poresph/lattice_box.hpp"
 #include "poresph/mask_particles.hpp"
@@ -32,20 +34,7 @@ constexpr double kAgree = 1e-6;
 poresph::petsc::Session* session = nullptr;
 
 using SolidFn = std::function<bool(int, int, int)>;
-
-// About 40 % solid, no lattice symmetry: dead-end branches and closed pores.
-bool speckle(int i, int j, int k) {
-  const unsigned h = unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
-  return h % 5u < 2u;
-}
-// A solid shell sealing a 2 x 2 x 2 cavity, and a plate at z = 11 open only at x < 2.
-bool cavity(int i, int j, int k) {
-  const bool shell = i >= 3 && i <= 6 && j >= 3 && j <= 6 && k >= 5 && k <= 8;
-  const bool inside = i >= 4 && i <= 5 && j >= 4 && j <= 5 && k >= 6 && k <= 7;
-  return (shell && !inside) || (k == 11 && i >= 2);
-}
-// A solid plate across the column at z = 7 with one open site.
-bool throat(int i, int j, int k) { return k == 7 && !(i == 5 && j == 4); }
+using namespace poresph::test::media;
 
 poresph::SteadySettings steady(std::array<bool, 3> wrap, std::array<bool, 3> mirror) {
   poresph::SteadySettings s;
@@ -268,14 +257,4 @@ TEST(BoxSteady, ABoxThatCannotBeSplitIsRefusedOnEveryRank) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  poresph::petsc::Session s;
-  session = &s;
-  if (s.rank() != 0) {  // one rank prints; every rank's failures still fail its exit status
-    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-    delete listeners.Release(listeners.default_result_printer());
-  }
-  const int status = RUN_ALL_TESTS();
-  return s.allOk(status == 0) ? 0 : 1;
-}
+int main(int argc, char** argv) { return poresph::test::runTestsOnEveryRank(argc, argv, session); }

@@ -10,6 +10,8 @@
 #include <string>
 
 #include "../solver/lattice_column.hpp"
+#include "lattice_media.hpp"
+#include "mpi_test_main.hpp"
 #include "poresph/connectivity.hpp"
 #include "poresph/discretisation.hpp"
 #include "poresph/petsc_session.hpp"
@@ -21,32 +23,11 @@ namespace {
 
 using poresph::ParticleSet;
 using poresph::test::latticeColumn;
+using namespace poresph::test::media;
 
 constexpr double kDx = 1e-4;
 constexpr double kAgree = 1e-6;
 poresph::petsc::Session* session = nullptr;
-
-// About 40 % solid, no lattice symmetry: dead-end branches.
-unsigned hash(int i, int j, int k) {
-  return unsigned(i * 73856093) ^ unsigned(j * 19349663) ^ unsigned(k * 83492791);
-}
-bool speckle(int i, int j, int k) { return hash(i, j, k) % 5u < 2u; }
-// The speckle with one fluid site sealed in a solid shell at (5, 5, 7): a closed pore among dead ends.
-bool speckleWithPore(int i, int j, int k) {
-  const bool shell = std::abs(i - 5) <= 1 && std::abs(j - 5) <= 1 && std::abs(k - 7) <= 1;
-  return shell ? !(i == 5 && j == 5 && k == 7) : speckle(i, j, k);
-}
-
-// A solid shell (one site thick) sealing a 2 x 2 x 2 fluid cavity at (4..5, 4..5, 6..7), and
-// a plate at z = 11 open only at x < 2, which the flow must go round.
-bool cavity(int i, int j, int k) {
-  const bool shell = i >= 3 && i <= 6 && j >= 3 && j <= 6 && k >= 5 && k <= 8;
-  const bool inside = i >= 4 && i <= 5 && j >= 4 && j <= 5 && k >= 6 && k <= 7;
-  return (shell && !inside) || (k == 11 && i >= 2);
-}
-
-// A solid plate across the column at z = 7 with a single open site: the one-voxel throat.
-bool throat(int i, int j, int k) { return k == 7 && !(i == 5 && j == 4); }
 
 poresph::SteadySettings steady(std::array<bool, 3> wrap, std::array<bool, 3> mirror) {
   poresph::SteadySettings s;
@@ -233,14 +214,4 @@ TEST(PetscTensor, SpeckleCellEqualsTheBuiltInTensor) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ::testing::InitGoogleTest(&argc, argv);
-  poresph::petsc::Session s;
-  session = &s;
-  if (s.rank() != 0) {  // one rank prints; every rank's failures still fail its exit status
-    auto& listeners = ::testing::UnitTest::GetInstance()->listeners();
-    delete listeners.Release(listeners.default_result_printer());
-  }
-  const int status = RUN_ALL_TESTS();
-  return s.allOk(status == 0) ? 0 : 1;
-}
+int main(int argc, char** argv) { return poresph::test::runTestsOnEveryRank(argc, argv, session); }
