@@ -226,7 +226,6 @@ int runMedium(Options& o, const Engine& engine) {
                                                            : snapshotVtk(m.particles, r, k, s.transient.snapshot_tv[k]));
   }
   nlohmann::json report = buildReport(o, m, r, paths);
-  report["input"] = {{"read", "whole"}};
   report["engine"] = engine.report();
   poresph::writeFileAtomically(o.report, report.dump(2) + "\n");
   return finish(o, m, r);

@@ -261,6 +261,7 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                   {"profiles_csv", fitted ? json(paths.profiles_csv) : json(nullptr)},
                   {"snapshots", fitted ? json(paths.snapshots) : json::array()}};
   j["tensor"] = r.tensor ? tensorJson(*r.tensor) : json(nullptr);
+  j["input"] = {{"read", "whole"}};  // the medium as one particle set; a run that read it per rank says so instead
   j["wall_seconds"] = r.wall_seconds;
   return j;
 }
