@@ -139,6 +139,15 @@ TEST(SphdiffEngine, AFloodFilledLatticeFileIsReadByBoxOnEachRank) {
     EXPECT_EQ(j["engine"]["unknowns"], j["n_fluid"]);
     EXPECT_EQ(j["engine"]["converged_reason"], "CONVERGED_RTOL");
   }
+  // Bad PETSc options on the per-rank path: one line, exit 2 on every rank, no report.
+  for (const std::string opts : {"-ksp_type nonsense", "-ksp_rtoll 1e-8"}) {
+    const std::string report = (dir / "bad.json").string();
+    const RunResult r =
+        sphdiff(dir, 2, m + " --steady-only --engine petsc --report " + report + " --petsc-options '" + opts + "'");
+    EXPECT_EQ(r.status, 2) << opts << ": " << r.err;
+    EXPECT_EQ(sphdiffLines(r.err), 1) << opts << ":\n" << r.err;
+    EXPECT_FALSE(fs::exists(report)) << opts;
+  }
   // Walls on a periodic file may close pores the fill left open: that medium is read whole.
   const RunResult w = sphdiff(dir, 2, m + " --steady-only --engine petsc --lateral walls --report " +
                                           (dir / "w.json").string());
