@@ -55,10 +55,21 @@ vdb::BoolGrid::Ptr readClipped(vdb::io::File& file, const LatticeLayout& l, cons
   return grid;
 }
 
-}  // namespace
+// Field by field, in one order for both sides of readInChild.
+template <typename Io, typename L>
+void transferLayout(Io& io, L& l) {
+  io.str(l.path);
+  transferInfo(io, l.info);
+  transferFrame(io, l.frame);
+  io.pod(l.dims), io.pod(l.boundary_layers), io.pod(l.fluid_site_count), io.pod(l.solid_site_count);
+}
+template <typename Io, typename B>
+void transferBox(Io& io, B& b) {
+  io.pod(b.box), io.pod(b.read), io.vec(b.site_fluid);
+  io.pod(b.box_fluid_sites), io.pod(b.box_solid_sites), io.pod(b.voxels_read);
+}
 
-LatticeLayout readLatticeLayout(const std::string& path) {
-  initialiseOpenVdb();
+LatticeLayout layoutOf(const std::string& path) {
   vdb::io::File file(path);
   openFile(file, path);
   MediumHeader h = readHeader(file, path);
@@ -82,8 +93,7 @@ LatticeLayout readLatticeLayout(const std::string& path) {
   return l;
 }
 
-LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int halo) {
-  initialiseOpenVdb();
+LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, std::uintmax_t fileBytes) {
   if (halo < 0) fail(l.path, "a box's halo must be >= 0 sites, not " + std::to_string(halo));
   for (int a = 0; a < 3; ++a)
     if (box.lo[std::size_t(a)] < 0 || box.hi[std::size_t(a)] > l.dims[std::size_t(a)] ||
@@ -96,6 +106,7 @@ LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int h
     out.read.lo[std::size_t(a)] = std::max(0, box.lo[std::size_t(a)] - halo);
     out.read.hi[std::size_t(a)] = std::min(l.dims[std::size_t(a)], box.hi[std::size_t(a)] + halo);
   }
+  limitChildAddressSpace(fileBytes, out.read.sites());
   out.site_fluid.assign(out.read.sites(), 0);
 
   vdb::io::File file(l.path);
@@ -120,6 +131,28 @@ LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int h
   });
   file.close();
   return out;
+}
+
+}  // namespace
+
+LatticeLayout readLatticeLayout(const std::string& path) {
+  initialiseOpenVdb();
+  const std::uintmax_t bytes = requireMediumFile(path);
+  LatticeLayout l;
+  readInChild(
+      path, bytes, [&] { l = layoutOf(path); }, [&](ChildWriter& out) { transferLayout(out, l); },
+      [&](ParentReader& in) { transferLayout(in, l); });
+  return l;
+}
+
+LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int halo) {
+  initialiseOpenVdb();
+  const std::uintmax_t bytes = requireMediumFile(l.path);
+  LatticeBoxSites b;
+  readInChild(
+      l.path, bytes, [&] { b = boxOf(l, box, halo, bytes); }, [&](ChildWriter& out) { transferBox(out, b); },
+      [&](ParentReader& in) { transferBox(in, b); });
+  return b;
 }
 
 void checkPartitionCounts(const LatticeLayout& l, std::int64_t fluid_sites, std::int64_t solid_sites) {

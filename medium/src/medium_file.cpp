@@ -26,6 +26,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <new>
 #include <optional>
@@ -482,87 +483,19 @@ void limitAddressSpace(std::size_t extra) {
 // a damaged count looping for ever is stopped in seconds.
 rlim_t cpuSecondsFor(std::uintmax_t bytes) { return rlim_t(3 + bytes / (2u << 20)); }
 
-void writeAllTo(int fd, const void* data, std::size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) ::_exit(4);  // the parent is gone; nobody to tell
-    p += w;
-    n -= std::size_t(w);
-  }
-}
-
-struct ChildWriter {
-  int fd;
-  template <typename T>
-  void pod(const T& v) { writeAllTo(fd, &v, sizeof v); }
-  void str(const std::string& s) {
-    pod(std::uint64_t(s.size()));
-    writeAllTo(fd, s.data(), s.size());
-  }
-  template <typename T>
-  void vec(const std::vector<T>& v) {
-    pod(std::uint64_t(v.size()));
-    writeAllTo(fd, v.data(), v.size() * sizeof(T));
-  }
-};
-
-class ParentReader {
- public:
-  ParentReader(int fd, const std::string& path) : fd_(fd), path_(path) {}
-  bool bytes(void* data, std::size_t n) {
-    char* p = static_cast<char*>(data);
-    while (n > 0) {
-      const ssize_t r = ::read(fd_, p, n);
-      if (r < 0 && errno == EINTR) continue;
-      if (r <= 0) return false;
-      p += r;
-      n -= std::size_t(r);
-    }
-    return true;
-  }
-  template <typename T>
-  void pod(T& v) { need(bytes(&v, sizeof v)); }
-  void str(std::string& s) {
-    std::uint64_t n = 0;
-    pod(n);
-    s.resize(n);
-    need(bytes(s.data(), n));
-  }
-  template <typename T>
-  void vec(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    pod(n);
-    v.resize(n);
-    need(bytes(v.data(), n * sizeof(T)));
-  }
-
- private:
-  void need(bool ok) {
-    if (!ok) fail(path_, "the reader process stopped while sending the medium");
-  }
-  int fd_;
-  const std::string& path_;
-};
-
 // Field by field, in one order for both sides; a field added to Medium must be added here.
 template <typename Io, typename M>
 void transfer(Io& io, M& m) {
-  auto& i = m.info;
-  io.pod(i.schema_version), io.pod(i.porosity), io.pod(i.porosity_open), io.pod(i.closed_pore_fraction);
-  io.pod(i.closed_pore_count), io.pod(i.flood_filled), io.pod(i.seed);
-  io.str(i.generator), io.str(i.generator_version), io.str(i.generator_params);
+  transferInfo(io, m.info);
   auto& p = m.particles;
-  io.pod(p.dim), io.pod(p.axis), io.pod(p.dx), io.pod(p.lo), io.pod(p.hi), io.pod(p.periodic);
+  transferFrame(io, p);
   io.vec(p.position), io.vec(p.volume), io.vec(p.diffusivity), io.vec(p.kind), io.vec(p.aperture);
   auto& s = m.solid;
   io.pod(s.dims), io.pod(s.dx), io.pod(s.origin), io.vec(s.solid);
 }
 
-Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild);
-
-[[noreturn]] void childMain(const std::string& path, std::uintmax_t fileBytes, int fd) {
+[[noreturn]] void childMain(const std::string& path, std::uintmax_t fileBytes, int fd, const std::function<void()>& read,
+                            const std::function<void(ChildWriter&)>& send) {
   // What OpenVDB prints on its way down (an assertion text) would break the caller's one-line
   // message; the child's answer goes through the pipe only.
   const int null = ::open("/dev/null", O_WRONLY);
@@ -580,9 +513,9 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   std::string error;
   try {
     tbb::task_arena alone(1, 1);
-    Medium m = alone.execute([&] { return readValidated(path, fileBytes, true); });
+    alone.execute([&] { read(); });
     out.pod('M');
-    transfer(out, m);
+    send(out);
     ::_exit(0);
   } catch (const MediumError& e) {
     error = e.what();
@@ -606,7 +539,10 @@ std::string signalName(int sig) {
   }
 }
 
-Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
+}  // namespace
+
+void detail::readInChild(const std::string& path, std::uintmax_t fileBytes, const std::function<void()>& read,
+                         const std::function<void(ChildWriter&)>& send, const std::function<void(ParentReader&)>& receive) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) fail(path, std::string("cannot start the reader: ") + std::strerror(errno));
   std::fflush(nullptr);  // what the parent buffered must not be written twice
@@ -617,7 +553,7 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   }
   if (pid == 0) {
     ::close(fds[0]);
-    childMain(path, fileBytes, fds[1]);
+    childMain(path, fileBytes, fds[1], read, send);
   }
   ::close(fds[1]);
   struct Reap {  // the child is reaped on every path out, and killed if it is still running
@@ -651,10 +587,9 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   ParentReader in(fds[0], path);
   char tag = 0;
   if (in.bytes(&tag, 1) && tag == 'M') {
-    Medium m;
-    transfer(in, m);
+    receive(in);
     reap.wait();
-    return m;
+    return;
   }
   if (tag == 'E') {
     std::string error;
@@ -665,6 +600,24 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   if (WIFSIGNALED(status)) fail(path, "damaged: " + signalName(WTERMSIG(status)));
   fail(path, "the reader process ended without an answer (exit " + std::to_string(WEXITSTATUS(status)) + ")");
 }
+
+void detail::limitChildAddressSpace(std::uintmax_t fileBytes, std::size_t sites) {
+  limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * sites);
+}
+
+std::uintmax_t detail::requireMediumFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) fail(path, "no such file");
+  if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
+  if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read: " + ec.message());
+  return bytes;
+}
+
+namespace {
 
 Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild) {
   vdb::io::File file(path);
@@ -678,7 +631,7 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   ParticleSet& p = m.particles;
   const vdb::Vec3i dims = header.dims;
   const vdb::MetaMap::Ptr meta = header.meta;
-  if (inChild) limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * std::size_t(dims[0]) * dims[1] * dims[2]);
+  if (inChild) limitChildAddressSpace(fileBytes, std::size_t(dims[0]) * dims[1] * dims[2]);
 
   if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
   const bool points = file.hasGrid(kParticleGrid), lattice = file.hasGrid(kFluidGrid);
@@ -720,15 +673,12 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
 
 Medium readMedium(const std::string& path) {
   initialiseOpenVdb();
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) fail(path, "no such file");
-  if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
-  if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
-  const std::uintmax_t bytes = fs::file_size(path, ec);
-  if (ec) fail(path, "cannot read: " + ec.message());
-  return readInChild(path, bytes);
+  const std::uintmax_t bytes = requireMediumFile(path);
+  Medium m;
+  readInChild(
+      path, bytes, [&] { m = readValidated(path, bytes, true); }, [&](ChildWriter& out) { transfer(out, m); },
+      [&](ParentReader& in) { transfer(in, m); });
+  return m;
 }
 
 }  // namespace poresph

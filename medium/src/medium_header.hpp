@@ -7,7 +7,13 @@
 //   MediumHeader h = readHeader(file, path);   // throws MediumError naming the file and the fault
 #include <openvdb/openvdb.h>
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdint>
+#include <functional>
 #include <string>
+#include <vector>
 
 #include "poresph/medium_file.hpp"
 
@@ -75,5 +81,99 @@ struct MediumHeader {
 };
 /// Reads the metadata of an open file. Throws MediumError.
 MediumHeader readHeader(vdb::io::File& file, const std::string& path);
+
+// --- Reading in a child process (medium_file.cpp) -----------------------------------------------
+// OpenVDB trusts the lengths and counts in a file, so a damaged one can abort the process, loop
+// for ever or allocate gigabytes: every read of a medium runs in a forked child with bounded
+// memory, CPU and wall time, which sends its result back through a pipe.
+
+/// Throws MediumError unless `path` is an existing regular file; its size in bytes.
+std::uintmax_t requireMediumFile(const std::string& path);
+
+inline void writeAllTo(int fd, const void* data, std::size_t n) {
+  const char* p = static_cast<const char*>(data);
+  while (n > 0) {
+    const ssize_t w = ::write(fd, p, n);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) ::_exit(4);  // the parent is gone; nobody to tell
+    p += w;
+    n -= std::size_t(w);
+  }
+}
+
+struct ChildWriter {
+  int fd;
+  template <typename T>
+  void pod(const T& v) { writeAllTo(fd, &v, sizeof v); }
+  void str(const std::string& s) {
+    pod(std::uint64_t(s.size()));
+    writeAllTo(fd, s.data(), s.size());
+  }
+  template <typename T>
+  void vec(const std::vector<T>& v) {
+    pod(std::uint64_t(v.size()));
+    writeAllTo(fd, v.data(), v.size() * sizeof(T));
+  }
+};
+
+class ParentReader {
+ public:
+  ParentReader(int fd, const std::string& path) : fd_(fd), path_(path) {}
+  bool bytes(void* data, std::size_t n) {
+    char* p = static_cast<char*>(data);
+    while (n > 0) {
+      const ssize_t r = ::read(fd_, p, n);
+      if (r < 0 && errno == EINTR) continue;
+      if (r <= 0) return false;
+      p += r;
+      n -= std::size_t(r);
+    }
+    return true;
+  }
+  template <typename T>
+  void pod(T& v) { need(bytes(&v, sizeof v)); }
+  void str(std::string& s) {
+    std::uint64_t n = 0;
+    pod(n);
+    s.resize(n);
+    need(bytes(s.data(), n));
+  }
+  template <typename T>
+  void vec(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    pod(n);
+    v.resize(n);
+    need(bytes(v.data(), n * sizeof(T)));
+  }
+
+ private:
+  void need(bool ok) {
+    if (!ok) fail(path_, "the reader process stopped while sending the medium");
+  }
+  int fd_;
+  const std::string& path_;
+};
+
+/// Runs read() in a forked child (output silenced, a memory limit of a few times the file, a CPU
+/// limit for its size), then send() there to pipe the result to receive() here, which both must
+/// transfer field by field in one order. What read() throws comes back as MediumError, a child
+/// that dies as a MediumError naming the damage.
+void readInChild(const std::string& path, std::uintmax_t fileBytes, const std::function<void()>& read,
+                 const std::function<void(ChildWriter&)>& send, const std::function<void(ParentReader&)>& receive);
+
+/// In the child: room for what reading `sites` lattice sites of a file of fileBytes needs.
+void limitChildAddressSpace(std::uintmax_t fileBytes, std::size_t sites);
+
+/// The metadata and the particle set's frame, field by field (a field added must be added here).
+template <typename Io, typename Info>
+void transferInfo(Io& io, Info& i) {
+  io.pod(i.schema_version), io.pod(i.porosity), io.pod(i.porosity_open), io.pod(i.closed_pore_fraction);
+  io.pod(i.closed_pore_count), io.pod(i.flood_filled), io.pod(i.seed);
+  io.str(i.generator), io.str(i.generator_version), io.str(i.generator_params);
+}
+template <typename Io, typename Set>
+void transferFrame(Io& io, Set& p) {
+  io.pod(p.dim), io.pod(p.axis), io.pod(p.dx), io.pod(p.lo), io.pod(p.hi), io.pod(p.periodic);
+}
 
 }  // namespace poresph::detail

@@ -6,6 +6,8 @@
 /// `fluid` and `solid` clipped to the box (OpenVDB's io::File::readGrid(name, bbox)), with no
 /// particle list anywhere. readLatticeLayout() reads the metadata alone (dims, dx, axis, layers,
 /// periodic axes, counts); readLatticeBox() then the sites of one index box and a halo around it.
+/// Like readMedium(), each parses the file in a forked child with bounded memory and time, so a
+/// damaged file gives a MediumError, not a crash or a hang.
 ///
 /// What is checked per box: every site read lies inside lattice_dims, the grids' voxel size is
 /// dx, and no site is both fluid and solid. (OpenVDB's clipped read prunes the tree, so a leaf
