@@ -1,6 +1,7 @@
 // medium.vdb reader and writer. The schema is docs/MEDIUM_FORMAT.md; every rule there is checked
 // in readMedium() so that the solver can trust what it gets.
 #include "poresph/medium_file.hpp"
+#include "medium_header.hpp"
 #include "poresph/output_file.hpp"
 #include "poresph/pair_aperture.hpp"
 
@@ -25,46 +26,26 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <new>
 #include <optional>
 
 namespace poresph {
+
+void detail::initialiseOpenVdb() {
+  static std::once_flag once;
+  std::call_once(once, [] { openvdb::initialize(); });
+}
+
 namespace {
+using namespace detail;
 
 namespace vdb = openvdb;
 namespace vp = openvdb::points;
 
-constexpr const char* kSolidGrid = "solid";
-constexpr const char* kParticleGrid = "particles";
-constexpr const char* kFluidGrid = "fluid";
-// The boundary layers a lattice medium's `fluid` grid implies at each end (docs/MEDIUM_FORMAT.md).
-constexpr int kImpliedLayers = 3;
 
-void initialiseOpenVdb() {
-  static std::once_flag once;
-  std::call_once(once, [] { vdb::initialize(); });
-}
 
-// A damaged file can put anything into a message (a type name of 100 MB, control bytes), so every
-// message is cut to one printable line.
-constexpr std::size_t kMaxWhat = 240;
-
-std::string printable(const std::string& s, std::size_t limit) {
-  std::string out;
-  for (unsigned char c : s) {
-    if (out.size() >= limit) {
-      out += "...";
-      break;
-    }
-    out += (c >= 0x20 && c < 0x7f) ? char(c) : '?';
-  }
-  return out;
-}
-
-[[noreturn]] void fail(const std::string& path, const std::string& what) {
-  throw MediumError(printable(path, 4096) + ": " + printable(what, kMaxWhat));
-}
 
 // Lattice site (i, j, k) sits at the centre of voxel (i, j, k): index space is the lattice.
 vdb::math::Transform::Ptr latticeTransform(double dx, const Vec3& origin) {
@@ -206,15 +187,6 @@ vdb::MetaMap fileMetadata(const Medium& m, const vdb::GridPtrVec& grids) {
   return meta;
 }
 
-template <typename MetaT>
-auto requireMeta(const vdb::MetaMap& meta, const std::string& path, const std::string& key) {
-  auto value = meta.getMetadata<MetaT>(key);
-  if (!value) {
-    if (meta[key]) fail(path, "metadata '" + key + "' has type " + meta[key]->typeName() + ", expected " + MetaT::staticTypeName());
-    fail(path, "metadata '" + key + "' is missing");
-  }
-  return value->value();
-}
 
 void checkParticleSet(const ParticleSet& p, const std::string& path) {
   if (p.dim != 2 && p.dim != 3) fail(path, "dimension = " + std::to_string(p.dim) + ", expected 2 or 3");
@@ -261,17 +233,6 @@ void checkLatticeDims(const vdb::Vec3i& dims, const ParticleSet& p, const std::s
   }
 }
 
-// Calls fn(c) for each active voxel c of a mask grid, refusing tiles and voxels outside lattice_dims.
-template <class Fn>
-void forEachLatticeVoxel(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const std::string& path, Fn&& fn) {
-  for (auto it = grid.cbeginValueOn(); it; ++it) {
-    if (!it.isVoxelValue()) fail(path, "grid '" + grid.getName() + "' has tile values; expected voxels only");
-    const vdb::Coord c = it.getCoord();
-    if (c.x() < 0 || c.y() < 0 || c.z() < 0 || c.x() >= dims[0] || c.y() >= dims[1] || c.z() >= dims[2])
-      fail(path, "grid '" + grid.getName() + "' has a voxel outside lattice_dims");
-    fn(c);
-  }
-}
 
 SolidMask readSolid(const vdb::BoolGrid& grid, const vdb::Vec3i& dims, const ParticleSet& p, const std::string& path) {
   SolidMask mask;
@@ -374,6 +335,57 @@ void readParticles(const vp::PointDataGrid& grid, ParticleSet& p, const std::str
 
 }  // namespace
 
+MediumHeader detail::readHeader(vdb::io::File& file, const std::string& path) {
+  const vdb::MetaMap::Ptr meta = file.getMetadata();
+  if (!meta->getMetadata<vdb::Int32Metadata>("poresph_schema_version"))
+    fail(path, "not a poresph medium (metadata 'poresph_schema_version' is missing)");
+
+  MediumHeader h;
+  h.meta = meta;
+  Medium& m = h.medium;
+  m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
+  if (m.info.schema_version < 1 || m.info.schema_version > kMediumSchemaVersion)
+    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 to " +
+                   std::to_string(kMediumSchemaVersion) + ")");
+  ParticleSet& p = m.particles;
+  if (m.info.schema_version == 1) {
+    if ((*meta)["periodic_axes"]) fail(path, "metadata 'periodic_axes' is not part of schema version 1");
+  } else {
+    p.periodic = readPeriodic(*meta, path);
+  }
+  p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
+  p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
+  p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");
+  const vdb::Vec3d lo = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_lo");
+  const vdb::Vec3d hi = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_hi");
+  p.lo = {lo[0], lo[1], lo[2]};
+  p.hi = {hi[0], hi[1], hi[2]};
+  checkParticleSet(p, path);
+  const double length = requireMeta<vdb::DoubleMetadata>(*meta, path, "column_length");
+  if (std::abs(length - p.length()) > 1e-9 * length) fail(path, "column_length disagrees with column_lo/column_hi");
+
+  MediumInfo& info = m.info;
+  info.porosity = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity");
+  info.porosity_open = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity_open");
+  info.closed_pore_fraction = requireMeta<vdb::DoubleMetadata>(*meta, path, "closed_pore_fraction");
+  info.closed_pore_count = requireMeta<vdb::Int64Metadata>(*meta, path, "closed_pore_count");
+  info.flood_filled = requireMeta<vdb::BoolMetadata>(*meta, path, "flood_filled");
+  info.generator = requireMeta<vdb::StringMetadata>(*meta, path, "generator");
+  info.generator_version = requireMeta<vdb::StringMetadata>(*meta, path, "generator_version");
+  info.generator_params = requireMeta<vdb::StringMetadata>(*meta, path, "generator_params");
+  const std::string seed = requireMeta<vdb::StringMetadata>(*meta, path, "seed");
+  try {
+    info.seed = std::stoull(seed);
+  } catch (const std::exception&) {
+    fail(path, "metadata 'seed' = '" + seed + "' is not an unsigned integer");
+  }
+  if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
+
+  h.dims = requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims");
+  checkLatticeDims(h.dims, p, path);
+  return h;
+}
+
 void writeMedium(const std::string& path, const Medium& m) {
   initialiseOpenVdb();
   checkParticleSet(m.particles, path);
@@ -471,87 +483,19 @@ void limitAddressSpace(std::size_t extra) {
 // a damaged count looping for ever is stopped in seconds.
 rlim_t cpuSecondsFor(std::uintmax_t bytes) { return rlim_t(3 + bytes / (2u << 20)); }
 
-void writeAllTo(int fd, const void* data, std::size_t n) {
-  const char* p = static_cast<const char*>(data);
-  while (n > 0) {
-    const ssize_t w = ::write(fd, p, n);
-    if (w < 0 && errno == EINTR) continue;
-    if (w <= 0) ::_exit(4);  // the parent is gone; nobody to tell
-    p += w;
-    n -= std::size_t(w);
-  }
-}
-
-struct ChildWriter {
-  int fd;
-  template <typename T>
-  void pod(const T& v) { writeAllTo(fd, &v, sizeof v); }
-  void str(const std::string& s) {
-    pod(std::uint64_t(s.size()));
-    writeAllTo(fd, s.data(), s.size());
-  }
-  template <typename T>
-  void vec(const std::vector<T>& v) {
-    pod(std::uint64_t(v.size()));
-    writeAllTo(fd, v.data(), v.size() * sizeof(T));
-  }
-};
-
-class ParentReader {
- public:
-  ParentReader(int fd, const std::string& path) : fd_(fd), path_(path) {}
-  bool bytes(void* data, std::size_t n) {
-    char* p = static_cast<char*>(data);
-    while (n > 0) {
-      const ssize_t r = ::read(fd_, p, n);
-      if (r < 0 && errno == EINTR) continue;
-      if (r <= 0) return false;
-      p += r;
-      n -= std::size_t(r);
-    }
-    return true;
-  }
-  template <typename T>
-  void pod(T& v) { need(bytes(&v, sizeof v)); }
-  void str(std::string& s) {
-    std::uint64_t n = 0;
-    pod(n);
-    s.resize(n);
-    need(bytes(s.data(), n));
-  }
-  template <typename T>
-  void vec(std::vector<T>& v) {
-    std::uint64_t n = 0;
-    pod(n);
-    v.resize(n);
-    need(bytes(v.data(), n * sizeof(T)));
-  }
-
- private:
-  void need(bool ok) {
-    if (!ok) fail(path_, "the reader process stopped while sending the medium");
-  }
-  int fd_;
-  const std::string& path_;
-};
-
 // Field by field, in one order for both sides; a field added to Medium must be added here.
 template <typename Io, typename M>
 void transfer(Io& io, M& m) {
-  auto& i = m.info;
-  io.pod(i.schema_version), io.pod(i.porosity), io.pod(i.porosity_open), io.pod(i.closed_pore_fraction);
-  io.pod(i.closed_pore_count), io.pod(i.flood_filled), io.pod(i.seed);
-  io.str(i.generator), io.str(i.generator_version), io.str(i.generator_params);
+  transferInfo(io, m.info);
   auto& p = m.particles;
-  io.pod(p.dim), io.pod(p.axis), io.pod(p.dx), io.pod(p.lo), io.pod(p.hi), io.pod(p.periodic);
+  transferFrame(io, p);
   io.vec(p.position), io.vec(p.volume), io.vec(p.diffusivity), io.vec(p.kind), io.vec(p.aperture);
   auto& s = m.solid;
   io.pod(s.dims), io.pod(s.dx), io.pod(s.origin), io.vec(s.solid);
 }
 
-Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild);
-
-[[noreturn]] void childMain(const std::string& path, std::uintmax_t fileBytes, int fd) {
+[[noreturn]] void childMain(const std::string& path, std::uintmax_t fileBytes, int fd, const std::function<void()>& read,
+                            const std::function<void(ChildWriter&)>& send) {
   // What OpenVDB prints on its way down (an assertion text) would break the caller's one-line
   // message; the child's answer goes through the pipe only.
   const int null = ::open("/dev/null", O_WRONLY);
@@ -569,9 +513,9 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   std::string error;
   try {
     tbb::task_arena alone(1, 1);
-    Medium m = alone.execute([&] { return readValidated(path, fileBytes, true); });
+    alone.execute([&] { read(); });
     out.pod('M');
-    transfer(out, m);
+    send(out);
     ::_exit(0);
   } catch (const MediumError& e) {
     error = e.what();
@@ -595,7 +539,10 @@ std::string signalName(int sig) {
   }
 }
 
-Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
+}  // namespace
+
+void detail::readInChild(const std::string& path, std::uintmax_t fileBytes, const std::function<void()>& read,
+                         const std::function<void(ChildWriter&)>& send, const std::function<void(ParentReader&)>& receive) {
   int fds[2];
   if (::pipe2(fds, O_CLOEXEC) != 0) fail(path, std::string("cannot start the reader: ") + std::strerror(errno));
   std::fflush(nullptr);  // what the parent buffered must not be written twice
@@ -606,7 +553,7 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   }
   if (pid == 0) {
     ::close(fds[0]);
-    childMain(path, fileBytes, fds[1]);
+    childMain(path, fileBytes, fds[1], read, send);
   }
   ::close(fds[1]);
   struct Reap {  // the child is reaped on every path out, and killed if it is still running
@@ -640,10 +587,9 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   ParentReader in(fds[0], path);
   char tag = 0;
   if (in.bytes(&tag, 1) && tag == 'M') {
-    Medium m;
-    transfer(in, m);
+    receive(in);
     reap.wait();
-    return m;
+    return;
   }
   if (tag == 'E') {
     std::string error;
@@ -655,6 +601,24 @@ Medium readInChild(const std::string& path, std::uintmax_t fileBytes) {
   fail(path, "the reader process ended without an answer (exit " + std::to_string(WEXITSTATUS(status)) + ")");
 }
 
+void detail::limitChildAddressSpace(std::uintmax_t fileBytes, std::size_t sites) {
+  limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * sites);
+}
+
+std::uintmax_t detail::requireMediumFile(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) fail(path, "no such file");
+  if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
+  if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (ec) fail(path, "cannot read: " + ec.message());
+  return bytes;
+}
+
+namespace {
+
 Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inChild) {
   vdb::io::File file(path);
   try {
@@ -662,52 +626,12 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
   } catch (const std::exception& e) {
     fail(path, std::string("not a readable OpenVDB file (") + e.what() + ")");
   }
-  const vdb::MetaMap::Ptr meta = file.getMetadata();
-  if (!meta->getMetadata<vdb::Int32Metadata>("poresph_schema_version"))
-    fail(path, "not a poresph medium (metadata 'poresph_schema_version' is missing)");
-
-  Medium m;
-  m.info.schema_version = requireMeta<vdb::Int32Metadata>(*meta, path, "poresph_schema_version");
-  if (m.info.schema_version < 1 || m.info.schema_version > kMediumSchemaVersion)
-    fail(path, "schema version " + std::to_string(m.info.schema_version) + " is not supported (this build reads versions 1 to " +
-                   std::to_string(kMediumSchemaVersion) + ")");
+  MediumHeader header = readHeader(file, path);
+  Medium m = std::move(header.medium);
   ParticleSet& p = m.particles;
-  if (m.info.schema_version == 1) {
-    if ((*meta)["periodic_axes"]) fail(path, "metadata 'periodic_axes' is not part of schema version 1");
-  } else {
-    p.periodic = readPeriodic(*meta, path);
-  }
-  p.dim = requireMeta<vdb::Int32Metadata>(*meta, path, "dimension");
-  p.axis = requireMeta<vdb::Int32Metadata>(*meta, path, "gradient_axis");
-  p.dx = requireMeta<vdb::DoubleMetadata>(*meta, path, "dx");
-  const vdb::Vec3d lo = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_lo");
-  const vdb::Vec3d hi = requireMeta<vdb::Vec3DMetadata>(*meta, path, "column_hi");
-  p.lo = {lo[0], lo[1], lo[2]};
-  p.hi = {hi[0], hi[1], hi[2]};
-  checkParticleSet(p, path);
-  const double length = requireMeta<vdb::DoubleMetadata>(*meta, path, "column_length");
-  if (std::abs(length - p.length()) > 1e-9 * length) fail(path, "column_length disagrees with column_lo/column_hi");
-
-  MediumInfo& info = m.info;
-  info.porosity = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity");
-  info.porosity_open = requireMeta<vdb::DoubleMetadata>(*meta, path, "porosity_open");
-  info.closed_pore_fraction = requireMeta<vdb::DoubleMetadata>(*meta, path, "closed_pore_fraction");
-  info.closed_pore_count = requireMeta<vdb::Int64Metadata>(*meta, path, "closed_pore_count");
-  info.flood_filled = requireMeta<vdb::BoolMetadata>(*meta, path, "flood_filled");
-  info.generator = requireMeta<vdb::StringMetadata>(*meta, path, "generator");
-  info.generator_version = requireMeta<vdb::StringMetadata>(*meta, path, "generator_version");
-  info.generator_params = requireMeta<vdb::StringMetadata>(*meta, path, "generator_params");
-  const std::string seed = requireMeta<vdb::StringMetadata>(*meta, path, "seed");
-  try {
-    info.seed = std::stoull(seed);
-  } catch (const std::exception&) {
-    fail(path, "metadata 'seed' = '" + seed + "' is not an unsigned integer");
-  }
-  if (!(info.porosity >= 0 && info.porosity <= 1)) fail(path, "porosity must be in [0, 1]");
-
-  const vdb::Vec3i dims = requireMeta<vdb::Vec3IMetadata>(*meta, path, "lattice_dims");
-  checkLatticeDims(dims, p, path);
-  if (inChild) limitAddressSpace(kChildBaseBytes + 4 * std::size_t(fileBytes) + kBytesPerSite * std::size_t(dims[0]) * dims[1] * dims[2]);
+  const vdb::Vec3i dims = header.dims;
+  const vdb::MetaMap::Ptr meta = header.meta;
+  if (inChild) limitChildAddressSpace(fileBytes, std::size_t(dims[0]) * dims[1] * dims[2]);
 
   if (!file.hasGrid(kSolidGrid)) fail(path, "grid 'solid' is missing");
   const bool points = file.hasGrid(kParticleGrid), lattice = file.hasGrid(kFluidGrid);
@@ -749,15 +673,12 @@ Medium readValidated(const std::string& path, std::uintmax_t fileBytes, bool inC
 
 Medium readMedium(const std::string& path) {
   initialiseOpenVdb();
-  namespace fs = std::filesystem;
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) fail(path, "no such file");
-  if (fs::is_directory(st)) fail(path, "is a directory, not a medium file");
-  if (!fs::is_regular_file(st)) fail(path, "is not a regular file (a FIFO, socket or device), not a medium file");
-  const std::uintmax_t bytes = fs::file_size(path, ec);
-  if (ec) fail(path, "cannot read: " + ec.message());
-  return readInChild(path, bytes);
+  const std::uintmax_t bytes = requireMediumFile(path);
+  Medium m;
+  readInChild(
+      path, bytes, [&] { m = readValidated(path, bytes, true); }, [&](ChildWriter& out) { transfer(out, m); },
+      [&](ParentReader& in) { transfer(in, m); });
+  return m;
 }
 
 }  // namespace poresph
