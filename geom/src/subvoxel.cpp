@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <numeric>
 #include <string>
 
 #include "poresph/geom/cut_cell.hpp"
@@ -284,6 +285,55 @@ void applySubvoxel(ParticleSet& p, const SolidMask& m, const std::vector<double>
   if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
   if (p.dim != 3 || p.axis != 2) throw std::invalid_argument("subvoxel: plate media are 3-D with the gradient along z");
   pairApertures(p, m, phi, withImages(m, plates, periodic), periodic);
+}
+
+SealedCutCells removeSealedCutCells(ParticleSet& p, const SolidMask& m, const std::vector<double>& phi,
+                                    const PeriodicAxes& periodic) {
+  if (phi.size() != m.sites()) throw std::invalid_argument("subvoxel: fluid fractions do not match the lattice");
+  const int slots = apertureSlots(p.dim);
+  if (p.aperture.size() != p.size() * std::size_t(slots))
+    throw std::invalid_argument("subvoxel: the particle set carries no pair apertures");
+  const SiteIndex index(p, m, phi, periodic);
+  // Components of the graph of pairs with fluid in their box.
+  std::vector<std::size_t> parent(p.size());
+  std::iota(parent.begin(), parent.end(), std::size_t(0));
+  auto find = [&](std::size_t a) {
+    while (parent[a] != a) a = parent[a] = parent[parent[a]];
+    return a;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::array<int, 3> s = index.siteOf(i);
+    if (index.particleAt(s) != std::int64_t(i)) continue;
+    for (int slot = 0; slot < slots; ++slot) {
+      if (!(p.aperture[i * std::size_t(slots) + std::size_t(slot)] > 0.0f)) continue;
+      const std::array<int, 3> o = apertureOffset(p.dim, slot);
+      const std::int64_t j = index.particleAt({s[0] + o[0], s[1] + o[1], s[2] + o[2]});
+      if (j < 0) continue;
+      const std::size_t a = find(i), b = find(std::size_t(j));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<char> reaches(p.size(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] != Kind::Fluid) reaches[find(i)] = 1;
+  SealedCutCells out;
+  std::vector<char> counted(p.size(), 0);
+  ParticleSet kept = p.frame();
+  kept.reserve(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t root = find(i);
+    if (p.kind[i] == Kind::Fluid && !reaches[root]) {
+      ++out.particles;
+      out.volume += p.volume[i];
+      if (!counted[root]) counted[root] = 1, ++out.components;
+      continue;
+    }
+    kept.add(p.position[i], p.volume[i], p.diffusivity[i], p.kind[i]);
+    kept.aperture.insert(kept.aperture.end(), p.aperture.begin() + long(i * std::size_t(slots)),
+                         p.aperture.begin() + long((i + 1) * std::size_t(slots)));
+  }
+  if (out.particles > 0) p = std::move(kept);
+  return out;
 }
 
 }  // namespace poresph::geom

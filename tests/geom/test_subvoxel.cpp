@@ -287,3 +287,52 @@ TEST(Subvoxel, TensorOfPeriodicSimpleCubicSpheres) {
   }
   EXPECT_NEAR(tau[1], tau[0], 1e-6 * tau[0]);
 }
+
+// A cut cell whose every pair is sealed (aperture 0) conducts to nothing: mkmedium's flood fill of
+// the cut-cell mask cannot see that, so removeSealedCutCells takes it out, and the solver's own
+// connectivity counts it closed (left in, it made the multigrid's coarsest system singular).
+TEST(Subvoxel, SealedCutCellsAreClosedPores) {
+  g::InlineSettings s;
+  s.dim = 2;
+  s.size = {12e-3, 12e-3, 0};
+  s.pitch = 3e-3;
+  s.radius = 1e-3;
+  poresph::SolidMask mask = g::makeLattice(2, s.size, 2e-4);
+  const auto bodies = g::inlineArray(s);
+  g::addSpheres(mask, 2, bodies);
+  const std::vector<double> phi = g::cellFluidFractions(mask, 2, bodies);
+  const poresph::SolidMask sites = g::cutCellMask(mask, phi);
+  g::EmitSettings e;
+  e.dim = 2;
+  e.axis = 1;
+  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, 2, 1), e);
+  g::applySubvoxel(m.particles, mask, phi, bodies);
+  poresph::ParticleSet& p = m.particles;
+  EXPECT_EQ(g::removeSealedCutCells(p, mask, phi).particles, 0u);  // the array's cells all conduct
+  // Seal one fluid particle mid-column: every pair it has, carried by it or by its neighbour.
+  std::size_t target = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.kind[i] == poresph::Kind::Fluid && std::abs(p.position[i][0] - 1.5e-3 - 1e-4) < 1e-9 &&
+        std::abs(p.position[i][1] - 6.1e-3) < 1e-9)
+      target = i;
+  ASSERT_EQ(p.kind[target], poresph::Kind::Fluid);
+  const int slots = poresph::apertureSlots(2);
+  for (std::size_t j = 0; j < p.size(); ++j) {
+    const double dx = (p.position[j][0] - p.position[target][0]) / 2e-4, dy = (p.position[j][1] - p.position[target][1]) / 2e-4;
+    const std::array<int, 3> o{int(std::lround(dx)), int(std::lround(dy)), 0};
+    if (j == target || std::abs(dx - o[0]) > 1e-6 || std::abs(dy - o[1]) > 1e-6 || std::abs(o[0]) > 1 || std::abs(o[1]) > 1) continue;
+    const int slot = poresph::apertureSlot(2, o);
+    if (slot >= 0) p.aperture[target * slots + std::size_t(slot)] = 0.0f;
+    else p.aperture[j * slots + std::size_t(-1 - slot)] = 0.0f;
+  }
+  poresph::SteadySettings st;
+  st.threads = 1;
+  const poresph::SteadyResult with = poresph::solveSteady(p, st);  // the solver sees it closed
+  poresph::ParticleSet q = p;
+  const g::SealedCutCells sealed = g::removeSealedCutCells(q, mask, phi);
+  EXPECT_EQ(sealed.particles, 1u);
+  EXPECT_EQ(sealed.components, 1u);
+  EXPECT_EQ(q.size(), p.size() - 1);
+  const poresph::SteadyResult without = poresph::solveSteady(q, st);
+  EXPECT_NEAR(with.tau, without.tau, 1e-9 * without.tau);
+}

@@ -365,6 +365,9 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
   if (o.subvoxel) {
     if (o.mode == Mode::Plates) g::applySubvoxel(c.medium.particles, b.mask, phi, b.plates, o.periodic_axes);
     else g::applySubvoxel(c.medium.particles, b.mask, phi, b.bodies, o.periodic_axes);
+    // Cut cells every pair of which is sealed by solid are closed pores too.
+    if (!o.keep_closed) c.medium.info.closed_pore_count +=
+        std::int64_t(g::removeSealedCutCells(c.medium.particles, b.mask, phi, o.periodic_axes).components);
     // Porosities are the exact fluid volumes: every cell's, and the open particles'.
     double total = 0.0, open = 0.0;
     for (double f : phi) total += f;
@@ -372,6 +375,8 @@ ColumnMedium makeColumnMedium(const Options& o, const Built& b, const std::strin
       if (c.medium.particles.kind[i] == poresph::Kind::Fluid) open += c.medium.particles.volume[i];
     c.medium.info.porosity = total / double(b.mask.sites());
     c.medium.info.porosity_open = open / c.medium.particles.columnVolume();
+    if (!o.keep_closed && total > 0.0)
+      c.medium.info.closed_pore_fraction = std::max(0.0, 1.0 - open / (total * std::pow(b.mask.dx, o.dim)));
   }
   c.medium.info.generator = generator;
   c.medium.info.generator_version = poresph::kVersion;

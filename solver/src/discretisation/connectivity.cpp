@@ -1,15 +1,18 @@
 // Closed-pore detection for any particle set: union-find over the interaction graph (pairs with
-// 0 < r < 2h) from a cell list; a fluid particle is open when its component holds a boundary
-// particle. (Lattice sets get the dense-box flood fill of lattice_connectivity.cpp, 7 times
+// 0 < r < 2h, and a nonzero aperture where the set has sub-voxel apertures) from a cell list; a
+// fluid particle is open when its component holds a boundary particle. (Lattice sets get the dense-box flood fill of lattice_connectivity.cpp, 7 times
 // faster at 256^3 and one byte per site; the Discretisation chooses.)
 #include "poresph/connectivity.hpp"
 
+#include <array>
+#include <cmath>
 #include <numeric>
 
 #include "common/validate.hpp"
 #include "discretisation/lattice_connectivity.hpp"
 #include "discretisation/neighbours.hpp"
 #include "poresph/discretisation.hpp"
+#include "poresph/pair_aperture.hpp"
 
 namespace poresph {
 
@@ -35,9 +38,18 @@ Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const
   const std::size_t n = particles.size();
   detail::CellList cells(particles.position, particles.dim, 2.0 * h, wrap);
   DisjointSets sets(n);
+  // A sub-voxel pair whose box holds no fluid (aperture 0) has no conductance: it joins nothing,
+  // or a cut cell walled in by such pairs would count as open and make the system singular.
+  const bool apertures = !particles.aperture.empty();
   for (std::size_t i = 0; i < n; ++i)
-    cells.forEachNeighbour(i, [&](std::size_t j, const Vec3&, double) {
-      if (j > i) sets.unite(i, j);
+    cells.forEachNeighbour(i, [&](std::size_t j, const Vec3& d, double) {
+      if (j <= i) return;
+      if (apertures) {
+        std::array<int, 3> o{0, 0, 0};
+        for (int a = 0; a < particles.dim; ++a) o[std::size_t(a)] = int(std::lround(d[std::size_t(a)] / particles.dx));
+        if (pairAperture(particles, i, j, o) <= 0.0) return;
+      }
+      sets.unite(i, j);
     });
   std::vector<char> has_inlet(n, 0), has_outlet(n, 0);
   for (std::size_t i = 0; i < n; ++i) {

@@ -61,4 +61,17 @@ std::vector<double> cellFluidFractions(const SolidMask& mask, const std::vector<
 void applySubvoxel(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
                    const std::vector<Cuboid>& plates, const PeriodicAxes& periodic = {false, false, false});
 
+/// What removeSealedCutCells took out.
+struct SealedCutCells {
+  std::size_t particles = 0, components = 0;
+  double volume = 0.0;  ///< their fluid volume [m^dim]
+};
+
+/// Removes the fluid particles of a sub-voxel set (after applySubvoxel) that no chain of pairs
+/// with fluid in their box (aperture > 0) joins to a boundary layer: cut cells the flood fill of
+/// the cut-cell mask saw as open, though solid seals every pair they have. Left in, such a cell
+/// has no conductance to anything and makes the system singular. Keeps the order of the rest.
+SealedCutCells removeSealedCutCells(ParticleSet& particles, const SolidMask& mask, const std::vector<double>& phi,
+                                    const PeriodicAxes& periodic = {false, false, false});
+
 }  // namespace poresph::geom
