@@ -294,8 +294,8 @@ int main(int argc, char** argv) {
                "--periodic all)");
   app.add_option("--threads", s.transient.threads, "threads (0 = all cores)")->capture_default_str();
   app.add_option("--engine", o.engine,
-                 "steady and tensor solves: builtin, or petsc (MPI ranks, mpirun -np N sphdiff ...; a build with "
-                 "-DPORESPH_WITH_PETSC=ON)")
+                 "steady and tensor solves: builtin (one process: refused under mpirun with more than one rank), "
+                 "or petsc (MPI ranks, mpirun -np N sphdiff ... --steady-only; a build with -DPORESPH_WITH_PETSC=ON)")
       ->capture_default_str();
   app.add_option("--petsc-options", o.petsc_options,
                  "--engine petsc: PETSc options, e.g. '-pc_type gamg -ksp_rtol 1e-12' (also PETSC_OPTIONS)");
