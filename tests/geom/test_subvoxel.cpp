@@ -30,27 +30,39 @@ double solidVolume(const poresph::SolidMask& m, int dim, const std::vector<doubl
   return s * std::pow(m.dx, dim);
 }
 
-/// The in-line array's steady tau between walls, sub-voxel (or staircase), as mkmedium makes it.
-double inlineTau(int dim, double n, double pitch, double dx, const poresph::Vec3& size, bool subvoxel,
-                 poresph::SteadyResult* out = nullptr) {
+/// The in-line array as mkmedium makes it, sub-voxel (or staircase); the mask and fractions too.
+struct InlineMedium {
+  poresph::SolidMask mask;
+  std::vector<double> phi;
+  poresph::Medium medium;
+};
+InlineMedium inlineMedium(int dim, double n, double pitch, double dx, const poresph::Vec3& size, bool subvoxel) {
   g::InlineSettings s;
   s.dim = dim;
   s.size = size;
   s.pitch = pitch;
   s.radius = g::inlineRadiusForPorosity(dim, pitch, n);
-  poresph::SolidMask mask = g::makeLattice(dim, size, dx);
+  InlineMedium out;
+  out.mask = g::makeLattice(dim, size, dx);
   const auto bodies = g::inlineArray(s);
-  g::addSpheres(mask, dim, bodies);
-  const std::vector<double> phi = g::cellFluidFractions(mask, dim, bodies);
-  const poresph::SolidMask sites = subvoxel ? g::cutCellMask(mask, phi) : mask;
+  g::addSpheres(out.mask, dim, bodies);
+  out.phi = g::cellFluidFractions(out.mask, dim, bodies);
+  const poresph::SolidMask sites = subvoxel ? g::cutCellMask(out.mask, out.phi) : out.mask;
   g::EmitSettings e;
   e.dim = dim;
   e.axis = dim - 1;
-  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, dim, dim - 1), e);
-  if (subvoxel) g::applySubvoxel(m.particles, mask, phi, bodies);
+  out.medium = g::makeMedium(sites, g::floodFill(sites, dim, dim - 1), e);
+  if (subvoxel) g::applySubvoxel(out.medium.particles, out.mask, out.phi, bodies);
+  return out;
+}
+
+/// The in-line array's steady tau between walls.
+double inlineTau(int dim, double n, double pitch, double dx, const poresph::Vec3& size, bool subvoxel,
+                 poresph::SteadyResult* out = nullptr) {
   poresph::SteadySettings st;
   st.threads = 1;
-  const poresph::SteadyResult r = poresph::solveSteady(m.particles, st);
+  const poresph::SteadyResult r =
+      poresph::solveSteady(inlineMedium(dim, n, pitch, dx, size, subvoxel).medium.particles, st);
   if (out) *out = r;
   return r.tau;
 }
@@ -292,21 +304,10 @@ TEST(Subvoxel, TensorOfPeriodicSimpleCubicSpheres) {
 // the cut-cell mask cannot see that, so removeSealedCutCells takes it out, and the solver's own
 // connectivity counts it closed (left in, it made the multigrid's coarsest system singular).
 TEST(Subvoxel, SealedCutCellsAreClosedPores) {
-  g::InlineSettings s;
-  s.dim = 2;
-  s.size = {12e-3, 12e-3, 0};
-  s.pitch = 3e-3;
-  s.radius = 1e-3;
-  poresph::SolidMask mask = g::makeLattice(2, s.size, 2e-4);
-  const auto bodies = g::inlineArray(s);
-  g::addSpheres(mask, 2, bodies);
-  const std::vector<double> phi = g::cellFluidFractions(mask, 2, bodies);
-  const poresph::SolidMask sites = g::cutCellMask(mask, phi);
-  g::EmitSettings e;
-  e.dim = 2;
-  e.axis = 1;
-  poresph::Medium m = g::makeMedium(sites, g::floodFill(sites, 2, 1), e);
-  g::applySubvoxel(m.particles, mask, phi, bodies);
+  InlineMedium im = inlineMedium(2, 1.0 - kPi / 9.0, 3e-3, 2e-4, {12e-3, 12e-3, 0}, true);
+  const poresph::SolidMask& mask = im.mask;
+  const std::vector<double>& phi = im.phi;
+  poresph::Medium& m = im.medium;
   poresph::ParticleSet& p = m.particles;
   EXPECT_EQ(g::removeSealedCutCells(p, mask, phi).particles, 0u);  // the array's cells all conduct
   // Seal one fluid particle mid-column: every pair it has, carried by it or by its neighbour.
