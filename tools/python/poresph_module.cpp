@@ -164,30 +164,31 @@ struct ImageKeywords {
   bool any() const { return !crop.is_none() || !coarsen.is_none() || !raw_dims.is_none() || !raw_type.is_none() || !raw_endian.is_none(); }
 };
 
-/// "X0:X1,Y0:Y1[,Z0:Z1]" from a string or a sequence of (start, end) pairs; "" for None.
-std::string cropText(const py::object& crop) {
-  if (crop.is_none()) return "";
-  if (py::isinstance<py::str>(crop)) return crop.cast<std::string>();
+/// mkmedium's comma list from a string as the CLI takes it, or from a sequence whose items
+/// `item` spells (a (start, end) pair as "start:end", a count as itself); "" for None.
+template <class Item>
+std::string listText(const py::object& v, const std::string& usage, Item&& item) {
+  if (v.is_none()) return "";
+  if (py::isinstance<py::str>(v)) return v.cast<std::string>();
   std::string text;
   try {
-    for (const py::handle range : crop) {
-      const auto [a, b] = range.cast<std::pair<long, long>>();
-      text += (text.empty() ? "" : ",") + std::to_string(a) + ":" + std::to_string(b);
-    }
-  } catch (const py::cast_error&) {
-    throw std::invalid_argument("crop: give 'X0:X1,Y0:Y1[,Z0:Z1]' or ((x0, x1), (y0, y1)[, (z0, z1)]) in voxels");
+    for (const py::handle x : v) text += (text.empty() ? "" : ",") + item(x);
+  } catch (const std::exception&) {  // not iterable, or an item of the wrong kind
+    throw std::invalid_argument(usage);
   }
   return text;
 }
 
 mkmedium::ImageFileText imageText(const ImageKeywords& k) {
   mkmedium::ImageFileText t;
-  t.crop = cropText(k.crop);
+  t.crop = listText(k.crop, "crop: give 'X0:X1,Y0:Y1[,Z0:Z1]' or ((x0, x1), (y0, y1)[, (z0, z1)]) in voxels",
+                    [](py::handle r) {
+                      const auto [a, b] = r.cast<std::pair<long, long>>();
+                      return std::to_string(a) + ":" + std::to_string(b);
+                    });
+  t.raw_dims = listText(k.raw_dims, "raw_dims: give 'X,Y[,Z]' or (X, Y[, Z]) voxels",
+                        [](py::handle n) { return std::to_string(n.cast<long>()); });
   if (!k.coarsen.is_none()) t.coarsen = py::str(k.coarsen).cast<std::string>();
-  if (!k.raw_dims.is_none())
-    t.raw_dims = py::isinstance<py::str>(k.raw_dims) ? k.raw_dims.cast<std::string>()
-                                                     : py::str(",").attr("join")(py::module_::import("builtins").attr("map")(
-                                                                  py::module_::import("builtins").attr("str"), k.raw_dims)).cast<std::string>();
   if (!k.raw_type.is_none()) t.raw_type = k.raw_type.cast<std::string>();
   if (!k.raw_endian.is_none()) t.raw_endian = k.raw_endian.cast<std::string>();
   return t;
