@@ -59,20 +59,68 @@ Eigen::VectorXd randomOnDynamic(const detail::LatticeOperator& op, unsigned long
 }  // namespace
 
 TEST(Multigrid, CycleIsSymmetricPositiveDefinite) {
+  // In double to rounding; in float to float rounding (CG around it stays in double).
   const Problem p = problem(24, 36);
   const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
-  detail::AggregationMultigrid mg(op);
-  for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 2e-3}}) {
-    mg.setShift(a, s);
-    const Eigen::VectorXd x = randomOnDynamic(op, 1), y = randomOnDynamic(op, 2);
-    Eigen::VectorXd bx = Eigen::VectorXd::Constant(x.size(), 7.0), by;  // old contents must not matter
-    mg.apply(x, bx);
-    mg.apply(y, by);
-    EXPECT_NEAR(x.dot(by), y.dot(bx), 1e-10 * std::abs(x.dot(by))) << "a = " << a;
-    EXPECT_GT(x.dot(bx), 0.0);
-    EXPECT_GT(y.dot(by), 0.0);
-    EXPECT_GE(mg.levels(), 3u);
+  for (const auto& [precision, tolerance] : {std::pair{detail::MultigridPrecision::Double, 1e-10},
+                                             std::pair{detail::MultigridPrecision::Single, 1e-5}}) {
+    detail::MultigridSettings settings;
+    settings.precision = precision;
+    detail::AggregationMultigrid mg(op, settings);
+    EXPECT_EQ(mg.single(), precision == detail::MultigridPrecision::Single);
+    for (const auto& [a, s] : {std::pair{0.0, 1.0}, std::pair{1.5, 2e-3}}) {
+      mg.setShift(a, s);
+      const Eigen::VectorXd x = randomOnDynamic(op, 1), y = randomOnDynamic(op, 2);
+      Eigen::VectorXd bx = Eigen::VectorXd::Constant(x.size(), 7.0), by;  // old contents must not matter
+      mg.apply(x, bx);
+      mg.apply(y, by);
+      EXPECT_NEAR(x.dot(by), y.dot(bx), tolerance * std::abs(x.dot(by))) << "a = " << a << ", single " << mg.single();
+      EXPECT_GT(x.dot(bx), 0.0);
+      EXPECT_GT(y.dot(by), 0.0);
+      EXPECT_GE(mg.levels(), 3u);
+    }
   }
+}
+
+TEST(Multigrid, FloatCycleOnColumnsDoubleOnTheSingularCell) {
+  // A column's K is nonsingular (its unknowns couple to the held layers): the cycle runs in float
+  // by default, and CG with it reaches the same solution as with the double cycle, in as many
+  // iterations. The periodic cell problem (every site an unknown, K singular) keeps it in double.
+  const Problem p = problem(24, 36);
+  const detail::LatticeOperator column(p.set, p.grid, p.conn.open, 1);
+  EXPECT_TRUE(column.anchored());
+  EXPECT_TRUE(detail::AggregationMultigrid(column).single());
+  detail::Pcg single(column);
+  Eigen::VectorXd xs = Eigen::VectorXd::Zero(long(column.sites()));
+  const auto rs = single.solve(0.0, 1.0, column.inletSource(), xs, 1e-10, 300);
+  detail::MultigridSettings settings;
+  settings.precision = detail::MultigridPrecision::Double;
+  detail::AggregationMultigrid mg(column, settings);
+  mg.setShift(0.0, 1.0);
+  // CG with the double cycle, by hand (Pcg takes the operator's own preconditioner).
+  Eigen::VectorXd xd = Eigen::VectorXd::Zero(xs.size()), r = column.inletSource(), z, q = xd;
+  mg.apply(r, z);
+  Eigen::VectorXd d = z;
+  double rz = r.dot(z);
+  int it = 0;
+  for (; it < 300 && r.norm() > 1e-10 * column.inletSource().norm(); ++it) {
+    column.apply(d, q, 0.0, 1.0, 0.0, 1.0);
+    const double alpha = rz / d.dot(q);
+    xd += alpha * d;
+    r -= alpha * q;
+    mg.apply(r, z);
+    const double rz_new = r.dot(z);
+    d = z + (rz_new / rz) * d;
+    rz = rz_new;
+  }
+  EXPECT_TRUE(rs.converged);
+  EXPECT_LE(std::abs(rs.iterations - it), 1) << "float " << rs.iterations << ", double " << it;
+  EXPECT_LT((xs - xd).cwiseAbs().maxCoeff(), 1e-8 * xd.cwiseAbs().maxCoeff());
+
+  std::vector<bool> all(p.set.size(), true);  // every particle an unknown: K singular
+  const detail::LatticeOperator cell(p.set, p.grid, all, 1);
+  EXPECT_FALSE(cell.anchored());
+  EXPECT_FALSE(detail::AggregationMultigrid(cell).single());
 }
 
 TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {

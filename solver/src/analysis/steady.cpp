@@ -39,6 +39,7 @@ FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
   const auto t0 = Clock::now();
   const detail::Operator& op = d.op();
   detail::SystemSolveOn solve(op, s.solver);
+  solve.prepare();  // the multigrid hierarchy belongs to the set-up
   FluxSolve out;
   out.setup_seconds = since(t0);
   const auto t1 = Clock::now();

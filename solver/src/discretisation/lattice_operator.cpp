@@ -28,41 +28,61 @@ constexpr double kNone = std::numeric_limits<double>::quiet_NaN();  // no partic
 #define PORESPH_OP_CLONES
 #endif
 
+template <class T>
 struct Coef {
-  double a, s, gamma, delta, w1, w2, w3;
+  T a, s, gamma, delta, w1, w2, w3;
 };
 
-// 3-D: c = row (y, z); n/s = y -+ 1; b/t = z -+ 1; nb, nt, sb, st the four diagonal rows.
-PORESPH_OP_CLONES
-void row3(const double* __restrict c, const double* __restrict n, const double* __restrict s,
-          const double* __restrict b, const double* __restrict t, const double* __restrict nb,
-          const double* __restrict nt, const double* __restrict sb, const double* __restrict st,
-          const double* __restrict dg, const double* base, double* y, Coef k, long x0, long x1) {
-  const bool keep = k.gamma != 0.0;
+// y[x] = gamma base[x] + ax(x) on the dynamic sites of [x0, x1), 0 elsewhere. base is read only
+// when gamma != 0, decided outside the loop: a load under a condition would keep the loop scalar
+// on AVX2 (so does the select under -ftrapping-math: solver/CMakeLists.txt). Inlined into each
+// clone, so it vectorises for the clone's target.
+template <class T, class B, class Ax>
+[[gnu::always_inline]] inline void storeRow(const T* __restrict dg, const B* base, T* y, T gamma, long x0, long x1,
+                                            Ax&& ax) {
+  if (gamma != T(0)) {
 #pragma omp simd
-  for (long x = x0; x < x1; ++x) {
-    const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
-    const double edge = ((n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1])) + ((b[x - 1] + b[x + 1]) + (t[x - 1] + t[x + 1])) +
-                        ((nb[x] + nt[x]) + (sb[x] + st[x]));
-    const double corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
-    const double kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
-    const double ax = k.delta * (k.a * c[x] + k.s * kx);
-    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * base[x] + ax : ax;
+    for (long x = x0; x < x1; ++x) {
+      const T v = gamma * T(base[x]) + ax(x);
+      y[x] = dg[x] < T(0) ? T(0) : v;
+    }
+  } else {
+#pragma omp simd
+    for (long x = x0; x < x1; ++x) {
+      const T v = ax(x);
+      y[x] = dg[x] < T(0) ? T(0) : v;
+    }
   }
 }
 
-PORESPH_OP_CLONES
-void row2(const double* __restrict c, const double* __restrict n, const double* __restrict s,
-          const double* __restrict dg, const double* base, double* y, Coef k, long x0, long x1) {
-  const bool keep = k.gamma != 0.0;
-#pragma omp simd
-  for (long x = x0; x < x1; ++x) {
-    const double face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
-    const double diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
-    const double kx = dg[x] * c[x] - (k.w1 * face + k.w2 * diagonal);
-    const double ax = k.delta * (k.a * c[x] + k.s * kx);
-    y[x] = dg[x] < 0.0 ? 0.0 : keep ? k.gamma * base[x] + ax : ax;
-  }
+// 3-D: c = row (y, z); n/s = y -+ 1; b/t = z -+ 1; nb, nt, sb, st the four diagonal rows.
+// T: the state, diagonal and arithmetic (double for CG, float for the multigrid's smoother); B: base.
+template <class T, class B>
+PORESPH_OP_CLONES void row3(const T* __restrict c, const T* __restrict n, const T* __restrict s,
+                            const T* __restrict b, const T* __restrict t, const T* __restrict nb,
+                            const T* __restrict nt, const T* __restrict sb, const T* __restrict st,
+                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
+  auto ax = [&](long x) {
+    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
+    const T edge = ((n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1])) + ((b[x - 1] + b[x + 1]) + (t[x - 1] + t[x + 1])) +
+                   ((nb[x] + nt[x]) + (sb[x] + st[x]));
+    const T corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
+    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
+    return k.delta * (k.a * c[x] + k.s * kx);
+  };
+  storeRow(dg, base, y, k.gamma, x0, x1, ax);
+}
+
+template <class T, class B>
+PORESPH_OP_CLONES void row2(const T* __restrict c, const T* __restrict n, const T* __restrict s,
+                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
+  auto ax = [&](long x) {
+    const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
+    const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
+    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * diagonal);
+    return k.delta * (k.a * c[x] + k.s * kx);
+  };
+  storeRow(dg, base, y, k.gamma, x0, x1, ax);
 }
 
 }  // namespace
@@ -81,19 +101,21 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   const std::size_t n = sites();
   // diag_ = 0 marks dynamic sites, -1 the rest.
   diag_ = Eigen::VectorXd::Constant(long(n), -1.0);
-  std::vector<std::uint8_t> present(n, 0);  // 1: a particle, 2: an inlet particle
+  std::vector<std::uint8_t> present(n, 0);  // 1: a particle, 2: an inlet particle; | kDynamic
+  constexpr std::uint8_t kDynamic = 4;
   for (std::size_t i = 0; i < g.site.size(); ++i) {
     present[std::size_t(g.site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
     if (dynamic[i]) {
       diag_[g.site[i]] = 0.0;
+      present[std::size_t(g.site[i])] |= kDynamic;
       ++dynamic_count_;
     }
   }
   const long rows = ny * nz;
   xb_.assign(std::size_t(rows), 0);
   xe_.assign(std::size_t(rows), 0);
-  std::size_t pairs = 0;
-#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : pairs)
+  std::size_t pairs = 0, held = 0;
+#pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : pairs, held)
   for (long r = 0; r < rows; ++r) {
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
@@ -101,9 +123,11 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
       const bool face = g.imagesAny() && g.onImageFace(s);
       double d = 0.0;
       for (const auto& [off, w] : nbr_) {
-        if (!present[std::size_t(face ? g.image(s + off) : s + off)]) continue;
+        const std::uint8_t t = present[std::size_t(face ? g.image(s + off) : s + off)];
+        if (!t) continue;
         d += w;
         ++pairs;
+        if (!(t & kDynamic)) ++held;
       }
       diag_[s] = d;
       if (xe_[std::size_t(r)] == 0) xb_[std::size_t(r)] = std::int32_t(x);
@@ -111,6 +135,7 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     }
   }
   interactions_ = pairs;
+  anchored_ = held > 0;
   begin_ = end_ = 0;
   for (long r = 0; r < rows; ++r)
     if (xe_[std::size_t(r)] > 0) {
@@ -132,7 +157,10 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     }
   }
   // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
-  b_ = sourceFrom([&](long j) { return present[std::size_t(j)] == 0 ? kNone : present[std::size_t(j)] == 2 ? 1.0 : 0.0; });
+  b_ = sourceFrom([&](long j) {
+    const std::uint8_t t = present[std::size_t(j)] & ~kDynamic;  // sourceFrom asks of held sites only
+    return t == 0 ? kNone : t == 2 ? 1.0 : 0.0;
+  });
 }
 
 Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) const {
@@ -166,12 +194,24 @@ Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
 
 void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::VectorXd& yv, double a, double s,
                             double gamma, double delta, const Eigen::VectorXd* basev) const {
+  sweep(m, diag_.data(), xv.data(), yv.data(), a, s, gamma, delta, basev ? basev->data() : yv.data());
+}
+
+void LatticeOperator::applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s,
+                                 double gamma, double delta, const float* base) const {
+  sweep(m, diag, x, y, a, s, gamma, delta, base ? base : y);
+}
+
+void LatticeOperator::applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s,
+                                 double gamma, double delta, const double* base) const {
+  sweep(m, diag, x, y, a, s, gamma, delta, base);
+}
+
+template <class T, class B>
+void LatticeOperator::sweep(const Member& m, const T* dg, const T* x, T* y, double a, double s, double gamma,
+                            double delta, const B* base) const {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
-  const double* x = xv.data();
-  const double* dg = diag_.data();
-  double* y = yv.data();
-  const double* base = basev ? basev->data() : y;
-  const Coef k{a, s, gamma, delta, w_[0], w_[1], w_[2]};
+  const Coef<T> k{T(a), T(s), T(gamma), T(delta), T(w_[0]), T(w_[1]), T(w_[2])};
   const auto [r0, r1] = m.range(0, std::size_t(ny * nz), std::size_t(nx));
   for (long r = long(r0); r < long(r1); ++r) {
     if (xe_[std::size_t(r)] == 0) continue;
@@ -183,7 +223,7 @@ void LatticeOperator::apply(const Member& m, const Eigen::VectorXd& xv, Eigen::V
     else
       row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
     for (std::size_t p = image_start_[std::size_t(r)]; p < image_start_[std::size_t(r) + 1]; ++p)
-      y[images_[p].site] -= delta * s * images_[p].w * x[images_[p].image];
+      y[images_[p].site] -= T(delta * s * images_[p].w) * x[images_[p].image];
   }
   m.sync();
 }
@@ -207,17 +247,28 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
 
 template <class Weight>
 std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
+  // Each plane's sum over its sites in order, in any thread, then the planes in order: the same
+  // value whatever the thread count.
   const double dx = particles_->dx;
-  std::array<double, 3> sum{0, 0, 0};
-  for (long s = long(begin_); s < long(end_); ++s) {
-    if (diag_[s] < 0.0) continue;
-    const bool face = grid_->imagesAny() && grid_->onImageFace(s);
-    for (std::size_t k = 0; k < nbr_.size(); ++k) {
-      const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
-      const double u = weight(s, j, k);
-      for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+  const long plane = dims_[0] * dims_[1], nz = dims_[2];
+  std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
+#pragma omp parallel for num_threads(threadsFor(end_ - begin_, threads_)) schedule(static)
+  for (long z = 0; z < nz; ++z) {
+    std::array<double, 3>& sum = part[std::size_t(z)];
+    const long s0 = std::max(long(begin_), z * plane), s1 = std::min(long(end_), (z + 1) * plane);
+    for (long s = s0; s < s1; ++s) {
+      if (diag_[s] < 0.0) continue;
+      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+      for (std::size_t k = 0; k < nbr_.size(); ++k) {
+        const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
+        const double u = weight(s, j, k);
+        for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+      }
     }
   }
+  std::array<double, 3> sum{0, 0, 0};
+  for (const auto& p : part)
+    for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += p[std::size_t(b)];
   for (double& v : sum) v *= grid_->volume;
   return sum;
 }

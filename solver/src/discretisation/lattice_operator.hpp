@@ -41,6 +41,13 @@ class LatticeOperator final : public Operator {
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
+  /// The same sweep in float, on a float copy `diag` of diag() (the multigrid's fine smoother):
+  /// y = gamma base + delta (a I + s K) x, base = y when null.
+  void applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s, double gamma,
+                  double delta, const float* base = nullptr) const;
+  /// The same with a double base (a residual against a double right-hand side).
+  void applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s, double gamma,
+                  double delta, const double* base) const;
   const Eigen::VectorXd* mass() const override { return nullptr; }  // M = I: the system is divided by V
   const Eigen::VectorXd& inletSource() const override { return b_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
@@ -59,6 +66,10 @@ class LatticeOperator final : public Operator {
   /// diag_i on dynamic sites, -1 elsewhere (the mask).
   const Eigen::VectorXd& diag() const { return diag_; }
   std::size_t dynamicCount() const { return dynamic_count_; }
+  /// Whether some dynamic site couples to a held particle. Not so in the periodic cell problem
+  /// (every particle an unknown), whose K is singular; a column's K, with its closed pores left
+  /// out, is nonsingular.
+  bool anchored() const { return anchored_; }
   /// Ordered interacting pairs (i dynamic, j any particle), as the general operator counts them.
   std::size_t interactions() const override { return interactions_; }
   int threads() const override { return threads_; }
@@ -98,6 +109,10 @@ class LatticeOperator final : public Operator {
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
+  /// apply() on raw arrays: T the state, diagonal and arithmetic, B the base's type (never null).
+  template <class T, class B>
+  void sweep(const Member& m, const T* diag, const T* x, T* y, double a, double s, double gamma, double delta,
+             const B* base) const;
 
   const ParticleSet* particles_;
   const LatticeGrid* grid_;
@@ -115,6 +130,7 @@ class LatticeOperator final : public Operator {
   std::vector<ImageCoupling> images_;     // by row
   std::vector<std::size_t> image_start_;  // per row, into images_; size rows + 1
   std::size_t dynamic_count_ = 0, interactions_ = 0, begin_ = 0, end_ = 0;
+  bool anchored_ = false;
   int threads_ = 1;
 };
 

@@ -8,18 +8,22 @@
 #include <cstdint>
 #include <numeric>
 #include <stdexcept>
+#include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
+#include <vector>
 
 #include <Eigen/SparseCholesky>
 #include <gsl/gsl_rng.h>
 #include <omp.h>
 
 #include "common/parallel.hpp"
+#include "common/team.hpp"
 #include "discretisation/general_operator.hpp"
 #include "discretisation/lattice_operator.hpp"
-#include "common/team.hpp"
 #include "linear/shifted_product.hpp"
+#include "linear/sliced_matrix.hpp"
 
 namespace poresph::detail {
 
@@ -170,55 +174,105 @@ std::array<long, 3> coarser(const std::array<long, 3>& g) { return {(g[0] + 1) /
 
 }  // namespace
 
-struct AggregationMultigrid::Level {
-  RowMatrix K;                      // Galerkin P^T K P
-  Eigen::VectorXd mass, kdiag, invD;  // P^T P (fine sites per unknown), diag(K), 1 / diag(a mass + s K)
-  std::vector<std::int64_t> start, child;  // children on the finer level (level 1: dense fine sites)
-  std::vector<std::int64_t> key;    // block on this level's grid
+namespace {
+
+template <class Real>
+using VectorOf = Eigen::Matrix<Real, Eigen::Dynamic, 1>;
+
+/// One coarse level, stored and computed in Real.
+template <class Real>
+struct Level {
+  static constexpr bool kDouble = std::is_same_v<Real, double>;
+  // Galerkin P^T K P: CSR in double; in float sliced ELLPACK (sliced_matrix.hpp), whose product
+  // runs 8 rows a vector instead of one chain of dependent adds a row.
+  std::conditional_t<kDouble, RowMatrix, SlicedMatrix> K;
+  RowMatrix K_direct;                   // float levels: the coarsest one's K in double, for its direct solve
+  VectorOf<Real> mass, kdiag, invD;     // P^T M P (diagonal), diag(K), 1 / diag(a mass + s K)
+  std::vector<std::int64_t> start, child;  // children on the finer level (level 1: the fine entries)
+  std::vector<std::int64_t> key;        // block on this level's grid
   std::array<long, 3> grid{1, 1, 1};
-  double lmax = 2.0;               // upper end of the smoothing interval (Gershgorin)
-  Eigen::VectorXd x, b, r, d, e;
+  double lmax = 2.0;                    // upper end of the smoothing interval (Gershgorin)
+  VectorOf<Real> x, b, r, d, e;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
+  const RowMatrix& doubleK() const {
+    if constexpr (kDouble)
+      return K;
+    else
+      return K_direct;
+  }
 
   /// y = gamma base + delta (a mass + s K) x, base = y when null; every team member its piece, then a sync.
-  void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
-             double delta, const Eigen::VectorXd* base = nullptr) const {
-    shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
+  void apply(const Member& m, const VectorOf<Real>& x, VectorOf<Real>& y, double a, double s, double gamma,
+             double delta, const VectorOf<Real>* base = nullptr) const {
+    if constexpr (kDouble) {
+      shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
+    } else {
+      const auto [c0, c1] = m.range(0, K.slices(), SlicedMatrix::kLanes);
+      slicedProduct(K, mass.data(), x.data(), y.data(), base ? base->data() : y.data(), float(a), float(s),
+                    float(gamma), float(delta), c0, c1);
+      m.sync();
+    }
   }
 };
 
-namespace {
-
 /// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
-/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch.
+/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch, in x's precision;
+/// b may be double where x is float (the fine level's right-hand side is CG's residual). With
+/// `out`, the last update writes x + d there in double instead of into x (a float fine level's result).
 /// A(in, out, gamma, delta, base) computes out = gamma base + delta A in (base = out when null).
 /// Every team member runs it on its pieces (A syncs; so does each update).
-template <class Apply, class InvD>
-void chebyshev(const Member& m, Apply&& A, InvD&& invd, const Eigen::VectorXd& b, Eigen::VectorXd& x,
-               Eigen::VectorXd& r, Eigen::VectorXd& d, bool zero_start, double lmax, const MultigridSettings& ms,
-               std::size_t lo, std::size_t hi) {
+template <class Vec, class BVec, class Apply, class InvD>
+void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, Vec& r, Vec& d, bool zero_start,
+               double lmax, const MultigridSettings& ms, std::size_t lo, std::size_t hi, double* out = nullptr) {
+  using T = typename Vec::Scalar;
   const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
   // From x = 0 the first residual is b itself: no sweep, no copy.
   if (!zero_start) A(x, r, 1.0, -1.0, &b);
-  const Eigen::VectorXd& r0 = zero_start ? b : r;
   {
+    // d = D^{-1} r / theta, x += d, with the branches outside the loops so that they vectorise.
+    const T th = T(theta);
     const auto [i0, i1] = m.range(lo, hi);
-    for (std::size_t i = i0; i < i1; ++i) {
-      d[long(i)] = invd(i) * r0[long(i)] / theta;
-      x[long(i)] = zero_start ? d[long(i)] : x[long(i)] + d[long(i)];
-    }
+    auto step = [&, i0 = i0, i1 = i1](auto zero, auto last) {
+      for (std::size_t i = i0; i < i1; ++i) {
+        T di, xi;
+        if constexpr (decltype(zero)::value) {
+          di = invd(i) * T(b[long(i)]) / th;
+          xi = di;
+        } else {
+          di = invd(i) * r[long(i)] / th;
+          xi = x[long(i)] + di;
+        }
+        d[long(i)] = di;
+        if constexpr (decltype(last)::value)
+          out[i] = double(xi);
+        else
+          x[long(i)] = xi;
+      }
+    };
+    using Yes = std::true_type;
+    using No = std::false_type;
+    const bool last = ms.degree == 1 && out;
+    if (zero_start)
+      last ? step(Yes(), Yes()) : step(Yes(), No());
+    else
+      last ? step(No(), Yes()) : step(No(), No());
     m.sync();
   }
   for (int k = 1; k < ms.degree; ++k) {
     A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
-    const double rho_new = 1.0 / (2.0 * sigma - rho), c1 = rho_new * rho, c2 = 2.0 * rho_new / delta;
+    const double rho_new = 1.0 / (2.0 * sigma - rho);
+    const T c1 = T(rho_new * rho), c2 = T(2.0 * rho_new / delta);
     const auto [i0, i1] = m.range(lo, hi);
-    for (std::size_t i = i0; i < i1; ++i) {
-      d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
-      x[long(i)] += d[long(i)];
+    if (k == ms.degree - 1 && out) {
+      for (std::size_t i = i0; i < i1; ++i) out[i] = double(x[long(i)] + (c1 * d[long(i)] + c2 * invd(i) * r[long(i)]));
+    } else {
+      for (std::size_t i = i0; i < i1; ++i) {
+        d[long(i)] = c1 * d[long(i)] + c2 * invd(i) * r[long(i)];
+        x[long(i)] += d[long(i)];
+      }
     }
     m.sync();
     rho = rho_new;
@@ -226,31 +280,39 @@ void chebyshev(const Member& m, Apply&& A, InvD&& invd, const Eigen::VectorXd& b
 }
 
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
-/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch.
-template <class Apply, class Diag, class Active>
-double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x, Eigen::VectorXd& y, std::size_t lo,
-                    std::size_t hi, int threads) {
+/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch, in
+/// the cycle's precision (the sums in double).
+template <class Vec, class Apply, class Diag, class Active>
+double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Vec& x, Vec& y, std::size_t lo, std::size_t hi,
+                    int threads) {
+  using T = typename Vec::Scalar;
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 12345);
   x.setZero();
   for (std::size_t i = lo; i < hi; ++i)
-    if (active(i)) x[long(i)] = gsl_rng_uniform(rng) - 0.5;
+    if (active(i)) x[long(i)] = T(gsl_rng_uniform(rng) - 0.5);
   gsl_rng_free(rng);
   double lambda = 0.0;
   Team(threads).run([&](const Member& m) {
     const auto [i0, i1] = m.range(lo, hi);
     for (int it = 0; it < 12; ++it) {
       A(m, x, y);  // y = K x (0 off the active entries)
-      const double xKx = m.dot(x.data(), y.data(), lo, hi);
-      const double xDx = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
+      double xKx;
+      if constexpr (std::is_same_v<T, double>)
+        xKx = m.dot(x.data(), y.data(), lo, hi);
+      else
+        xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
+      const double xDx =
+          m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; });
       if (m.leader()) lambda = xKx / xDx;
       for (std::size_t i = i0; i < i1; ++i)
-        if (active(i)) y[long(i)] /= diag(i);
+        if (active(i)) y[long(i)] = T(double(y[long(i)]) / diag(i));
       m.sync();
-      const double yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
+      const double yDy =
+          m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(y[long(i)]) * double(y[long(i)]) : 0.0; });
       if (!(yDy > 0.0)) break;
       const double scale = 1.0 / std::sqrt(yDy);
-      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
+      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = T(scale * double(y[long(i)]));
       m.sync();
     }
   });
@@ -259,8 +321,77 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x,
 
 }  // namespace
 
-AggregationMultigrid::AggregationMultigrid(const LatticeOperator& op, MultigridSettings settings)
-    : op_(op), settings_(settings), fine_diag_(op.diag()), fine_mass_(nullptr), threads_(op.threads()) {
+class AggregationMultigrid::Hierarchy {
+ public:
+  virtual ~Hierarchy() = default;
+  virtual void setShift(double a, double s) = 0;
+  virtual bool shifted() const = 0;
+  virtual void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) = 0;
+  virtual std::size_t levels() const = 0;
+  virtual std::size_t unknowns(std::size_t level) const = 0;
+  virtual bool single() const = 0;
+  virtual int threads() const = 0;
+};
+
+namespace {
+
+/// The hierarchy and its cycle in precision Real (the fine level's sweeps included; CG's vectors
+/// stay double).
+template <class Real>
+class HierarchyOf final : public AggregationMultigrid::Hierarchy {
+ public:
+  HierarchyOf(const LatticeOperator& op, const MultigridSettings& settings);
+  HierarchyOf(const GeneralOperator& op, const MultigridSettings& settings);  // Real = double
+
+  void setShift(double a, double s) override;
+  bool shifted() const override { return a_ >= 0.0; }
+  void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override;
+  std::size_t levels() const override { return coarse_.size() + 1; }
+  std::size_t unknowns(std::size_t level) const override {
+    return level == 0 ? fine_unknowns_ : coarse_[level - 1]->size();
+  }
+  bool single() const override { return !kDouble; }
+  int threads() const override { return threads_; }
+
+ private:
+  static constexpr bool kDouble = std::is_same_v<Real, double>;
+  using Vec = VectorOf<Real>;
+
+  /// The levels below the fine one: `block` gives each fine unknown's block on the level-1 grid
+  /// `grid`, `entry` its index in the operator's vectors, couple(u, fn) calls fn(v, K_uv) for the
+  /// entries of unknown u's row of K (the diagonal included; v an unknown's number).
+  template <class Couple>
+  void build(const std::vector<std::int64_t>& block, const std::array<long, 3>& grid,
+             const std::vector<std::int64_t>& entry, Couple&& couple);
+  /// y = gamma base + delta (a M + s K) x on the fine level, in Real (base double or Real).
+  template <class Base>
+  void fineApply(const Member& m, const Vec& x, Vec& y, double gamma, double delta, const Base* base) const;
+  /// Fine-level smoothing of x against CG's residual b; with `out`, the result goes there in double.
+  void smoothFine(const Member& m, const Eigen::VectorXd& b, Vec& x, bool zero_start, double* out);
+  void smoothCoarse(const Member& m, Level<Real>& L, bool zero_start);
+  /// Coarse level l >= 1: its x = one cycle on its b.
+  void cycle(const Member& m, std::size_t l);
+  /// The coarse correction of level l's iterate x from its residual res: restrict to level l + 1,
+  /// cycle there (twice for a W-cycle), prolong.
+  void correct(const Member& m, std::size_t l, const Vec& res, Vec& x);
+
+  const Operator& op_;
+  const LatticeOperator* lattice_ = nullptr;    // the lattice operator, for its float sweep
+  MultigridSettings settings_;
+  const Eigen::VectorXd& fine_diag_;            // diag(K) on the unknowns, < 0 on other entries
+  const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
+  std::size_t fine_unknowns_ = 0;
+  std::vector<std::unique_ptr<Level<Real>>> coarse_;  // levels 1, 2, ...
+  double lmax_fine_ = 2.0;                      // power-iteration estimate for D^{-1} K on the fine level
+  double a_ = -1.0, s_ = -1.0;
+  Eigen::VectorXf diag_f_;                      // float: fine_diag_ in float
+  Vec x0_, r0_, d0_;                            // fine iterate (float only: in double the cycle works on z), scratch
+  int threads_ = 1;
+};
+
+template <class Real>
+HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSettings& settings)
+    : op_(op), lattice_(&op), settings_(settings), fine_diag_(op.diag()), fine_mass_(nullptr), threads_(op.threads()) {
   const Eigen::VectorXd& dg = op.diag();
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
@@ -291,8 +422,10 @@ AggregationMultigrid::AggregationMultigrid(const LatticeOperator& op, MultigridS
   });
 }
 
-AggregationMultigrid::AggregationMultigrid(const GeneralOperator& op, MultigridSettings settings)
+template <class Real>
+HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSettings& settings)
     : op_(op), settings_(settings), fine_diag_(op.diag()), fine_mass_(op.mass()), threads_(op.threads()) {
+  static_assert(kDouble, "the general operator's cycle runs in double");
   // Unknowns in their lattice cell's 2 x 2 x 2 block (cells of dx from the column's corner).
   const ParticleSet& p = op.particles();
   const std::vector<std::size_t>& particle = op.unknownParticles();
@@ -320,18 +453,37 @@ AggregationMultigrid::AggregationMultigrid(const GeneralOperator& op, MultigridS
   });
 }
 
+template <class Real>
 template <class Couple>
-void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const std::array<long, 3>& grid1,
-                                 const std::vector<std::int64_t>& entry, Couple&& couple0) {
+void HierarchyOf<Real>::build(const std::vector<std::int64_t>& fkey, const std::array<long, 3>& grid1,
+                              const std::vector<std::int64_t>& entry, Couple&& couple0) {
   const Eigen::VectorXd& dg = fine_diag_;
   fine_unknowns_ = entry.size();
   r0_.setZero(long(op_.size()));
   d0_.setZero(long(op_.size()));
+  if constexpr (!kDouble) {
+    diag_f_ = dg.cast<float>();
+    x0_.setZero(long(op_.size()));
+  }
   if (entry.empty()) return;
+  // Each level's Galerkin operator is built in double from the finer level's double one; a float
+  // hierarchy stores it in float once the next level is built from it, and keeps the coarsest
+  // one's double copy for the direct solve.
+  RowMatrix finer;
+  auto store = [&](Level<Real>& L, bool coarsest) {
+    L.kdiag = finer.diagonal().template cast<Real>();
+    if constexpr (kDouble) {
+      L.K.swap(finer);  // Eigen 3.4 copies a sparse matrix on move-assignment
+    } else {
+      L.K = SlicedMatrix(finer);
+      if (coarsest) L.K_direct.swap(finer);
+    }
+    RowMatrix().swap(finer);
+  };
   {
     Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);
-    auto L = std::make_unique<Level>();
-    L->K = galerkin(ag, couple0, threads_);
+    auto L = std::make_unique<Level<Real>>();
+    finer = galerkin(ag, couple0, threads_);
     L->grid = grid1;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
@@ -343,12 +495,12 @@ void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const st
     for (std::size_t I = 0; I < L->key.size(); ++I) {
       double m = 0.0;
       for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) m += fine_mass_ ? (*fine_mass_)[long(L->child[std::size_t(q)])] : 1.0;
-      L->mass[long(I)] = m;
+      L->mass[long(I)] = Real(m);
     }
     coarse_.push_back(std::move(L));
   }
   while (coarse_.back()->size() > settings_.coarsest && coarse_.size() < 40) {
-    const Level& F = *coarse_.back();
+    Level<Real>& F = *coarse_.back();
     const std::array<long, 3> g = coarser(F.grid);
     std::vector<std::int64_t> key(F.size());
     for (std::size_t u = 0; u < F.size(); ++u) {
@@ -356,16 +508,18 @@ void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const st
       const long x = long(k % F.grid[0]), y = long((k / F.grid[0]) % F.grid[1]), z = long(k / (F.grid[0] * F.grid[1]));
       key[u] = x / 2 + g[0] * (y / 2 + g[1] * (z / 2));
     }
-    const int* outer = F.K.outerIndexPtr();
-    const int* inner = F.K.innerIndexPtr();
-    const double* val = F.K.valuePtr();
+    const int* outer = finer.outerIndexPtr();
+    const int* inner = finer.innerIndexPtr();
+    const double* val = finer.valuePtr();
     auto couple = [&](int u, auto&& fn) {
       for (int p = outer[u]; p < outer[u + 1]; ++p) fn(inner[p], val[p]);
     };
     Aggregation ag = aggregate(key, std::size_t(g[0] * g[1] * g[2]), couple, threads_);
     if (double(ag.key.size()) > 0.9 * double(F.size())) break;  // no real coarsening left
-    auto L = std::make_unique<Level>();
-    L->K = galerkin(ag, couple, threads_);
+    auto L = std::make_unique<Level<Real>>();
+    RowMatrix K = galerkin(ag, couple, threads_);
+    store(F, false);
+    finer.swap(K);
     L->grid = g;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
@@ -375,18 +529,24 @@ void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const st
       for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) L->mass[long(I)] += F.mass[long(L->child[std::size_t(q)])];
     coarse_.push_back(std::move(L));
   }
-  // Spectral bound of D^{-1} K on the fine level (on its dense vectors).
-  lmax_fine_ = estimateLmax([&](const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y) {
-                              op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0);
-                            },
-                            [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
-                            r0_, d0_, op_.begin(), op_.end(), threads_);
+  store(*coarse_.back(), true);
+  // Spectral bound of D^{-1} K on the fine level (on its dense vectors, in the cycle's precision).
+  auto diag = [&](std::size_t i) { return dg[long(i)]; };
+  auto active = [&](std::size_t i) { return dg[long(i)] > 0.0; };
+  if constexpr (kDouble)
+    lmax_fine_ = estimateLmax([&](const Member& m, const Vec& x, Vec& y) { op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0); },
+                              diag, active, r0_, d0_, op_.begin(), op_.end(), threads_);
+  else
+    lmax_fine_ = estimateLmax(
+        [&](const Member& m, const Vec& x, Vec& y) {
+          lattice_->applyFloat(m, diag_f_.data(), x.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
+        },
+        diag, active, r0_, d0_, op_.begin(), op_.end(), threads_);
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
   // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
   // would cost as much as the fine level's estimate and gain nothing.
   for (auto& L : coarse_) {
     const long n = long(L->size());
-    L->kdiag = L->K.diagonal();
     L->x.setZero(n);
     L->b.setZero(n);
     L->r.setZero(n);
@@ -398,71 +558,81 @@ void AggregationMultigrid::build(const std::vector<std::int64_t>& fkey, const st
   d0_.setZero();
 }
 
-AggregationMultigrid::~AggregationMultigrid() = default;
-
-std::size_t AggregationMultigrid::levels() const { return coarse_.size() + 1; }
-
-std::size_t AggregationMultigrid::unknowns(std::size_t level) const {
-  return level == 0 ? fine_unknowns_ : coarse_[level - 1]->size();
-}
-
-void AggregationMultigrid::setShift(double a, double s) {
+template <class Real>
+void HierarchyOf<Real>::setShift(double a, double s) {
   if (a == a_ && s == s_) return;
   a_ = a;
   s_ = s;
   for (auto& L : coarse_) {
     for (long i = 0; i < L->invD.size(); ++i) {
-      const double D = a * L->mass[i] + s * L->kdiag[i];
-      L->invD[i] = D > 0.0 ? 1.0 / D : 0.0;
+      const double D = a * double(L->mass[i]) + s * double(L->kdiag[i]);
+      L->invD[i] = D > 0.0 ? Real(1.0 / D) : Real(0);
     }
   }
   if (coarse_.empty()) return;
-  Level& C = *coarse_.back();
-  Eigen::SparseMatrix<double> A = s * C.K;
-  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * C.mass[i];
+  Level<Real>& C = *coarse_.back();
+  Eigen::SparseMatrix<double> A = s * C.doubleK();
+  for (long i = 0; i < A.rows(); ++i) A.coeffRef(i, i) += a * double(C.mass[i]);
   C.direct = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(A);
   if (C.direct->info() != Eigen::Success)
     throw std::runtime_error("multigrid: the coarsest system (" + std::to_string(C.size()) + " unknowns) is not positive definite");
 }
 
-void AggregationMultigrid::smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start) {
-  const double* dg = fine_diag_.data();
-  const double a = a_, s = s_;
-  const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
-  auto apply = [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
-    op_.apply(m, in, out, a, s, g, d, base);
-  };
-  auto smooth = [&](auto&& invd) {
-    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end());
-  };
-  // 1 / diag(a M + s K) on the unknowns, 0 elsewhere (M = I: the lattice's loop without a load).
-  if (const double* mass = fine_mass_ ? fine_mass_->data() : nullptr)
-    smooth([&](std::size_t i) {
-      const double D = dg[i] < 0.0 ? 0.0 : a * mass[i] + s * dg[i];
-      return D > 0.0 ? 1.0 / D : 0.0;
-    });
+template <class Real>
+template <class Base>
+void HierarchyOf<Real>::fineApply(const Member& m, const Vec& x, Vec& y, double gamma, double delta,
+                                  const Base* base) const {
+  if constexpr (kDouble)
+    op_.apply(m, x, y, a_, s_, gamma, delta, base);
+  else if (base)
+    lattice_->applyFloat(m, diag_f_.data(), x.data(), y.data(), a_, s_, gamma, delta, base->data());
   else
-    smooth([&](std::size_t i) {
-      const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
-      return D > 0.0 ? 1.0 / D : 0.0;
-    });
+    lattice_->applyFloat(m, diag_f_.data(), x.data(), y.data(), a_, s_, gamma, delta, static_cast<const float*>(nullptr));
 }
 
-void AggregationMultigrid::smoothCoarse(const Member& m, Level& L, bool zero_start) {
+template <class Real>
+void HierarchyOf<Real>::smoothFine(const Member& m, const Eigen::VectorXd& b, Vec& x, bool zero_start, double* out) {
+  const double a = a_, s = s_;
+  const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
+  auto apply = [&](const Vec& in, Vec& y, double g, double d, const Eigen::VectorXd* base) {
+    fineApply(m, in, y, g, d, base);
+  };
+  auto smooth = [&](auto&& invd) {
+    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end(), out);
+  };
+  // 1 / diag(a M + s K) on the unknowns, 0 elsewhere (M = I: the lattice's loop without a load).
+  if constexpr (kDouble) {
+    const double* dg = fine_diag_.data();
+    if (const double* mass = fine_mass_ ? fine_mass_->data() : nullptr)
+      smooth([&](std::size_t i) {
+        const double D = dg[i] < 0.0 ? 0.0 : a * mass[i] + s * dg[i];
+        return D > 0.0 ? 1.0 / D : 0.0;
+      });
+    else
+      smooth([&](std::size_t i) {
+        const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
+        return D > 0.0 ? 1.0 / D : 0.0;
+      });
+  } else {
+    const float* dg = diag_f_.data();
+    const float af = float(a), sf = float(s);
+    smooth([&](std::size_t i) {
+      const float D = dg[i] < 0.0f ? 0.0f : af + sf * dg[i];
+      return D > 0.0f ? 1.0f / D : 0.0f;
+    });
+  }
+}
+
+template <class Real>
+void HierarchyOf<Real>::smoothCoarse(const Member& m, Level<Real>& L, bool zero_start) {
   chebyshev(m,
-            [&](const Eigen::VectorXd& in, Eigen::VectorXd& out, double g, double d, const Eigen::VectorXd* base) {
-              L.apply(m, in, out, a_, s_, g, d, base);
-            },
+            [&](const Vec& in, Vec& y, double g, double d, const Vec* base) { L.apply(m, in, y, a_, s_, g, d, base); },
             [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0,
             L.size());
 }
 
-void AggregationMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
-  if (a_ < 0.0) throw std::logic_error("AggregationMultigrid::apply before setShift");
-  Team(threads_).run([&](const Member& m) { apply(m, r, z); });
-}
-
-void AggregationMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+template <class Real>
+void HierarchyOf<Real>::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   if (m.leader()) {
     if (z.size() != r.size() || coarse_.empty()) z.setZero(r.size());
     // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
@@ -471,67 +641,102 @@ void AggregationMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eige
   }
   m.sync();
   if (coarse_.empty()) return;
-  cycle(m, 0, r, z);
+  // The fine level: smooth from 0, the residual, the coarse correction, smooth again. In double the
+  // iterate is z itself; in float it is x0_, and the last smoothing writes z.
+  Vec* x;
+  if constexpr (kDouble)
+    x = &z;
+  else
+    x = &x0_;
+  smoothFine(m, r, *x, true, nullptr);
+  fineApply(m, *x, r0_, 1.0, -1.0, &r);
+  correct(m, 0, r0_, *x);
+  smoothFine(m, r, *x, false, kDouble ? nullptr : z.data());
 }
 
-void AggregationMultigrid::cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x) {
-  // l = 0: the fine level (b, x dense); else coarse level l (its own b and x). Every team member
-  // runs the same cycle on its pieces; each phase ends with a sync.
-  const bool fine = l == 0;
-  Level* L = fine ? nullptr : coarse_[l - 1].get();
-  if (!fine && m.size() > 1 && threadsFor(L->size(), m.size()) == 1) {
+template <class Real>
+void HierarchyOf<Real>::cycle(const Member& m, std::size_t l) {
+  // Every team member runs the same cycle on its pieces; each phase ends with a sync.
+  Level<Real>& L = *coarse_[l - 1];
+  if (m.size() > 1 && threadsFor(L.size(), m.size()) == 1) {
     // Too small to split: the leader runs this level and those below it alone, and the others
     // wait once instead of at every phase.
-    if (m.leader()) cycle(Member::solo(), l, b, x);
+    if (m.leader()) cycle(Member::solo(), l);
     m.sync();
     return;
   }
-  if (!fine && l == coarse_.size()) {
-    if (m.leader()) L->x = L->direct->solve(L->b);
-    m.sync();
-    return;
-  }
-  Level& C = *coarse_[l];
-  Eigen::VectorXd& res = fine ? r0_ : L->r;
-  if (fine)
-    smoothFine(m, b, x, true);
-  else
-    smoothCoarse(m, *L, true);
-  // Residual, restricted by summing over each coarse unknown's children.
-  if (fine)
-    op_.apply(m, x, res, a_, s_, 1.0, -1.0, &b);
-  else
-    L->apply(m, x, res, a_, s_, 1.0, -1.0, &b);
-  {
-    const auto [i0, i1] = m.range(0, C.size());
-    for (std::size_t I = i0; I < i1; ++I) {
-      double sum = 0.0;
-      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
-      C.b[long(I)] = sum;
+  if (l == coarse_.size()) {
+    if (m.leader()) {
+      if constexpr (kDouble)
+        L.x = L.direct->solve(L.b);
+      else
+        L.x = L.direct->solve(L.b.template cast<double>()).template cast<float>();
     }
     m.sync();
+    return;
   }
-  cycle(m, l + 1, C.b, C.x);
+  smoothCoarse(m, L, true);
+  L.apply(m, L.x, L.r, a_, s_, 1.0, -1.0, &L.b);
+  correct(m, l, L.r, L.x);
+  smoothCoarse(m, L, false);
+}
+
+template <class Real>
+void HierarchyOf<Real>::correct(const Member& m, std::size_t l, const Vec& res, Vec& x) {
+  Level<Real>& C = *coarse_[l];
+  const auto [i0, i1] = m.range(0, C.size());
+  // Restricted by summing over each coarse unknown's children.
+  for (std::size_t I = i0; I < i1; ++I) {
+    Real sum = 0;
+    for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) sum += res[long(C.child[std::size_t(q)])];
+    C.b[long(I)] = sum;
+  }
+  m.sync();
+  cycle(m, l + 1);
   if (settings_.cycles > 1 && l + 1 < coarse_.size()) {
     // Second coarse cycle on the coarse residual: x_c += B (b_c - A_c x_c), still symmetric.
-    const auto [i0, i1] = m.range(0, C.size());
     for (std::size_t I = i0; I < i1; ++I) C.e[long(I)] = C.x[long(I)];
     C.apply(m, C.x, C.b, a_, s_, 1.0, -1.0);  // syncs: C.e is complete too
-    cycle(m, l + 1, C.b, C.x);
+    cycle(m, l + 1);
     for (std::size_t I = i0; I < i1; ++I) C.x[long(I)] += C.e[long(I)];
     m.sync();
   }
-  {
-    const auto [i0, i1] = m.range(0, C.size());
-    for (std::size_t I = i0; I < i1; ++I)
-      for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += settings_.overcorrect * C.x[long(I)];
-    m.sync();
-  }
-  if (fine)
-    smoothFine(m, b, x, false);
-  else
-    smoothCoarse(m, *L, false);
+  const Real w = Real(settings_.overcorrect);
+  for (std::size_t I = i0; I < i1; ++I)
+    for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += w * C.x[long(I)];
+  m.sync();
 }
+
+}  // namespace
+
+AggregationMultigrid::AggregationMultigrid(const LatticeOperator& op, MultigridSettings settings) {
+  const bool single = settings.precision == MultigridPrecision::Single ||
+                      (settings.precision == MultigridPrecision::Automatic && op.anchored());
+  if (single)
+    h_ = std::make_unique<HierarchyOf<float>>(op, settings);
+  else
+    h_ = std::make_unique<HierarchyOf<double>>(op, settings);
+}
+
+AggregationMultigrid::AggregationMultigrid(const GeneralOperator& op, MultigridSettings settings) {
+  if (settings.precision == MultigridPrecision::Single)
+    throw std::invalid_argument("multigrid: the general operator's cycle runs in double only");
+  h_ = std::make_unique<HierarchyOf<double>>(op, settings);
+}
+
+AggregationMultigrid::~AggregationMultigrid() = default;
+
+std::size_t AggregationMultigrid::levels() const { return h_->levels(); }
+std::size_t AggregationMultigrid::unknowns(std::size_t level) const { return h_->unknowns(level); }
+bool AggregationMultigrid::single() const { return h_->single(); }
+void AggregationMultigrid::setShift(double a, double s) { h_->setShift(a, s); }
+
+void AggregationMultigrid::apply(const Eigen::VectorXd& r, Eigen::VectorXd& z) {
+  if (!h_->shifted()) throw std::logic_error("AggregationMultigrid::apply before setShift");
+  Team(h_->threads()).run([&](const Member& m) { h_->apply(m, r, z); });
+}
+
+void AggregationMultigrid::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) { h_->apply(m, r, z); }
 
 namespace {
 class MultigridPreconditioner final : public Preconditioner {

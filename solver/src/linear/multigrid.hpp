@@ -20,18 +20,23 @@
 //    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
 //    Measured on porous columns: a V-cycle needs 31 CG iterations at 100^3 sites and grows with
 //    size; this W-cycle 15.
-//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT.
+//  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT, in double.
+// Precision: on a lattice operator whose K is nonsingular (some unknown couples to a held
+// particle: every column solve, every implicit step) the cycle runs in float (a float copy of the
+// fine diagonal, float vectors, float coarse operators), which halves its memory traffic; CG around
+// it stays in double, so the solution converges to the same tolerance and the cycle is symmetric
+// to float rounding (about 1e-7 relative), which CG tolerates. A singular K (the periodic cell
+// problem, constants in its null space) keeps the cycle in double: float rounding puts a null-space
+// part into the coarse right-hand sides that the coarsest solve multiplies without bound, and the
+// 256^3 cell's CG did not converge with it. The general operator's cycle is in double too.
 // Rows and coarse unknowns are split statically over threads, every sum has a fixed order:
 // the thread count cannot change a result.
 //
 //   AggregationMultigrid mg(op);       // op: LatticeOperator or GeneralOperator
 //   mg.setShift(0.0, 1.0);             // precondition K (steady); (a, dt) for a M + dt K
 //   mg.apply(r, z);                    // z = B r, one cycle
-#include <array>
 #include <cstddef>
-#include <cstdint>
 #include <memory>
-#include <vector>
 
 #include <Eigen/Core>
 
@@ -42,12 +47,19 @@ namespace poresph::detail {
 class GeneralOperator;
 class LatticeOperator;
 
+enum class MultigridPrecision {
+  Automatic,  ///< float on a nonsingular lattice operator, double otherwise (above)
+  Double,
+  Single,     ///< lattice operators only
+};
+
 struct MultigridSettings {
   int degree = 2;              ///< Chebyshev degree of each pre- and post-smoothing
   double ratio = 2.5;          ///< smoothing interval [lmax / ratio, lmax]
   std::size_t coarsest = 2000; ///< solve directly at or below this many unknowns
   double overcorrect = 1.5;    ///< coarse correction scale (< 2 keeps the cycle positive definite)
   int cycles = 2;              ///< coarse-level cycles per visit (1 = V, 2 = W)
+  MultigridPrecision precision = MultigridPrecision::Automatic;
 };
 
 class AggregationMultigrid {
@@ -68,29 +80,13 @@ class AggregationMultigrid {
   /// Levels including the fine one, and the unknowns of each.
   std::size_t levels() const;
   std::size_t unknowns(std::size_t level) const;
+  /// Whether the cycle runs in float (MultigridPrecision).
+  bool single() const;
+
+  class Hierarchy;  // the levels and the cycle in one precision (multigrid.cpp)
 
  private:
-  struct Level;
-  /// The levels below the fine one: `block` gives each fine unknown's block on the level-1 grid
-  /// `grid`, `entry` its index in the operator's vectors, couple(u, fn) calls fn(v, K_uv) for the
-  /// entries of unknown u's row of K (the diagonal included; v an unknown's number).
-  template <class Couple>
-  void build(const std::vector<std::int64_t>& block, const std::array<long, 3>& grid,
-             const std::vector<std::int64_t>& entry, Couple&& couple);
-  void cycle(const Member& m, std::size_t l, const Eigen::VectorXd& b, Eigen::VectorXd& x);
-  void smoothFine(const Member& m, const Eigen::VectorXd& b, Eigen::VectorXd& x, bool zero_start);
-  void smoothCoarse(const Member& m, Level& L, bool zero_start);
-
-  const Operator& op_;
-  MultigridSettings settings_;
-  const Eigen::VectorXd& fine_diag_;            // diag(K) on the unknowns, < 0 on other entries
-  const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
-  std::size_t fine_unknowns_ = 0;
-  std::vector<std::unique_ptr<Level>> coarse_;  // levels 1, 2, ...
-  double lmax_fine_ = 2.0;                      // power-iteration estimate for D^{-1} K on the fine level
-  double a_ = -1.0, s_ = -1.0;
-  Eigen::VectorXd r0_, d0_;                     // fine-level scratch
-  int threads_ = 1;
+  std::unique_ptr<Hierarchy> h_;
 };
 
 }  // namespace poresph::detail

@@ -15,7 +15,6 @@ Pcg::Pcg(const Operator& op) : op_(op), pre_(op.preconditioner()) {
   r_.setZero(n);
   z_.setZero(n);
   p_.setZero(n);
-  q_.setZero(n);
 }
 
 Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
@@ -59,7 +58,10 @@ Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorX
   double* r = r_.data();
   double* z = z_.data();
   double* p = p_.data();
-  double* q = q_.data();
+  // q = A p shares z's storage: z is dead from the update of p until the next preconditioner
+  // apply, q from the update of x and r until the next product.
+  Eigen::VectorXd& ap = z_;
+  double* q = ap.data();
   const auto [i0, i1] = m.range(lo, hi);
   op_.apply(m, x, r_, a, s, 1.0, -1.0, &b);
   double rnorm = std::sqrt(m.dot(r, r, lo, hi));
@@ -73,7 +75,7 @@ Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorX
   double rz = m.dot(r, z, lo, hi);  // its first sync publishes p
   int it = 1;
   for (; it <= max_iterations; ++it) {
-    op_.apply(m, p_, q_, a, s, 0.0, 1.0);
+    op_.apply(m, p_, ap, a, s, 0.0, 1.0);
     const double alpha = rz / m.dot(p, q, lo, hi);
     for (std::size_t i = i0; i < i1; ++i) {
       xp[i] += alpha * p[i];

@@ -2,9 +2,10 @@
 // Preconditioned conjugate gradients on the systems (a M + s K) x = b of an Operator
 // (discretisation/operator.hpp), with the operator's own preconditioner (one aggregation
 // multigrid cycle per iteration on either operator, multigrid.hpp). The stopping rule is
-// Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The four work vectors are kept between solves, so
-// time steps allocate nothing. Dot products are summed in fixed chunks and every vector update is
-// split statically: the thread count cannot change a result.
+// Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The three work vectors (r, z and p; A p shares
+// z's storage) are kept between solves, so time steps allocate nothing. Dot products are summed
+// in fixed chunks and every vector update is split statically: the thread count cannot change a
+// result.
 //
 //   Pcg cg(op);
 //   Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, 1e-10);   // K x = f, the steady problem
@@ -42,7 +43,7 @@ class Pcg {
   const Operator& op_;
   std::unique_ptr<Preconditioner> pre_;
   std::string failure_;
-  Eigen::VectorXd r_, z_, p_, q_;
+  Eigen::VectorXd r_, z_, p_;
 };
 
 }  // namespace poresph::detail

@@ -2,10 +2,14 @@
 
 namespace poresph::detail {
 
+void SystemSolveOn::prepare() {
+  if (!solver_ && !cg_) cg_ = std::make_unique<Pcg>(op_);
+}
+
 SystemSolve SystemSolveOn::operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,
                                       int max_iterations) {
   if (solver_) return solver_->solve(op_, shift, f.data(), x.data(), tolerance, max_iterations);
-  if (!cg_) cg_ = std::make_unique<Pcg>(op_);
+  prepare();
   const Pcg::Result r = cg_->solve(shift, 1.0, f, x, tolerance, max_iterations);
   SystemSolve out;
   out.iterations = r.iterations;

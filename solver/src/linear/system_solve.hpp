@@ -19,6 +19,9 @@ class SystemSolveOn {
  public:
   /// op must outlive this; solver may be null (the built-in CG).
   SystemSolveOn(const Operator& op, const SystemSolver* solver) : op_(op), solver_(solver) {}
+  /// Builds the built-in CG and its preconditioner now (else on the first solve), so that their
+  /// set-up can be timed apart from the solve; nothing with an outside solver.
+  void prepare();
   /// (shift M + K) x = f from the guess in x; max_iterations 0 = the operator's default.
   SystemSolve operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,
                          int max_iterations);
