@@ -151,7 +151,9 @@ TEST(SteadyLattice, OneThreadEqualsTwoThreads) {
 
 TEST(SteadyLattice, FloodFillConnectivityEqualsTheCellListUnionFind) {
   for (double h : {1.0, 0.8, 0.6}) {
-    for (const auto& p : {baffles(), sphereColumn(16, 24, 0.4, 2)}) {
+    // A full wall across the column: no span, and the outlet's side is open by its own search.
+    const auto wall = poresph::test::latticeColumn(3, {6, 6, 10}, 2e-4, 2, [](int, int, int k) { return k == 5; });
+    for (const auto& p : {baffles(), sphereColumn(16, 24, 0.4, 2), wall}) {
       const auto grid = poresph::detail::detectLattice(p, h * p.dx, 1e-9);
       ASSERT_TRUE(grid.has_value());
       const auto a = poresph::detail::latticeConnectivity(p, *grid);

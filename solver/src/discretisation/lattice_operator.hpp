@@ -75,6 +75,8 @@ class LatticeOperator final : public Operator {
   int threads() const override { return threads_; }
   /// Dense-index offsets of the interacting neighbours and their weights w (nonzero classes only).
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
+  /// The lattice offset of each entry of neighbours().
+  const std::vector<std::array<int, 3>>& neighbourOffsets() const { return nbr_d_; }
   /// Calls fn(j, w) for each coupling of dynamic site s to a dynamic site j across a wrapped or
   /// mirrored face (j = s for a site's own mirror image)
   /// (those neighbours() does not reach).

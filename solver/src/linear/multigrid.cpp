@@ -119,9 +119,11 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
   return ag;
 }
 
-/// P^T A P for the aggregation, A given by its rows (couple as in aggregate()).
-template <class Couple>
-RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
+/// P^T A P for the aggregation, A given by its rows mapped to coarse unknowns:
+/// coarse(u, fn) calls fn(J, value) for the entries of fine row u (the diagonal included), J the
+/// coarse unknown of the entry's column (through(), or a caller's own map).
+template <class CoarseCouple>
+RowMatrix galerkin(const Aggregation& ag, CoarseCouple&& coarse, int threads) {
   const std::size_t nc = ag.key.size();
   const int nt = threadsFor(ag.members.size(), threads);
   std::vector<std::vector<int>> cols(static_cast<std::size_t>(nt));
@@ -132,11 +134,14 @@ RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
     const std::size_t id = std::size_t(omp_get_thread_num()), n = std::size_t(omp_get_num_threads());
     std::vector<int> pos(nc, -1);
     std::vector<std::pair<int, double>> row;
+    // A coarse row couples to at most the 27 blocks around its own, more only where blocks split
+    // into pieces: reserving that saves the copies of growing (untouched capacity costs no memory).
+    cols[id].reserve(27 * (nc * (id + 1) / n - nc * id / n));
+    vals[id].reserve(cols[id].capacity());
     for (std::size_t I = nc * id / n; I < nc * (id + 1) / n; ++I) {
       row.clear();
       for (std::int64_t q = ag.start[I]; q < ag.start[I + 1]; ++q)
-        couple(ag.members[std::size_t(q)], [&](int j, double v) {
-          const int J = ag.agg[std::size_t(j)];
+        coarse(ag.members[std::size_t(q)], [&](int J, double v) {
           if (pos[std::size_t(J)] < 0) {
             pos[std::size_t(J)] = int(row.size());
             row.emplace_back(J, v);
@@ -167,6 +172,12 @@ RowMatrix galerkin(const Aggregation& ag, Couple&& couple, int threads) {
     at += cols[t].size();
   }
   return K;
+}
+
+/// couple (as in aggregate()) with each column mapped to its coarse unknown, for galerkin().
+template <class Couple>
+auto through(const Aggregation& ag, Couple& couple) {
+  return [&ag, &couple](int u, auto&& fn) { couple(u, [&](int j, double v) { fn(ag.agg[std::size_t(j)], v); }); };
 }
 
 /// Block grid one level coarser (2 x 2 x 2 blocks; an axis of extent 1 stays 1).
@@ -286,6 +297,7 @@ template <class Vec, class Apply, class Diag, class Active>
 double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Vec& x, Vec& y, std::size_t lo, std::size_t hi,
                     int threads) {
   using T = typename Vec::Scalar;
+  constexpr bool kDouble = std::is_same_v<T, double>;
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 12345);
   x.setZero();
@@ -295,21 +307,33 @@ double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Vec& x, Vec& y, std
   double lambda = 0.0;
   Team(threads).run([&](const Member& m) {
     const auto [i0, i1] = m.range(lo, hi);
+    auto xDx = [&] { return m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; }); };
+    // In float each iterate is D-normalised (x^T D x = 1 after the first), and y <- D^{-1} y comes
+    // with its D-norm in one pass; the double cycle keeps its three sums and its bits.
+    double norm = kDouble ? 0.0 : xDx();
     for (int it = 0; it < 12; ++it) {
       A(m, x, y);  // y = K x (0 off the active entries)
-      double xKx;
-      if constexpr (std::is_same_v<T, double>)
-        xKx = m.dot(x.data(), y.data(), lo, hi);
-      else
-        xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
-      const double xDx =
-          m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; });
-      if (m.leader()) lambda = xKx / xDx;
-      for (std::size_t i = i0; i < i1; ++i)
-        if (active(i)) y[long(i)] = T(double(y[long(i)]) / diag(i));
-      m.sync();
-      const double yDy =
-          m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(y[long(i)]) * double(y[long(i)]) : 0.0; });
+      double yDy;
+      if constexpr (kDouble) {
+        const double xKx = m.dot(x.data(), y.data(), lo, hi);
+        norm = xDx();
+        if (m.leader()) lambda = xKx / norm;
+        for (std::size_t i = i0; i < i1; ++i)
+          if (active(i)) y[long(i)] /= diag(i);
+        m.sync();
+        yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
+      } else {
+        const double xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
+        if (m.leader()) lambda = xKx / norm;
+        // Each entry is written by the one member that sums it.
+        yDy = m.sum(lo, hi, [&](std::size_t i) {
+          if (!active(i)) return 0.0;
+          const double yi = double(y[long(i)]) / diag(i);
+          y[long(i)] = T(yi);
+          return diag(i) * yi * yi;
+        });
+        norm = 1.0;
+      }
       if (!(yDy > 0.0)) break;
       const double scale = 1.0 / std::sqrt(yDy);
       for (std::size_t i = i0; i < i1; ++i) x[long(i)] = T(scale * double(y[long(i)]));
@@ -357,12 +381,12 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   static constexpr bool kDouble = std::is_same_v<Real, double>;
   using Vec = VectorOf<Real>;
 
-  /// The levels below the fine one: `block` gives each fine unknown's block on the level-1 grid
-  /// `grid`, `entry` its index in the operator's vectors, couple(u, fn) calls fn(v, K_uv) for the
-  /// entries of unknown u's row of K (the diagonal included; v an unknown's number).
-  template <class Couple>
-  void build(const std::vector<std::int64_t>& block, const std::array<long, 3>& grid,
-             const std::vector<std::int64_t>& entry, Couple&& couple);
+  /// Level 1 from the fine level's aggregation `ag` on the block grid `grid` and its Galerkin
+  /// operator K; `entry` gives each fine unknown's index in the operator's vectors.
+  void addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid,
+                     const std::vector<std::int64_t>& entry);
+  /// The levels below level 1, the fine level's lmax and the levels' vectors.
+  void coarsen();
   /// y = gamma base + delta (a M + s K) x on the fine level, in Real (base double or Real).
   template <class Base>
   void fineApply(const Member& m, const Vec& x, Vec& y, double gamma, double delta, const Base* base) const;
@@ -386,6 +410,7 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   double a_ = -1.0, s_ = -1.0;
   Eigen::VectorXf diag_f_;                      // float: fine_diag_ in float
   Vec x0_, r0_, d0_;                            // fine iterate (float only: in double the cycle works on z), scratch
+  RowMatrix finer_;                             // while building: the last level's K in double
   int threads_ = 1;
 };
 
@@ -410,16 +435,51 @@ HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSetting
       fkey[u] = (x - 1) / 2 + grid1[0] * ((y - 1) / 2 + grid1[1] * (nz > 1 ? (z - 1) / 2 : 0));
     }
   });
+  // Aggregation looks at couplings inside a block only: the up to 7 lattice neighbours in a site's
+  // 2 x 2 x 2 block (which they are depends on the site's place in it) and the couplings across
+  // wrapped faces. The other 19 would only be skipped there.
   const auto& nbr = op.neighbours();
-  build(fkey, grid1, sites, [&](int u, auto&& fn) {
-    const std::int64_t s = sites[std::size_t(u)];
-    fn(u, dg[long(s)]);
-    for (const auto& [off, w] : nbr) {
-      const std::int64_t t = s + off;
-      if (dg[long(t)] >= 0.0) fn(unknown[std::size_t(t)], -w);
+  const auto& offset = op.neighbourOffsets();
+  std::array<std::vector<std::pair<long, double>>, 8> in_block;  // by the site's place (x, y, z lower or upper)
+  for (int place = 0; place < 8; ++place)
+    for (std::size_t k = 0; k < nbr.size(); ++k) {
+      bool inside = true;
+      for (int a = 0; a < 3; ++a) {
+        const int d = offset[k][std::size_t(a)], upper = (place >> a) & 1;
+        inside = inside && (d == 0 || d == (upper ? -1 : 1));
+      }
+      if (inside) in_block[std::size_t(place)].push_back(nbr[k]);
     }
-    op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+  auto couple_in_block = [&](int u, auto&& fn) {
+    const long s = long(sites[std::size_t(u)]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
+    const int place = int((x - 1) & 1) | int((y - 1) & 1) << 1 | (nz > 1 ? int((z - 1) & 1) << 2 : 0);
+    for (const auto& [off, w] : in_block[std::size_t(place)])
+      if (dg[s + off] >= 0.0) fn(unknown[std::size_t(s + off)], -w);
+    op.forEachImageCoupling(s, [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+  };
+  if (sites.empty()) {
+    coarsen();
+    return;
+  }
+  Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple_in_block, threads_);
+  // From here each dynamic site's entry of `unknown` is its coarse unknown, and the Galerkin rows
+  // read it straight off the lattice.
+  forRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
+    for (std::size_t u = u0; u < u1; ++u) unknown[std::size_t(sites[u])] = ag.agg[u];
   });
+  RowMatrix K = galerkin(
+      ag,
+      [&](int u, auto&& fn) {
+        const std::int64_t s = sites[std::size_t(u)];
+        fn(unknown[std::size_t(s)], dg[long(s)]);
+        for (const auto& [off, w] : nbr)
+          if (const int J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
+        op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+      },
+      threads_);
+  std::vector<int>().swap(unknown);
+  addFirstLevel(ag, std::move(K), grid1, sites);
+  coarsen();
 }
 
 template <class Real>
@@ -448,57 +508,64 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
   const int* outer = K.outerIndexPtr();
   const int* inner = K.innerIndexPtr();
   const double* val = K.valuePtr();
-  build(fkey, grid1, entry, [&](int u, auto&& fn) {
+  auto couple = [&](int u, auto&& fn) {
     for (int q = outer[u]; q < outer[u + 1]; ++q) fn(inner[q], val[q]);
-  });
+  };
+  if (entry.empty()) {
+    coarsen();
+    return;
+  }
+  Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple, threads_);
+  RowMatrix K1 = galerkin(ag, through(ag, couple), threads_);
+  addFirstLevel(ag, std::move(K1), grid1, entry);
+  coarsen();
 }
 
 template <class Real>
-template <class Couple>
-void HierarchyOf<Real>::build(const std::vector<std::int64_t>& fkey, const std::array<long, 3>& grid1,
-                              const std::vector<std::int64_t>& entry, Couple&& couple0) {
-  const Eigen::VectorXd& dg = fine_diag_;
+void HierarchyOf<Real>::addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid1,
+                                      const std::vector<std::int64_t>& entry) {
   fine_unknowns_ = entry.size();
+  finer_.swap(K);  // Eigen 3.4 copies a sparse matrix on move-assignment
+  auto L = std::make_unique<Level<Real>>();
+  L->grid = grid1;
+  L->key = std::move(ag.key);
+  L->start = std::move(ag.start);
+  L->child.resize(ag.members.size());
+  forRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
+    for (std::size_t q = q0; q < q1; ++q) L->child[q] = entry[std::size_t(ag.members[q])];
+  });
+  L->mass.resize(long(L->key.size()));
+  for (std::size_t I = 0; I < L->key.size(); ++I) {
+    double m = 0.0;
+    for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) m += fine_mass_ ? (*fine_mass_)[long(L->child[std::size_t(q)])] : 1.0;
+    L->mass[long(I)] = Real(m);
+  }
+  coarse_.push_back(std::move(L));
+}
+
+template <class Real>
+void HierarchyOf<Real>::coarsen() {
+  const Eigen::VectorXd& dg = fine_diag_;
   r0_.setZero(long(op_.size()));
   d0_.setZero(long(op_.size()));
   if constexpr (!kDouble) {
     diag_f_ = dg.cast<float>();
     x0_.setZero(long(op_.size()));
   }
-  if (entry.empty()) return;
-  // Each level's Galerkin operator is built in double from the finer level's double one; a float
-  // hierarchy stores it in float once the next level is built from it, and keeps the coarsest
-  // one's double copy for the direct solve.
-  RowMatrix finer;
+  if (coarse_.empty()) return;
+  // Each level's Galerkin operator is built in double from the finer level's double one (finer_);
+  // a float hierarchy stores it in float once the next level is built from it, and keeps the
+  // coarsest one's double copy for the direct solve.
   auto store = [&](Level<Real>& L, bool coarsest) {
-    L.kdiag = finer.diagonal().template cast<Real>();
+    L.kdiag = finer_.diagonal().template cast<Real>();
     if constexpr (kDouble) {
-      L.K.swap(finer);  // Eigen 3.4 copies a sparse matrix on move-assignment
+      L.K.swap(finer_);
     } else {
-      L.K = SlicedMatrix(finer);
-      if (coarsest) L.K_direct.swap(finer);
+      L.K = SlicedMatrix(finer_);
+      if (coarsest) L.K_direct.swap(finer_);
     }
-    RowMatrix().swap(finer);
+    RowMatrix().swap(finer_);
   };
-  {
-    Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple0, threads_);
-    auto L = std::make_unique<Level<Real>>();
-    finer = galerkin(ag, couple0, threads_);
-    L->grid = grid1;
-    L->key = std::move(ag.key);
-    L->start = std::move(ag.start);
-    L->child.resize(ag.members.size());
-    forRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
-      for (std::size_t q = q0; q < q1; ++q) L->child[q] = entry[std::size_t(ag.members[q])];
-    });
-    L->mass.resize(long(L->key.size()));
-    for (std::size_t I = 0; I < L->key.size(); ++I) {
-      double m = 0.0;
-      for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) m += fine_mass_ ? (*fine_mass_)[long(L->child[std::size_t(q)])] : 1.0;
-      L->mass[long(I)] = Real(m);
-    }
-    coarse_.push_back(std::move(L));
-  }
   while (coarse_.back()->size() > settings_.coarsest && coarse_.size() < 40) {
     Level<Real>& F = *coarse_.back();
     const std::array<long, 3> g = coarser(F.grid);
@@ -508,18 +575,18 @@ void HierarchyOf<Real>::build(const std::vector<std::int64_t>& fkey, const std::
       const long x = long(k % F.grid[0]), y = long((k / F.grid[0]) % F.grid[1]), z = long(k / (F.grid[0] * F.grid[1]));
       key[u] = x / 2 + g[0] * (y / 2 + g[1] * (z / 2));
     }
-    const int* outer = finer.outerIndexPtr();
-    const int* inner = finer.innerIndexPtr();
-    const double* val = finer.valuePtr();
+    const int* outer = finer_.outerIndexPtr();
+    const int* inner = finer_.innerIndexPtr();
+    const double* val = finer_.valuePtr();
     auto couple = [&](int u, auto&& fn) {
       for (int p = outer[u]; p < outer[u + 1]; ++p) fn(inner[p], val[p]);
     };
     Aggregation ag = aggregate(key, std::size_t(g[0] * g[1] * g[2]), couple, threads_);
     if (double(ag.key.size()) > 0.9 * double(F.size())) break;  // no real coarsening left
     auto L = std::make_unique<Level<Real>>();
-    RowMatrix K = galerkin(ag, couple, threads_);
+    RowMatrix K = galerkin(ag, through(ag, couple), threads_);
     store(F, false);
-    finer.swap(K);
+    finer_.swap(K);
     L->grid = g;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
