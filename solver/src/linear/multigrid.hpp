@@ -9,8 +9,8 @@
 //    inside a block never shares a coarse unknown with the pore beyond it).
 //  - Coarse operators: Galerkin P^T K P and P^T M P (the mass, diagonal) with P piecewise
 //    constant, built straight from the fine couplings (the lattice operator is never assembled);
-//    stored as Eigen sparse matrices. The shift (a, s) only combines them, so changing the step
-//    size costs no rebuild.
+//    stored as CSR matrices in double, in sliced ELLPACK in float (sliced_matrix.hpp). The shift
+//    (a, s) only combines them, so changing the step size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
 //    from 12 power iterations times 1.1 on the fine level, the Gershgorin bound 2 below; the same
 //    polynomial before and after the coarse correction, so the cycle is symmetric and serves as
@@ -26,9 +26,10 @@
 // fine diagonal, float vectors, float coarse operators), which halves its memory traffic; CG around
 // it stays in double, so the solution converges to the same tolerance and the cycle is symmetric
 // to float rounding (about 1e-7 relative), which CG tolerates. A singular K (the periodic cell
-// problem, constants in its null space) keeps the cycle in double: float rounding puts a null-space
-// part into the coarse right-hand sides that the coarsest solve multiplies without bound, and the
-// 256^3 cell's CG did not converge with it. The general operator's cycle is in double too.
+// problem, constants in its null space) keeps the cycle in double: with a float cycle the 256^3
+// cell's CG did not converge (neither with a floor under the coarsest shift nor with coarsest
+// solves projected off the constants; the cause was not isolated), while columns take the double
+// cycle's iterations with it (15 at 100^3, 21 at 256^3, 18 on the paper's column). The general operator's cycle is in double too.
 // Rows and coarse unknowns are split statically over threads, every sum has a fixed order:
 // the thread count cannot change a result.
 //
