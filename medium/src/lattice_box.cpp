@@ -1,5 +1,6 @@
 // readLatticeLayout / readLatticeBox (lattice_box.hpp): the metadata section shared with readMedium
-// (medium_header.hpp), then the two mask grids clipped to one box by OpenVDB's partial read.
+// (medium_header.hpp), then the two mask grids clipped to one box by OpenVDB's partial read (one
+// read per piece of a halo wrapped across the lattice's faces).
 #include "poresph/lattice_box.hpp"
 
 #include <openvdb/openvdb.h>
@@ -93,18 +94,48 @@ LatticeLayout layoutOf(const std::string& path) {
   return l;
 }
 
-LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, std::uintmax_t fileBytes) {
+// One piece of a box's read: the lattice sites `sites`, which lie `shift` sites from where the
+// read holds them (a wrapped halo's image across the faces; 0 for the box and its clipped halo).
+struct ReadPiece {
+  SiteBox sites;
+  std::array<int, 3> shift{0, 0, 0};
+};
+
+// The pieces that cover `read`: per axis the span inside the lattice and, along a wrapped axis,
+// the spans past either face, taken from the other end.
+std::vector<ReadPiece> readPieces(const SiteBox& read, const std::array<int, 3>& dims) {
+  std::array<std::vector<std::array<int, 3>>, 3> spans;  // per axis {lo, hi, shift}
+  for (std::size_t a = 0; a < 3; ++a) {
+    const int n = dims[a], lo = read.lo[a], hi = read.hi[a];
+    spans[a].push_back({std::max(0, lo), std::min(n, hi), 0});
+    if (lo < 0) spans[a].push_back({lo + n, n, -n});
+    if (hi > n) spans[a].push_back({0, hi - n, n});
+  }
+  std::vector<ReadPiece> pieces;
+  for (const auto& z : spans[2])
+    for (const auto& y : spans[1])
+      for (const auto& x : spans[0])
+        pieces.push_back({{{x[0], y[0], z[0]}, {x[1], y[1], z[1]}}, {x[2], y[2], z[2]}});
+  return pieces;
+}
+
+LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, const std::array<bool, 3>& wrap,
+                      std::uintmax_t fileBytes) {
   if (halo < 0) fail(l.path, "a box's halo must be >= 0 sites, not " + std::to_string(halo));
-  for (int a = 0; a < 3; ++a)
+  for (int a = 0; a < 3; ++a) {
     if (box.lo[std::size_t(a)] < 0 || box.hi[std::size_t(a)] > l.dims[std::size_t(a)] ||
         box.lo[std::size_t(a)] >= box.hi[std::size_t(a)])
       fail(l.path, "box " + boxText(box) + " is empty or not inside the lattice (" + std::to_string(l.dims[0]) + " x " +
                        std::to_string(l.dims[1]) + " x " + std::to_string(l.dims[2]) + " sites)");
+    if (wrap[std::size_t(a)] && halo > l.dims[std::size_t(a)])
+      fail(l.path, "a wrapped halo of " + std::to_string(halo) + " sites is wider than the lattice along " +
+                       std::string(1, "xyz"[a]));
+  }
   LatticeBoxSites out;
   out.box = box;
-  for (int a = 0; a < 3; ++a) {
-    out.read.lo[std::size_t(a)] = std::max(0, box.lo[std::size_t(a)] - halo);
-    out.read.hi[std::size_t(a)] = std::min(l.dims[std::size_t(a)], box.hi[std::size_t(a)] + halo);
+  for (std::size_t a = 0; a < 3; ++a) {
+    out.read.lo[a] = wrap[a] ? box.lo[a] - halo : std::max(0, box.lo[a] - halo);
+    out.read.hi[a] = wrap[a] ? box.hi[a] + halo : std::min(l.dims[a], box.hi[a] + halo);
   }
   limitChildAddressSpace(fileBytes, out.read.sites());
   out.site_fluid.assign(out.read.sites(), 0);
@@ -112,23 +143,30 @@ LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, std:
   vdb::io::File file(l.path);
   openFile(file, l.path);
   const vdb::Vec3i dims(l.dims[0], l.dims[1], l.dims[2]);
-  const auto fluid = readClipped(file, l, kFluidGrid, out.read);
-  forEachLatticeVoxel(*fluid, dims, l.path, [&](const vdb::Coord& c) {
-    if (!out.read.contains(c.x(), c.y(), c.z())) return;  // a clipped leaf may keep a voxel on its edge
-    const std::size_t nx = std::size_t(out.read.hi[0] - out.read.lo[0]), ny = std::size_t(out.read.hi[1] - out.read.lo[1]);
-    out.site_fluid[std::size_t(c.x() - out.read.lo[0]) + nx * (std::size_t(c.y() - out.read.lo[1]) + ny * std::size_t(c.z() - out.read.lo[2]))] = 1;
-    ++out.voxels_read;
-    if (box.contains(c.x(), c.y(), c.z())) ++out.box_fluid_sites;
-  });
-  const auto solid = readClipped(file, l, kSolidGrid, out.read);
-  forEachLatticeVoxel(*solid, dims, l.path, [&](const vdb::Coord& c) {
-    if (!out.read.contains(c.x(), c.y(), c.z())) return;
-    if (out.fluid(c.x(), c.y(), c.z()))
-      fail(l.path, "damaged: site (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " + std::to_string(c.z()) +
-                       ") is both fluid and solid");
-    ++out.voxels_read;
-    if (box.contains(c.x(), c.y(), c.z())) ++out.box_solid_sites;
-  });
+  const std::size_t nx = std::size_t(out.read.hi[0] - out.read.lo[0]), ny = std::size_t(out.read.hi[1] - out.read.lo[1]);
+  auto at = [&](const vdb::Coord& c, const ReadPiece& piece) {
+    return std::size_t(c.x() + piece.shift[0] - out.read.lo[0]) +
+           nx * (std::size_t(c.y() + piece.shift[1] - out.read.lo[1]) + ny * std::size_t(c.z() + piece.shift[2] - out.read.lo[2]));
+  };
+  for (const ReadPiece& piece : readPieces(out.read, l.dims)) {
+    const bool home = piece.shift == std::array<int, 3>{0, 0, 0};  // only here are the box's own sites
+    const auto fluid = readClipped(file, l, kFluidGrid, piece.sites);
+    forEachLatticeVoxel(*fluid, dims, l.path, [&](const vdb::Coord& c) {
+      if (!piece.sites.contains(c.x(), c.y(), c.z())) return;  // a clipped leaf may keep a voxel on its edge
+      out.site_fluid[at(c, piece)] = 1;
+      ++out.voxels_read;
+      if (home && box.contains(c.x(), c.y(), c.z())) ++out.box_fluid_sites;
+    });
+    const auto solid = readClipped(file, l, kSolidGrid, piece.sites);
+    forEachLatticeVoxel(*solid, dims, l.path, [&](const vdb::Coord& c) {
+      if (!piece.sites.contains(c.x(), c.y(), c.z())) return;
+      if (out.site_fluid[at(c, piece)])
+        fail(l.path, "damaged: site (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
+                         std::to_string(c.z()) + ") is both fluid and solid");
+      ++out.voxels_read;
+      if (home && box.contains(c.x(), c.y(), c.z())) ++out.box_solid_sites;
+    });
+  }
   file.close();
   return out;
 }
@@ -145,12 +183,12 @@ LatticeLayout readLatticeLayout(const std::string& path) {
   return l;
 }
 
-LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int halo) {
+LatticeBoxSites readLatticeBox(const LatticeLayout& l, const SiteBox& box, int halo, const std::array<bool, 3>& wrap) {
   initialiseOpenVdb();
   const std::uintmax_t bytes = requireMediumFile(l.path);
   LatticeBoxSites b;
   readInChild(
-      l.path, bytes, [&] { b = boxOf(l, box, halo, bytes); }, [&](ChildWriter& out) { transferBox(out, b); },
+      l.path, bytes, [&] { b = boxOf(l, box, halo, wrap, bytes); }, [&](ChildWriter& out) { transferBox(out, b); },
       [&](ParentReader& in) { transferBox(in, b); });
   return b;
 }

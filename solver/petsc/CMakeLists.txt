@@ -1,7 +1,7 @@
 # poresph::petsc: the steady and tensor linear solves on PETSc over MPI ranks (configure with
 # -DPORESPH_WITH_PETSC=ON). Links the solver; the solver never links MPI or PETSc.
 add_library(poresph_petsc src/session.cpp src/petsc_solver.cpp src/box_split.cpp src/split_csr.cpp src/ksp_solve.cpp
-  src/box_steady.cpp)
+  src/box_steady.cpp src/box_tensor.cpp src/lattice_share.cpp)
 add_library(poresph::petsc ALIAS poresph_petsc)
 set_target_properties(poresph_petsc PROPERTIES EXPORT_NAME petsc)
 target_include_directories(poresph_petsc

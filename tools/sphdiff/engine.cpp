@@ -6,9 +6,11 @@
 #include <stdexcept>
 #include <optional>
 #include <thread>
+#include <vector>
 
 #ifdef PORESPH_WITH_PETSC
 #include "poresph/petsc_box_steady.hpp"
+#include "poresph/petsc_box_tensor.hpp"
 #include "poresph/petsc_session.hpp"
 #include "poresph/petsc_solver.hpp"
 #endif
@@ -32,8 +34,32 @@ struct Engine::Petsc {
   explicit Petsc(const std::string& options) : session(options) {}
   petsc::Session session;  // first in, last out: the solver's PETSc objects go before PetscFinalize
   petsc::PetscSolver solver;
-  std::optional<petsc::PetscSolveStats> box_stats;  // of the distributed steady solve, when it ran
+  std::optional<petsc::PetscSolveStats> box_stats;  // of the distributed solves, when they ran
+  // Adds a distributed solve's stats to box_stats: totals summed, the latest solve's the rest.
+  void absorb(const petsc::PetscSolveStats& s) {
+    if (!box_stats) {
+      box_stats = s;
+      return;
+    }
+    petsc::PetscSolveStats sum = s;
+    sum.total_iterations += box_stats->total_iterations;
+    sum.assembly_seconds += box_stats->assembly_seconds;
+    sum.setup_seconds += box_stats->setup_seconds;
+    sum.solve_seconds += box_stats->solve_seconds;
+    box_stats = sum;
+  }
 };
+
+namespace {
+// The report's "input" entry of a read per rank.
+nlohmann::json perRankInput(const std::vector<petsc::RankInput>& inputs) {
+  nlohmann::json ranks = nlohmann::json::array();
+  for (const petsc::RankInput& in : inputs)
+    ranks.push_back({{"box_lo", in.lo}, {"box_hi", in.hi}, {"fluid_sites", in.fluid_sites},
+                     {"sites_read", in.sites_read}, {"voxels_read", in.voxels_read}});
+  return {{"read", "per rank"}, {"halo_sites", 1}, {"ranks", ranks}};
+}
+}  // namespace
 #else
 struct Engine::Petsc {};
 #endif
@@ -88,16 +114,34 @@ BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& set
 #ifdef PORESPH_WITH_PETSC
   if (petsc_) {
     const petsc::BoxSteadyResult r = petsc::solveSteadyByBox(path, settings);
-    petsc_->box_stats = r.stats;
-    nlohmann::json ranks = nlohmann::json::array();
-    for (const petsc::RankInput& in : r.ranks)
-      ranks.push_back({{"box_lo", in.lo}, {"box_hi", in.hi}, {"fluid_sites", in.fluid_sites},
-                       {"sites_read", in.sites_read}, {"voxels_read", in.voxels_read}});
-    return {r.steady, {{"read", "per rank"}, {"halo_sites", 1}, {"ranks", ranks}}};
+    petsc_->absorb(r.stats);
+    return {r.steady, perRankInput(r.ranks)};
   }
 #endif
   (void)path, (void)settings;
   throw std::logic_error("steadyByBox needs --engine petsc");
+}
+
+std::string Engine::tensorBoxRefusal(const LatticeLayout& layout, const TensorSettings& settings) const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) return petsc::boxTensorRefusal(layout, settings);
+#endif
+  (void)layout, (void)settings;
+  return "--engine builtin reads the medium whole";
+}
+
+BoxTensor Engine::tensorByBox(const std::string& path, const TensorSettings& settings) const {
+#ifdef PORESPH_WITH_PETSC
+  if (petsc_) {
+    const petsc::BoxTensorResult r = petsc::solveTensorByBox(path, settings);
+    petsc_->absorb(r.stats);
+    nlohmann::json input = perRankInput(r.ranks);
+    input["halo_wrapped"] = true;
+    return {r.tensor, input};
+  }
+#endif
+  (void)path, (void)settings;
+  throw std::logic_error("tensorByBox needs --engine petsc");
 }
 
 void Engine::requireOptionsUsed() const {

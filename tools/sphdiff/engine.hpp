@@ -2,8 +2,8 @@
 // sphdiff's --engine: who runs the steady and tensor linear solves. "builtin" is the solver
 // library's own CG; "petsc" (a build configured with -DPORESPH_WITH_PETSC=ON) is poresph::petsc
 // over the MPI ranks sphdiff was started on (mpirun -np N sphdiff ...): every rank reads the
-// medium and runs the analysis, rank 0 alone prints and writes; or, for the steady solve of a
-// lattice file, each rank reads only its box of it (steadyByBox).
+// medium and runs the analysis, rank 0 alone prints and writes; or, for the steady solve and the
+// tensor of a lattice file, each rank reads only its box of it (steadyByBox, tensorByBox).
 //
 //   Engine e("petsc", "-pc_type hypre");        // MPI and PETSc up until e is destroyed
 //   settings.solver = e.solver();
@@ -16,6 +16,7 @@
 #include "poresph/lattice_box.hpp"
 #include "poresph/steady.hpp"
 #include "poresph/system_solver.hpp"
+#include "poresph/tensor.hpp"
 
 namespace poresph::sphdiff {
 
@@ -29,6 +30,12 @@ int jobSize();
 struct BoxSteady {
   SteadyResult steady;
   nlohmann::json input;  ///< the report's "input" entry: read per rank, each rank's box and sites
+};
+
+/// The distributed tensor's answer (Engine::tensorByBox).
+struct BoxTensor {
+  TensorResult tensor;
+  nlohmann::json input;  ///< its read per rank: the wrapped halo, each rank's box and sites
 };
 
 class Engine {
@@ -49,10 +56,15 @@ class Engine {
   std::string boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const;
   /// The steady solve of `path` with each rank reading only its box (petsc only; collective).
   BoxSteady steadyByBox(const std::string& path, const SteadySettings& settings) const;
+  /// The same for the tensor's cell problems: why the distributed tensor does not take these
+  /// settings, or "" (petsc only); and the tensor with each rank reading its box and a wrapped halo.
+  std::string tensorBoxRefusal(const LatticeLayout& layout, const TensorSettings& settings) const;
+  BoxTensor tensorByBox(const std::string& path, const TensorSettings& settings) const;
   /// Throws std::invalid_argument naming the PETSc options that no solve read (misspelt ones).
   void requireOptionsUsed() const;
   /// The report's "engine" entry: name, ranks, and for petsc the KSP/PC types, the DMDA split,
-  /// iterations and options (of the distributed steady solve when it ran).
+  /// iterations and options (of the distributed solves when they ran: iterations and seconds
+  /// summed over them, as over every solve of a whole read).
   nlohmann::json report() const;
 
  private:

@@ -131,11 +131,19 @@ SteadySettings steadySettings(const AnalysisSettings& s) {
   return ss;
 }
 
-// The medium's layout when its steady solve runs with each rank reading its box alone: --engine
-// petsc --steady-only without --tensor on a schema-3 lattice file the distributed solve takes
+// The tensor's settings as analyse() sets them.
+TensorSettings tensorSettings(const AnalysisSettings& s) {
+  TensorSettings ts;
+  static_cast<DiscretisationSettings&>(ts) = s.transient;
+  ts.tolerance = s.steady_tolerance;
+  return ts;
+}
+
+// The medium's layout when its steady solve (and --tensor) runs with each rank reading its box
+// alone: --engine petsc --steady-only on a schema-3 lattice file the distributed solves take
 // (with the lateral conditions set from it); nothing when the medium is to be read whole.
 std::optional<LatticeLayout> byBox(Options& o, const Engine& engine) {
-  if (o.engine != "petsc" || o.analysis.transient_estimate || o.analysis.tensor) return std::nullopt;
+  if (o.engine != "petsc" || o.analysis.transient_estimate) return std::nullopt;
   std::optional<LatticeLayout> layout;
   try {
     layout = readLatticeLayout(o.medium);
@@ -144,6 +152,7 @@ std::optional<LatticeLayout> byBox(Options& o, const Engine& engine) {
   }
   prepareBoxAnalysis(o, *layout);
   if (!engine.boxRefusal(*layout, steadySettings(o.analysis)).empty()) return std::nullopt;
+  if (o.analysis.tensor && !engine.tensorBoxRefusal(*layout, tensorSettings(o.analysis)).empty()) return std::nullopt;
   return layout;
 }
 
@@ -165,6 +174,8 @@ ParticleSet heldPlanes(const LatticeLayout& l) {
 
 int runByBox(Options& o, const Engine& engine, const LatticeLayout& l) {
   const AnalysisSettings& s = o.analysis;
+  std::optional<BoxTensor> tensor;  // first, as analyse() runs it
+  if (s.tensor) tensor = engine.tensorByBox(o.medium, tensorSettings(s));
   const BoxSteady box = engine.steadyByBox(o.medium, steadySettings(s));
   engine.requireOptionsUsed();
   if (!engine.writes()) return box.steady.connected ? kOk : kNotConnected;
@@ -180,9 +191,11 @@ int runByBox(Options& o, const Engine& engine, const LatticeLayout& l) {
   r.slab = slabFrame(m.particles, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
   reportSteadyOnly(r, box.steady, s.transient.D_e);
   r.wall_seconds = box.steady.wall_seconds;
+  if (tensor) r.tensor = tensor->tensor, r.wall_seconds += tensor->tensor.wall_seconds;
   const OutputPaths paths = outputPaths(o);
   nlohmann::json report = buildReport(o, m, r, paths);
   report["input"] = box.input;
+  if (tensor) report["input"]["tensor"] = tensor->input;
   report["engine"] = engine.report();
   poresph::writeFileAtomically(o.report, report.dump(2) + "\n");
   return finish(o, m, r);

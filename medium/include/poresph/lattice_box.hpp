@@ -21,6 +21,7 @@
 ///   poresph::LatticeLayout l = poresph::readLatticeLayout("medium.vdb");  // throws MediumError
 ///   poresph::SiteBox box{{0, 0, 0}, {l.dims[0], l.dims[1], l.dims[2] / 2}};
 ///   poresph::LatticeBoxSites b = poresph::readLatticeBox(l, box);          // halo of one site
+///   poresph::LatticeBoxSites c = poresph::readLatticeBox(l, box, 1, {true, true, true});  // wrapped
 ///   bool fluid = b.fluid(i, j, k);     // any (i, j, k) of b.read
 ///   poresph::checkPartitionCounts(l, fluid_sum_over_boxes, solid_sum_over_boxes);
 /// \endcode
@@ -65,7 +66,10 @@ struct LatticeLayout {
 /// The fluid sites of one box and its halo.
 struct LatticeBoxSites {
   SiteBox box;   ///< as asked
-  SiteBox read;  ///< the box grown by the halo, clipped to the lattice: what fluid() covers
+  /// The box grown by the halo, clipped to the lattice along the axes not wrapped: what fluid()
+  /// covers. Along a wrapped axis it runs past the faces (e.g. from -1), and a site there is the
+  /// one on the opposite side of the lattice (-1 is dims - 1).
+  SiteBox read;
   std::vector<std::uint8_t> site_fluid;  ///< over `read`, x fastest: 1 = fluid site
   std::size_t box_fluid_sites = 0, box_solid_sites = 0;  ///< inside `box` (not the halo)
   std::size_t voxels_read = 0;  ///< active voxels of both clipped grids (halo included): what the read kept
@@ -80,10 +84,13 @@ struct LatticeBoxSites {
 /// or schema 1 or 2).
 LatticeLayout readLatticeLayout(const std::string& path);
 
-/// The fluid sites of `box` and of `halo` sites around it (clipped to the lattice), read from the
-/// file of `layout` by clipping its grids. Throws MediumError for a box outside the lattice or
-/// empty, and for the faults listed in the file comment.
-LatticeBoxSites readLatticeBox(const LatticeLayout& layout, const SiteBox& box, int halo = 1);
+/// The fluid sites of `box` and of `halo` sites around it, read from the file of `layout` by
+/// clipping its grids. The halo is clipped to the lattice, except along the axes `wrap` names,
+/// where the halo beyond a face is read from the opposite side (a periodic cell's neighbours).
+/// Throws MediumError for a box outside the lattice or empty, a wrapped halo wider than the
+/// lattice, and for the faults listed in the file comment.
+LatticeBoxSites readLatticeBox(const LatticeLayout& layout, const SiteBox& box, int halo = 1,
+                               const std::array<bool, 3>& wrap = {false, false, false});
 
 /// Throws MediumError ("damaged or truncated") unless the fluid and solid sites of a partition of
 /// the lattice into boxes (each box's box_fluid_sites and box_solid_sites, summed) are the file's counts.

@@ -61,6 +61,10 @@ struct TensorResult {
 
 TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& settings = {});
 
+/// Throws std::invalid_argument (one line) for settings solveTensor refuses (D_e, h_factor,
+/// tolerance in (0, 1), max_iterations >= 0), before any particle is read.
+void validateTensorSettings(const TensorSettings& settings);
+
 /// D_free: the SPH operator's diffusivity on the solid-free dx lattice of `dim` dimensions
 /// (1/2 sum over the stencil of w r_a^2), which tends to D_e as h / dx grows [m^2/s].
 double freeLatticeDiffusivity(int dim, double dx, double D_e, double h);

@@ -33,18 +33,11 @@
 #include <vector>
 
 #include "poresph/lattice_box.hpp"
+#include "poresph/petsc_rank_input.hpp"
 #include "poresph/petsc_solver.hpp"
 #include "poresph/steady.hpp"
 
 namespace poresph::petsc {
-
-/// One rank's share of the input.
-struct RankInput {
-  std::array<int, 3> lo{0, 0, 0}, hi{0, 0, 0};  ///< its box of lattice sites [lo, hi)
-  long long fluid_sites = 0;                    ///< fluid sites in its box: its matrix rows
-  long long voxels_read = 0;                    ///< active voxels its read kept (box and halo, both grids)
-  long long sites_read = 0;                     ///< lattice sites of the box and halo it read
-};
 
 struct BoxSteadyResult {
   SteadyResult steady;  ///< as solveSteady gives it (connectivity_seconds: the reads)

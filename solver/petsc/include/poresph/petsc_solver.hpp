@@ -50,7 +50,7 @@ class PetscSolver final : public SystemSolver {
   /// Throws std::invalid_argument for an operator that is not the lattice one (off-lattice sets,
   /// h > dx), a box PETSc cannot split over the ranks, or PETSc options it refuses;
   /// std::runtime_error for other PETSc errors.
-  SystemSolve solve(const detail::Operator& op, double shift, const double* f, double* x, double tolerance,
+  SystemSolve solve(const poresph::detail::Operator& op, double shift, const double* f, double* x, double tolerance,
                     int max_iterations) const override;
   const PetscSolveStats& stats() const;
 
