@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "lattice_file.hpp"
 #include "lattice_media.hpp"
 #include "mpi_test_main.hpp"
 #include "poresph/discretisation.hpp"
@@ -50,41 +51,11 @@ fs::path tmp(const std::string& name) {
   return fs::path(PORESPH_TEST_TMPDIR) / ("box_np" + std::to_string(session->size()) + "_" + name + ".vdb");
 }
 
-// The medium as mkmedium writes it: the pores that reach neither end (with the connectivity of
-// `fill`, i.e. its wrapped axes) made solid, flood_filled set, `periodic` the file's flag. Rank 0
-// writes; every rank returns once the file is there.
+// The medium as mkmedium writes it (lattice_file.hpp), closed pores made solid unless not flood_filled.
 fs::path writeFilled(const std::string& name, int dim, std::array<int, 3> n, int axis, const SolidFn& solid,
                      const poresph::SteadySettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
   const fs::path path = tmp(name);
-  if (session->rank() == 0) {
-    poresph::Medium m;
-    if (dim == 2) n[2] = 1;
-    m.solid = poresph::openMask(n, kDx);
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i)
-          if (solid(i, j, k)) m.solid.solid[m.solid.index(i, j, k)] = 1;
-    m.particles = poresph::particlesFromMask(m.solid, dim, axis);
-    if (flood_filled) {
-      const poresph::Discretisation d(m.particles, fill);
-      for (std::size_t q = 0; q < m.particles.size(); ++q)
-        if (m.particles.kind[q] == poresph::Kind::Fluid && !d.connectivity().open[q]) {
-          int c[3] = {0, 0, 0};
-          for (int a = 0; a < dim; ++a) c[a] = int(std::floor(m.particles.position[q][std::size_t(a)] / kDx));
-          m.solid.solid[m.solid.index(c[0], c[1], c[2])] = 1;
-        }
-      m.particles = poresph::particlesFromMask(m.solid, dim, axis);
-    }
-    m.particles.periodic = periodic;
-    std::size_t pore = 0;
-    for (auto v : m.solid.solid) pore += v == 0;
-    m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
-    m.info.flood_filled = flood_filled;
-    m.info.generator = "test_petsc_box_steady";
-    m.info.generator_params = "{\"h_factor\": 1}";
-    poresph::writeMedium(path.string(), m);
-  }
-  MPI_Barrier(PETSC_COMM_WORLD);
+  poresph::test::writeLatticeFile(path, dim, n, axis, solid, flood_filled ? &fill : nullptr, periodic);
   return path;
 }
 
