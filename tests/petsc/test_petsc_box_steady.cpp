@@ -169,23 +169,6 @@ TEST(BoxSteady, EachRankReadsExactlyItsBoxAndHalo) {
   EXPECT_THROW(poresph::checkPartitionCounts(l, l.fluid_site_count - 1, l.solid_site_count), poresph::MediumError);
 }
 
-// Throws E on every rank with the same one-line message, containing `part`.
-template <class E, class Fn>
-void expectRefusedAlike(Fn&& fn, const std::string& part) {
-  std::string what;
-  try {
-    fn();
-    ADD_FAILURE() << "not refused: " << part;
-  } catch (const E& e) {
-    what = e.what();
-  }
-  EXPECT_NE(what.find(part), std::string::npos) << what;
-  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  int len = int(what.size()), all = 0;
-  MPI_Allreduce(&len, &all, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
-  EXPECT_EQ(len, all) << "the same message on every rank: " << what;
-}
-
 TEST(BoxSteady, RefusesWhatItDoesNotTake) {
   const auto walls = steady({false, false, false}, {false, false, false});
   // A point list: not a lattice medium (volumes other than dx^3 keep a set off the mask).
@@ -199,21 +182,21 @@ TEST(BoxSteady, RefusesWhatItDoesNotTake) {
     poresph::writeMedium(points.string(), m);
   }
   MPI_Barrier(PETSC_COMM_WORLD);
-  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(points.string(), walls); },
+  poresph::test::expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(points.string(), walls); },
                                            "not a lattice medium");
-  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(tmp("absent").string(), walls); },
+  poresph::test::expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(tmp("absent").string(), walls); },
                                            "absent");
   const fs::path unfilled = writeFilled("unfilled", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false}, false);
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(unfilled.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(unfilled.string(), walls); },
                                             "not flood-filled");
   const auto wrapped = steady({true, true, false}, {false, false, false});
   const fs::path periodic = writeFilled("refuse_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), walls); },
                                             "may close pores");
   EXPECT_EQ(poresph::petsc::boxSteadyRefusal(poresph::readLatticeLayout(periodic.string()), wrapped), "");
   auto wide = walls;
   wide.h_factor = 1.3;
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), wide); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), wide); },
                                             "h <= dx");
 }
 
@@ -222,7 +205,7 @@ TEST(BoxSteady, ABoxThatCannotBeSplitIsRefusedOnEveryRank) {
   const auto walls = steady({false, false, false}, {false, false, false});
   const fs::path f = writeFilled("one_site", 3, {1, 1, 1}, 2, [](int, int, int) { return false; }, walls,
                                  {false, false, false});
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(f.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(f.string(), walls); },
                                             "cannot be split");
 }
 

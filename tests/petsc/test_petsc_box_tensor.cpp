@@ -178,43 +178,26 @@ TEST(BoxTensor, EachRankReadsItsBoxAndAHaloWrappedAcrossEveryFace) {
   EXPECT_THROW(poresph::readLatticeBox(l, own, 13, kEvery), poresph::MediumError);  // wider than x's 12 sites
 }
 
-// Throws E on every rank with the same one-line message, containing `part`.
-template <class E, class Fn>
-void expectRefusedAlike(Fn&& fn, const std::string& part) {
-  std::string what;
-  try {
-    fn();
-    ADD_FAILURE() << "not refused: " << part;
-  } catch (const E& e) {
-    what = e.what();
-  }
-  EXPECT_NE(what.find(part), std::string::npos) << what;
-  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  int len = int(what.size()), all = 0;
-  MPI_Allreduce(&len, &all, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
-  EXPECT_EQ(len, all) << "the same message on every rank: " << what;
-}
-
 TEST(BoxTensor, RefusesWhatItDoesNotTake) {
   const fs::path f = writeCell("refuse", 3, {10, 9, 12}, 2, speckle);
   const poresph::LatticeLayout l = poresph::readLatticeLayout(f.string());
   EXPECT_EQ(poresph::petsc::boxTensorRefusal(l, tensorSettings()), "");
   auto wide = tensorSettings();
   wide.h_factor = 1.3;
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), wide); }, "h <= dx");
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), wide); }, "h <= dx");
   auto general = tensorSettings();
   general.general_path = true;
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), general); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), general); },
                                             "general_path");
   auto loose = tensorSettings();
   loose.tolerance = 1.0;
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), loose); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(f.string(), loose); },
                                             "tensor tolerance");
-  expectRefusedAlike<poresph::MediumError>(
+  poresph::test::expectRefusedAlike<poresph::MediumError>(
       [&] { poresph::petsc::solveTensorByBox((fs::path(PORESPH_TEST_TMPDIR) / "absent.vdb").string(), tensorSettings()); },
       "absent");
   const fs::path solid = writeCell("all_solid", 3, {4, 4, 6}, 2, [](int, int, int) { return true; });
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(solid.string(), tensorSettings()); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveTensorByBox(solid.string(), tensorSettings()); },
                                             "no fluid sites");
 }
 

@@ -1,10 +1,13 @@
 // sphdiff --engine petsc end to end, under mpirun -np 1 and 2 (a PETSc build): the report's tau
-// equals the built-in engine's within 1e-6 and records the engine; bad PETSc options, a box that
+// (and --tensor's d_p) equals the built-in engine's within 1e-6 and records the engine and, for a
+// lattice file read per rank, each rank's read; bad PETSc options, a box that
 // cannot be split, a build without PETSc and the built-in engine under mpirun -np 2 each give
 // exit 2 on every rank, one "sphdiff:" line (from rank 0) and no report; -options_left turns the
 // refusal of an unused option into PETSc's list of it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -52,10 +55,11 @@ RunResult sphdiff(const fs::path& dir, int np, const std::string& args) {
 
 bool haveMpirun() { return std::string(MPIEXEC).size() > 0; }
 
-// 12 x 10 x 16 sites of 0.1 mm, gradient along z, periodic lateral geometry: a pseudo-random
-// speckle (dead ends) and a sealed one-site pore, written as mkmedium would with --keep-closed;
-// filled: the pore made solid and flood_filled set, as mkmedium writes by default.
-void writeSpeckle(const fs::path& path, bool filled = false) {
+// 12 x 10 x 16 sites of 0.1 mm, gradient along z, periodic lateral geometry (or along every
+// axis): a pseudo-random speckle (dead ends) and a sealed one-site pore, written as mkmedium
+// would with --keep-closed; filled: the pore made solid and flood_filled set, as mkmedium writes
+// by default.
+void writeSpeckle(const fs::path& path, bool filled = false, std::array<bool, 3> periodic = {true, true, false}) {
   poresph::Medium m;
   m.solid = poresph::openMask({12, 10, 16}, 1e-4);
   for (int k = 0; k < 16; ++k)
@@ -67,7 +71,7 @@ void writeSpeckle(const fs::path& path, bool filled = false) {
         if (solid) m.solid.solid[m.solid.index(i, j, k)] = 1;
       }
   m.particles = poresph::particlesFromMask(m.solid, 3, 2);
-  m.particles.periodic = {true, true, false};
+  m.particles.periodic = periodic;
   std::size_t pore = 0;
   for (auto s : m.solid.solid) pore += s == 0;
   m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
@@ -153,6 +157,68 @@ TEST(SphdiffEngine, AFloodFilledLatticeFileIsReadByBoxOnEachRank) {
                                           (dir / "w.json").string());
   ASSERT_EQ(w.status, 0) << w.err;
   EXPECT_EQ(nlohmann::json::parse(slurp(dir / "w.json"))["input"]["read"], "whole");
+}
+
+TEST(SphdiffEngine, TheTensorOfALatticeFileIsReadByBoxOnEachRank) {
+  const fs::path dir = freshDir("box_tensor");
+  writeSpeckle(dir / "m.vdb", true, {true, true, true});
+  const std::string m = (dir / "m.vdb").string();
+  const RunResult b = sphdiff(dir, 0, m + " --steady-only --tensor --threads 1 --report " + (dir / "b.json").string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  const nlohmann::json jb = nlohmann::json::parse(slurp(dir / "b.json"));
+  EXPECT_EQ(jb["input"]["read"], "whole");
+  const nlohmann::json& tb = jb["tensor"];
+  double norm = 0.0;
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k) norm = std::max(norm, std::abs(tb["d_p"][i][k].get<double>()));
+  ASSERT_GT(norm, 0.05);
+  // The tensor equals the built-in one; the report names the engine and each rank's read.
+  auto expectSameTensor = [&](const nlohmann::json& j, const std::string& what) {
+    for (int i = 0; i < 3; ++i) {
+      for (int k = 0; k < 3; ++k)
+        EXPECT_NEAR(j["tensor"]["d_p"][i][k].get<double>(), tb["d_p"][i][k].get<double>(), 1e-6 * norm) << what;
+      EXPECT_NEAR(j["tensor"]["principal_tau"][i].get<double>() / tb["principal_tau"][i].get<double>() - 1.0, 0.0, 1e-6)
+          << what;
+    }
+    EXPECT_NEAR(j["tau"].get<double>() / jb["tau"].get<double>() - 1.0, 0.0, 1e-6) << what;
+  };
+  for (int np : {1, 2}) {
+    const std::string report = (dir / ("p" + std::to_string(np) + ".json")).string();
+    const RunResult p = sphdiff(dir, np, m + " --steady-only --tensor --engine petsc --report " + report);
+    ASSERT_EQ(p.status, 0) << p.err;
+    EXPECT_EQ(linesStarting(p.out, "  tensor (periodic cell"), 1) << "one summary, from rank 0:\n" << p.out;
+    const nlohmann::json j = nlohmann::json::parse(slurp(report));
+    expectSameTensor(j, "np " + std::to_string(np));
+    EXPECT_EQ(j["engine"]["name"], "petsc");
+    EXPECT_EQ(j["engine"]["ranks"], np);
+    EXPECT_EQ(j["engine"]["unknowns"], j["n_fluid"]);
+    int iterations = j["steady"]["iterations"].get<int>();
+    for (const auto& n : j["tensor"]["cg_iterations"]) iterations += n.get<int>();
+    EXPECT_EQ(j["engine"]["iterations_total"], iterations) << "the steady solve and the three cell solves";
+    EXPECT_EQ(j["input"]["read"], "per rank");
+    const nlohmann::json& in = j["input"]["tensor"];
+    EXPECT_EQ(in["read"], "per rank");
+    EXPECT_EQ(in["halo_wrapped"], true);
+    ASSERT_EQ(in["ranks"].size(), std::size_t(np));
+    long long fluid = 0;
+    for (const auto& r : in["ranks"]) {
+      fluid += r["fluid_sites"].get<long long>();
+      // Its box grown by one site across every face, the halo past a face from the opposite side.
+      long long grown = 1;
+      for (int a = 0; a < 3; ++a) grown *= r["box_hi"][a].get<long long>() - r["box_lo"][a].get<long long>() + 2;
+      EXPECT_EQ(r["sites_read"].get<long long>(), grown);
+    }
+    EXPECT_EQ(fluid, j["n_fluid"].get<long long>());
+  }
+  // Where the steady solve reads whole (walls on a periodic file may close pores), so does the tensor.
+  const RunResult w = sphdiff(dir, 2, m + " --steady-only --tensor --engine petsc --lateral walls --report " +
+                                          (dir / "w.json").string());
+  ASSERT_EQ(w.status, 0) << w.err;
+  const nlohmann::json jw = nlohmann::json::parse(slurp(dir / "w.json"));
+  EXPECT_EQ(jw["input"]["read"], "whole");
+  for (int i = 0; i < 3; ++i)
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(jw["tensor"]["d_p"][i][k].get<double>(), tb["d_p"][i][k].get<double>(), 1e-6 * norm);
 }
 
 TEST(SphdiffEngine, ALatticeFileWhoseBoxCannotBeSplitExitsTwoWithOneLine) {

@@ -6,6 +6,11 @@
 //       timed; builtin=1 first runs the built-in solver in the same process (on one rank) for the
 //       wall and CPU time ratios and the tau difference. Prints iterations, the phases' wall times, CPU time, peak
 //       resident memory per rank (max over ranks) and per open particle per rank.
+//   mpirun -np 2 bench_petsc tensor=medium.vdb read=box|whole|builtin [tol=1e-10] [threads=1]
+//       The tensor of a lattice medium file: box = solveTensorByBox (each rank reads its box and a
+//       wrapped halo), whole = every rank reads the file and runs solveTensor on PetscSolver,
+//       builtin = solveTensor's own CG (one rank). Prints d_p, principal tau, iterations, wall
+//       time and each rank's peak resident memory (of the process; the forked reader's is not in it).
 #include <mpi.h>
 
 #include <algorithm>
@@ -13,11 +18,15 @@
 #include <cstdio>
 #include <exception>
 #include <string>
+#include <vector>
 
 #include "bench_common.hpp"
+#include "poresph/medium_file.hpp"
+#include "poresph/petsc_box_tensor.hpp"
 #include "poresph/petsc_session.hpp"
 #include "poresph/petsc_solver.hpp"
 #include "poresph/steady.hpp"
+#include "poresph/tensor.hpp"
 
 using namespace bench;
 
@@ -29,7 +38,51 @@ double maxOverRanks(double v) {
   return m;
 }
 
+// The tensor of a medium file, read per rank, whole, or by the built-in solver.
+int runTensor(const Args& a, const poresph::petsc::Session& session) {
+  const std::string path = a.at("tensor");
+  const auto read = a.find("read");
+  const std::string how = read == a.end() ? "box" : read->second;
+  if (how != "box" && how != "whole" && how != "builtin")
+    throw std::invalid_argument("read must be box, whole or builtin, not " + how);
+  if (how == "builtin" && session.size() != 1) throw std::invalid_argument("read=builtin runs on one rank: -np 1");
+  poresph::TensorSettings s;
+  s.threads = int(get(a, "threads", 1));
+  s.tolerance = get(a, "tol", s.tolerance);
+  poresph::petsc::PetscSolver solver;
+  MPI_Barrier(MPI_COMM_WORLD);
+  const auto t0 = Clock::now();
+  poresph::TensorResult t;
+  int iterations = 0;
+  if (how == "box") {
+    const poresph::petsc::BoxTensorResult r = poresph::petsc::solveTensorByBox(path, s);
+    t = r.tensor;
+    iterations = r.stats.total_iterations;
+  } else {
+    const poresph::Medium m = poresph::readMedium(path);
+    if (how == "whole") s.solver = &solver;
+    t = poresph::solveTensor(m.particles, s);
+    iterations = t.iterations[0] + t.iterations[1] + t.iterations[2];
+  }
+  const double wall = maxOverRanks(seconds(t0));
+  const double rss = peakRssBytes();
+  std::vector<double> all(std::size_t(session.size()), 0.0);
+  MPI_Gather(&rss, 1, MPI_DOUBLE, all.data(), 1, MPI_DOUBLE, 0, MPI_COMM_WORLD);
+  if (session.rank() != 0) return 0;
+  std::printf("tensor %s read=%s ranks=%d tol %g: %d iterations, wall %.3f s, peak RSS per rank", path.c_str(),
+              how.c_str(), session.size(), s.tolerance, iterations, wall);
+  for (double v : all) std::printf(" %.1f", v / 1e6);
+  std::printf(" MB\n  d_p");
+  for (int b = 0; b < t.dim; ++b)
+    for (int c = 0; c < t.dim; ++c) std::printf(" %.12g", t.d_p[std::size_t(b)][std::size_t(c)]);
+  std::printf("\n  principal tau");
+  for (int k = 0; k < t.dim; ++k) std::printf(" %.12g", t.principal_tau[std::size_t(k)]);
+  std::printf(", porosity %.6f\n", t.porosity);
+  return 0;
+}
+
 int run(const Args& a, const poresph::petsc::Session& session) {
+  if (a.count("tensor") > 0) return runTensor(a, session);
   const int n = int(get(a, "sites", 128)), nz = int(get(a, "sites_z", n));
   const bool lead = session.rank() == 0;
   const auto set = porousColumn(n, n, nz, 0.45, 7);

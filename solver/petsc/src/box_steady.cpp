@@ -10,7 +10,6 @@
 #include <string>
 #include <vector>
 
-#include "collective.hpp"
 #include "ksp_solve.hpp"
 #include "lattice_share.hpp"
 #include "petsc_error.hpp"
@@ -19,7 +18,6 @@
 namespace poresph::petsc {
 
 using detail::check;
-using detail::collectively;
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -56,10 +54,9 @@ BoxSteadyResult solveSteadyByBox(const std::string& path, const SteadySettings& 
   const auto start = Clock::now();
   validateSteadySettings(s);
   BoxSteadyResult out;
-  out.layout = collectively([&] { return readLatticeLayout(path); });
+  out.layout = detail::acceptedLayout(path, [&](const LatticeLayout& layout) { return boxSteadyRefusal(layout, s); });
   const LatticeLayout& l = out.layout;
   const ParticleSet& p = l.frame;
-  if (const std::string why = boxSteadyRefusal(l, s); !why.empty()) throw std::invalid_argument(why + ": read the medium whole");
 
   // The halo is clipped: couplings across a wrapped face come from the DMDA's periodic ghosts.
   detail::LatticeShare sh(l, {s.wrap, s.mirror, p.axis}, s.h_factor * p.dx, s.D_e);
@@ -96,7 +93,7 @@ BoxSteadyResult solveSteadyByBox(const std::string& path, const SteadySettings& 
   SystemSolve solved;
   {
     detail::KspSolve ksp(sh.A, out.stats);
-    const PetscInt max_it = PetscInt(s.max_iterations > 0 ? s.max_iterations : 1000);  // the lattice path's default
+    const PetscInt max_it = detail::latticeMaxIterations(s.max_iterations);
     solved = ksp.solve(sh.b, sh.x, s.tolerance, max_it, out.stats);
   }
   r.iterations = solved.iterations;

@@ -9,7 +9,6 @@
 #include <string>
 #include <vector>
 
-#include "collective.hpp"
 #include "ksp_solve.hpp"
 #include "lattice_share.hpp"
 #include "petsc_error.hpp"
@@ -18,7 +17,6 @@
 namespace poresph::petsc {
 
 using detail::check;
-using detail::collectively;
 
 namespace {
 using Clock = std::chrono::steady_clock;
@@ -36,10 +34,9 @@ BoxTensorResult solveTensorByBox(const std::string& path, const TensorSettings& 
   const auto start = Clock::now();
   validateTensorSettings(s);
   BoxTensorResult out;
-  out.layout = collectively([&] { return readLatticeLayout(path); });
+  out.layout = detail::acceptedLayout(path, [&](const LatticeLayout& layout) { return boxTensorRefusal(layout, s); });
   const LatticeLayout& l = out.layout;
   const ParticleSet& p = l.frame;
-  if (const std::string why = boxTensorRefusal(l, s); !why.empty()) throw std::invalid_argument(why + ": read the medium whole");
 
   // The cell: every axis wrapped, no held layers; the halo read across the faces.
   const std::array<bool, 3> every{true, true, p.dim == 3};
@@ -67,7 +64,7 @@ BoxTensorResult solveTensorByBox(const std::string& path, const TensorSettings& 
   out.stats.assembly_seconds = since(t_assembly);
 
   detail::KspSolve ksp(sh.A, out.stats);
-  const PetscInt max_it = PetscInt(s.max_iterations > 0 ? s.max_iterations : 1000);  // the lattice path's default
+  const PetscInt max_it = detail::latticeMaxIterations(s.max_iterations);
   for (int a = 0; a < p.dim; ++a) {
     PetscScalar* bv = nullptr;
     check(VecGetArray(sh.b, &bv), "VecGetArray");

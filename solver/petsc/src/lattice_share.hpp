@@ -6,6 +6,7 @@
 // lattice path's K (METHOD.md's 26-neighbour stencil, lattice_detect.hpp's weights) and the pair
 // moments of a solution. No rank holds more than its box and halo. Collective where marked.
 //
+//   LatticeLayout layout = acceptedLayout(path, [&](const LatticeLayout& l) { return refusal(l, s); });
 //   LatticeShare sh(layout, {wrap, mirror, held_axis}, h, D_e);
 //   sh.read(wrap, stats);                                   // collective; sh.inputs, sh.fluid_total
 //   sh.numberRows();                                        // collective
@@ -16,9 +17,12 @@
 
 #include <array>
 #include <functional>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "box_split.hpp"
+#include "collective.hpp"
 #include "poresph/lattice_box.hpp"
 #include "poresph/petsc_rank_input.hpp"
 #include "poresph/petsc_solver.hpp"
@@ -50,6 +54,14 @@ struct PairEnd {
   Reach kind;
   const LatticeOffset& offset;
 };
+
+/// Collective: the metadata of `path` (MediumError alike on every rank), or std::invalid_argument
+/// "<why>: read the medium whole" when refusal(layout) gives a reason (every rank alike).
+template <class Refusal>
+LatticeLayout acceptedLayout(const std::string& path, Refusal&& refusal);
+
+/// The CG iteration cap: `given`, or the lattice path's default when 0.
+inline PetscInt latticeMaxIterations(int given) { return PetscInt(given > 0 ? given : 1000); }
 
 class LatticeShare {
  public:
@@ -110,5 +122,12 @@ class LatticeShare {
   PetscInt first = 0;
   SplitCsr csr;                                   // A's storage
 };
+
+template <class Refusal>
+LatticeLayout acceptedLayout(const std::string& path, Refusal&& refusal) {
+  LatticeLayout l = collectively([&] { return readLatticeLayout(path); });
+  if (const std::string why = refusal(l); !why.empty()) throw std::invalid_argument(why + ": read the medium whole");
+  return l;
+}
 
 }  // namespace poresph::petsc::detail
