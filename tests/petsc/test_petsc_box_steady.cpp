@@ -74,15 +74,7 @@ void expectSameTau(const fs::path& file, const poresph::SteadySettings& s, const
   for (int b = 0; b < m.particles.dim; ++b)
     EXPECT_NEAR(r.flux_direction[std::size_t(b)], builtin.flux_direction[std::size_t(b)], kAgree) << what << " " << b;
   EXPECT_LE(r.residual, s.tolerance) << what;
-  EXPECT_EQ(box.stats.ranks, session->size());
-  EXPECT_EQ(box.stats.ksp_type, "cg");
-  EXPECT_EQ(box.stats.pc_type, "hypre");
-  // Every rank's rows are its box's fluid sites; together the file's.
-  ASSERT_EQ(box.ranks.size(), std::size_t(session->size()));
-  long long rows = 0;
-  for (const poresph::petsc::RankInput& in : box.ranks) rows += in.fluid_sites;
-  EXPECT_EQ(rows, box.layout.fluid_site_count) << what;
-  EXPECT_EQ(box.stats.unknowns, rows);
+  poresph::test::expectEveryRankReadItsRows(box.stats, box.ranks, box.layout, what);
 }
 
 TEST(BoxSteady, DeadEndsBetweenWallsAndMirrors) {

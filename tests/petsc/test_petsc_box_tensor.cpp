@@ -94,15 +94,7 @@ poresph::petsc::BoxTensorResult expectSameAsWholeReads(const fs::path& file, con
   for (int a = 0; a < box.tensor.dim; ++a) EXPECT_LE(box.tensor.residual[std::size_t(a)], s.tolerance) << what;
   // One matrix and one set-up for the axes: the stats count every solve on it.
   EXPECT_EQ(box.stats.total_iterations, box.tensor.iterations[0] + box.tensor.iterations[1] + box.tensor.iterations[2]);
-  EXPECT_EQ(box.stats.ranks, session->size());
-  EXPECT_EQ(box.stats.ksp_type, "cg");
-  EXPECT_EQ(box.stats.pc_type, "hypre");
-  // Every fluid site is a row, closed pores too.
-  EXPECT_EQ(box.ranks.size(), std::size_t(session->size()));
-  long long rows = 0;
-  for (const poresph::petsc::RankInput& in : box.ranks) rows += in.fluid_sites;
-  EXPECT_EQ(rows, box.layout.fluid_site_count) << what;
-  EXPECT_EQ(box.stats.unknowns, rows);
+  poresph::test::expectEveryRankReadItsRows(box.stats, box.ranks, box.layout, what);  // closed pores too
   return box;
 }
 
