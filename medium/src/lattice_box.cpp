@@ -1,12 +1,14 @@
 // readLatticeLayout / readLatticeBox (lattice_box.hpp): the metadata section shared with readMedium
 // (medium_header.hpp), then the two mask grids clipped to one box by OpenVDB's partial read (one
-// read per piece of a halo wrapped across the lattice's faces).
+// read per piece of a halo wrapped across the lattice's faces that the box does not already hold).
 #include "poresph/lattice_box.hpp"
 
 #include <openvdb/openvdb.h>
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
+#include <vector>
 
 #include "medium_header.hpp"
 
@@ -94,28 +96,37 @@ LatticeLayout layoutOf(const std::string& path) {
   return l;
 }
 
-// One piece of a box's read: the lattice sites `sites`, which lie `shift` sites from where the
-// read holds them (a wrapped halo's image across the faces; 0 for the box and its clipped halo).
-struct ReadPiece {
-  SiteBox sites;
-  std::array<int, 3> shift{0, 0, 0};
+// Along one axis, a span of a box's read (read coordinates [lo, hi)) and where its sites lie in
+// the lattice (read = lattice + shift): the span inside the lattice (shift 0) and, along a wrapped
+// axis, the spans past either face, taken from the other end. A span past a face whose sites the
+// span inside already holds (a box across the whole axis) is copied from it, not read again.
+struct ReadSpan {
+  int lo, hi, shift;
+  bool copied;
 };
 
-// The pieces that cover `read`: per axis the span inside the lattice and, along a wrapped axis,
-// the spans past either face, taken from the other end.
-std::vector<ReadPiece> readPieces(const SiteBox& read, const std::array<int, 3>& dims) {
-  std::array<std::vector<std::array<int, 3>>, 3> spans;  // per axis {lo, hi, shift}
+std::array<std::vector<ReadSpan>, 3> readSpans(const SiteBox& read, const std::array<int, 3>& dims) {
+  std::array<std::vector<ReadSpan>, 3> spans;
   for (std::size_t a = 0; a < 3; ++a) {
     const int n = dims[a], lo = read.lo[a], hi = read.hi[a];
-    spans[a].push_back({std::max(0, lo), std::min(n, hi), 0});
-    if (lo < 0) spans[a].push_back({lo + n, n, -n});
-    if (hi > n) spans[a].push_back({0, hi - n, n});
+    const ReadSpan inside{std::max(0, lo), std::min(n, hi), 0, false};
+    spans[a].push_back(inside);
+    auto held = [&](int from, int to) { return from >= inside.lo && to <= inside.hi; };  // lattice [from, to)
+    if (lo < 0) spans[a].push_back({lo, 0, -n, held(lo + n, n)});
+    if (hi > n) spans[a].push_back({n, hi, n, held(0, hi - n)});
   }
-  std::vector<ReadPiece> pieces;
-  for (const auto& z : spans[2])
-    for (const auto& y : spans[1])
-      for (const auto& x : spans[0])
-        pieces.push_back({{{x[0], y[0], z[0]}, {x[1], y[1], z[1]}}, {x[2], y[2], z[2]}});
+  return spans;
+}
+
+// The lattice boxes to read, each with its shift: every product of spans not copied.
+std::vector<std::pair<SiteBox, std::array<int, 3>>> readPieces(const std::array<std::vector<ReadSpan>, 3>& spans) {
+  std::vector<std::pair<SiteBox, std::array<int, 3>>> pieces;
+  for (const ReadSpan& z : spans[2])
+    for (const ReadSpan& y : spans[1])
+      for (const ReadSpan& x : spans[0])
+        if (!x.copied && !y.copied && !z.copied)
+          pieces.push_back({{{x.lo - x.shift, y.lo - y.shift, z.lo - z.shift}, {x.hi - x.shift, y.hi - y.shift, z.hi - z.shift}},
+                            {x.shift, y.shift, z.shift}});
   return pieces;
 }
 
@@ -143,30 +154,43 @@ LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, cons
   vdb::io::File file(l.path);
   openFile(file, l.path);
   const vdb::Vec3i dims(l.dims[0], l.dims[1], l.dims[2]);
-  const std::size_t nx = std::size_t(out.read.hi[0] - out.read.lo[0]), ny = std::size_t(out.read.hi[1] - out.read.lo[1]);
-  auto at = [&](const vdb::Coord& c, const ReadPiece& piece) {
-    return std::size_t(c.x() + piece.shift[0] - out.read.lo[0]) +
-           nx * (std::size_t(c.y() + piece.shift[1] - out.read.lo[1]) + ny * std::size_t(c.z() + piece.shift[2] - out.read.lo[2]));
-  };
-  for (const ReadPiece& piece : readPieces(out.read, l.dims)) {
-    const bool home = piece.shift == std::array<int, 3>{0, 0, 0};  // only here are the box's own sites
-    const auto fluid = readClipped(file, l, kFluidGrid, piece.sites);
+  const std::array<std::vector<ReadSpan>, 3> spans = readSpans(out.read, l.dims);
+  for (const auto& piece : readPieces(spans)) {
+    const SiteBox& sites = piece.first;
+    const std::array<int, 3>& shift = piece.second;
+    const bool home = shift == std::array<int, 3>{0, 0, 0};  // only here are the box's own sites
+    auto at = [&](const vdb::Coord& c) {
+      return out.index(c.x() + shift[0], c.y() + shift[1], c.z() + shift[2]);
+    };
+    const auto fluid = readClipped(file, l, kFluidGrid, sites);
     forEachLatticeVoxel(*fluid, dims, l.path, [&](const vdb::Coord& c) {
-      if (!piece.sites.contains(c.x(), c.y(), c.z())) return;  // a clipped leaf may keep a voxel on its edge
-      out.site_fluid[at(c, piece)] = 1;
+      if (!sites.contains(c.x(), c.y(), c.z())) return;  // a clipped leaf may keep a voxel on its edge
+      out.site_fluid[at(c)] = 1;
       ++out.voxels_read;
       if (home && box.contains(c.x(), c.y(), c.z())) ++out.box_fluid_sites;
     });
-    const auto solid = readClipped(file, l, kSolidGrid, piece.sites);
+    const auto solid = readClipped(file, l, kSolidGrid, sites);
     forEachLatticeVoxel(*solid, dims, l.path, [&](const vdb::Coord& c) {
-      if (!piece.sites.contains(c.x(), c.y(), c.z())) return;
-      if (out.site_fluid[at(c, piece)])
+      if (!sites.contains(c.x(), c.y(), c.z())) return;
+      if (out.site_fluid[at(c)])
         fail(l.path, "damaged: site (" + std::to_string(c.x()) + ", " + std::to_string(c.y()) + ", " +
                          std::to_string(c.z()) + ") is both fluid and solid");
       ++out.voxels_read;
       if (home && box.contains(c.x(), c.y(), c.z())) ++out.box_solid_sites;
     });
   }
+  // The copied spans, from the sites read: along each axis a copied span's sites are those at
+  // (read coordinate - shift) inside the lattice, which no copied span holds.
+  for (int k = out.read.lo[2]; k < out.read.hi[2]; ++k)
+    for (int j = out.read.lo[1]; j < out.read.hi[1]; ++j)
+      for (int i = out.read.lo[0]; i < out.read.hi[0]; ++i) {
+        std::array<int, 3> from{i, j, k};
+        bool copied = false;
+        for (std::size_t a = 0; a < 3; ++a)
+          for (const ReadSpan& span : spans[a])
+            if (span.copied && from[a] >= span.lo && from[a] < span.hi) from[a] -= span.shift, copied = true;
+        if (copied) out.site_fluid[out.index(i, j, k)] = out.site_fluid[out.index(from[0], from[1], from[2])];
+      }
   file.close();
   return out;
 }

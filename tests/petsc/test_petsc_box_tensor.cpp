@@ -141,28 +141,40 @@ TEST(BoxTensor, EachRankReadsItsBoxAndAHaloWrappedAcrossEveryFace) {
   const poresph::LatticeLayout l = poresph::readLatticeLayout(f.string());
   const poresph::petsc::BoxTensorResult box = poresph::petsc::solveTensorByBox(f.string(), tensorSettings());
   const poresph::petsc::RankInput& mine = box.ranks[std::size_t(session->rank())];
-  // The box grown by one site along every axis, none clipped.
-  std::size_t grown = 1;
-  for (int a = 0; a < 3; ++a) grown *= std::size_t(mine.hi[std::size_t(a)] - mine.lo[std::size_t(a)] + 2);
-  EXPECT_EQ(std::size_t(mine.sites_read), grown);
-  if (session->size() > 1) EXPECT_LT(std::size_t(mine.sites_read), l.sites());
-  // Every site read is fluid or solid: the voxels kept are the grown box's sites.
-  EXPECT_EQ(std::size_t(mine.voxels_read), grown);
-
-  const poresph::SiteBox own{mine.lo, mine.hi};
-  const poresph::LatticeBoxSites b = poresph::readLatticeBox(l, own, 1, kEvery);
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_EQ(b.read.lo[std::size_t(a)], own.lo[std::size_t(a)] - 1);
-    EXPECT_EQ(b.read.hi[std::size_t(a)], own.hi[std::size_t(a)] + 1);
+  // The box grown by one site along every axis, none clipped; the voxels read from the file (every
+  // site is fluid or solid) are its distinct lattice sites: along an axis the box spans whole, the
+  // halo past the faces is copied from the box, not read again.
+  std::size_t grown = 1, distinct = 1;
+  for (std::size_t a = 0; a < 3; ++a) {
+    const int width = mine.hi[a] - mine.lo[a];
+    grown *= std::size_t(width + 2);
+    distinct *= std::size_t(std::min(l.dims[a], width + 2));
   }
-  // The halo past each face is the opposite side's sites.
-  auto wrapped = [](int c, int n) { return (c + n) % n; };
-  for (int k = b.read.lo[2]; k < b.read.hi[2]; ++k)
-    for (int j = b.read.lo[1]; j < b.read.hi[1]; ++j)
-      for (int i = b.read.lo[0]; i < b.read.hi[0]; ++i)
-        EXPECT_EQ(b.fluid(i, j, k), !channels(wrapped(i, 12), wrapped(j, 12), wrapped(k, 24)))
-            << "(" << i << ", " << j << ", " << k << ")";
-  EXPECT_EQ(b.box_fluid_sites + b.box_solid_sites, own.sites()) << "the box's own counts exclude the halo";
+  EXPECT_EQ(std::size_t(mine.sites_read), grown);
+  EXPECT_EQ(std::size_t(mine.voxels_read), distinct);
+  if (session->size() > 1) EXPECT_LT(std::size_t(mine.sites_read), l.sites());
+
+  // The halo past each face is the opposite side's sites, whether read (a box short of the far
+  // face) or copied (a box across the whole axis).
+  auto expectWrappedRead = [&](const poresph::SiteBox& own) {
+    const poresph::LatticeBoxSites b = poresph::readLatticeBox(l, own, 1, kEvery);
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_EQ(b.read.lo[std::size_t(a)], own.lo[std::size_t(a)] - 1);
+      EXPECT_EQ(b.read.hi[std::size_t(a)], own.hi[std::size_t(a)] + 1);
+    }
+    auto wrapped = [](int c, int n) { return (c + n) % n; };
+    int wrong = 0;
+    for (int k = b.read.lo[2]; k < b.read.hi[2]; ++k)
+      for (int j = b.read.lo[1]; j < b.read.hi[1]; ++j)
+        for (int i = b.read.lo[0]; i < b.read.hi[0]; ++i)
+          wrong += b.fluid(i, j, k) != !channels(wrapped(i, 12), wrapped(j, 12), wrapped(k, 24));
+    EXPECT_EQ(wrong, 0) << "sites read wrongly";
+    EXPECT_EQ(b.box_fluid_sites + b.box_solid_sites, own.sites()) << "the box's own counts exclude the halo";
+  };
+  const poresph::SiteBox own{mine.lo, mine.hi};
+  expectWrappedRead(own);
+  expectWrappedRead({{0, 2, 0}, {5, 12, 24}});   // x: the far face's plane read; y: the near face's
+  expectWrappedRead({{7, 0, 14}, {12, 12, 24}});  // x and z: the near face's plane read; y copied
   // Clipped where not wrapped.
   const poresph::LatticeBoxSites c = poresph::readLatticeBox(l, own, 1, {true, false, false});
   EXPECT_EQ(c.read.lo[0], own.lo[0] - 1);

@@ -72,10 +72,14 @@ struct LatticeBoxSites {
   SiteBox read;
   std::vector<std::uint8_t> site_fluid;  ///< over `read`, x fastest: 1 = fluid site
   std::size_t box_fluid_sites = 0, box_solid_sites = 0;  ///< inside `box` (not the halo)
-  std::size_t voxels_read = 0;  ///< active voxels of both clipped grids (halo included): what the read kept
-  bool fluid(int i, int j, int k) const {
+  /// Active voxels of both clipped grids (halo included): what the read kept. A wrapped halo's
+  /// sites that the read already holds (along an axis the box spans whole) are copied, not read.
+  std::size_t voxels_read = 0;
+  bool fluid(int i, int j, int k) const { return site_fluid[index(i, j, k)] != 0; }
+  /// The position of site (i, j, k) of `read` in site_fluid.
+  std::size_t index(int i, int j, int k) const {
     const std::size_t nx = std::size_t(read.hi[0] - read.lo[0]), ny = std::size_t(read.hi[1] - read.lo[1]);
-    return site_fluid[std::size_t(i - read.lo[0]) + nx * (std::size_t(j - read.lo[1]) + ny * std::size_t(k - read.lo[2]))] != 0;
+    return std::size_t(i - read.lo[0]) + nx * (std::size_t(j - read.lo[1]) + ny * std::size_t(k - read.lo[2]));
   }
 };
 
