@@ -41,6 +41,19 @@ int fail(int status, const std::string& message) {
   return status;
 }
 
+// The exit status and one line for the exception being handled: bad input or a failure.
+int failOnCurrentException() {
+  try {
+    throw;
+  } catch (const std::invalid_argument& e) {
+    return fail(kBadInput, e.what());
+  } catch (const MediumError& e) {
+    return fail(kBadInput, e.what());
+  } catch (const std::exception& e) {
+    return fail(kFailure, e.what());
+  }
+}
+
 std::string joinCommandLine(int argc, char** argv) {
   std::string s;
   for (int i = 0; i < argc; ++i) {
@@ -390,12 +403,14 @@ int main(int argc, char** argv) {
     }
     const Engine engine(o.engine, o.petsc_options);
     s.transient.threads = engine.threads(s.transient.threads);
-    return runMedium(o, engine);
-  } catch (const std::invalid_argument& e) {
-    return fail(kBadInput, e.what());
-  } catch (const poresph::MediumError& e) {
-    return fail(kBadInput, e.what());
-  } catch (const std::exception& e) {
-    return fail(kFailure, e.what());
+    try {
+      return runMedium(o, engine);
+    } catch (const std::exception&) {
+      // Rank 0's line goes out before the engine ends MPI: a rank that has finalised and exited
+      // makes mpirun kill the others, which could take rank 0 before it printed.
+      return failOnCurrentException();
+    }
+  } catch (const std::exception&) {
+    return failOnCurrentException();
   }
 }
