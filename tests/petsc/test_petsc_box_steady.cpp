@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "lattice_file.hpp"
 #include "lattice_media.hpp"
 #include "mpi_test_main.hpp"
 #include "poresph/discretisation.hpp"
@@ -50,41 +51,11 @@ fs::path tmp(const std::string& name) {
   return fs::path(PORESPH_TEST_TMPDIR) / ("box_np" + std::to_string(session->size()) + "_" + name + ".vdb");
 }
 
-// The medium as mkmedium writes it: the pores that reach neither end (with the connectivity of
-// `fill`, i.e. its wrapped axes) made solid, flood_filled set, `periodic` the file's flag. Rank 0
-// writes; every rank returns once the file is there.
+// The medium as mkmedium writes it (lattice_file.hpp), closed pores made solid unless not flood_filled.
 fs::path writeFilled(const std::string& name, int dim, std::array<int, 3> n, int axis, const SolidFn& solid,
                      const poresph::SteadySettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
   const fs::path path = tmp(name);
-  if (session->rank() == 0) {
-    poresph::Medium m;
-    if (dim == 2) n[2] = 1;
-    m.solid = poresph::openMask(n, kDx);
-    for (int k = 0; k < n[2]; ++k)
-      for (int j = 0; j < n[1]; ++j)
-        for (int i = 0; i < n[0]; ++i)
-          if (solid(i, j, k)) m.solid.solid[m.solid.index(i, j, k)] = 1;
-    m.particles = poresph::particlesFromMask(m.solid, dim, axis);
-    if (flood_filled) {
-      const poresph::Discretisation d(m.particles, fill);
-      for (std::size_t q = 0; q < m.particles.size(); ++q)
-        if (m.particles.kind[q] == poresph::Kind::Fluid && !d.connectivity().open[q]) {
-          int c[3] = {0, 0, 0};
-          for (int a = 0; a < dim; ++a) c[a] = int(std::floor(m.particles.position[q][std::size_t(a)] / kDx));
-          m.solid.solid[m.solid.index(c[0], c[1], c[2])] = 1;
-        }
-      m.particles = poresph::particlesFromMask(m.solid, dim, axis);
-    }
-    m.particles.periodic = periodic;
-    std::size_t pore = 0;
-    for (auto v : m.solid.solid) pore += v == 0;
-    m.info.porosity = m.info.porosity_open = double(pore) / double(m.solid.sites());
-    m.info.flood_filled = flood_filled;
-    m.info.generator = "test_petsc_box_steady";
-    m.info.generator_params = "{\"h_factor\": 1}";
-    poresph::writeMedium(path.string(), m);
-  }
-  MPI_Barrier(PETSC_COMM_WORLD);
+  poresph::test::writeLatticeFile(path, dim, n, axis, solid, flood_filled ? &fill : nullptr, periodic);
   return path;
 }
 
@@ -103,15 +74,7 @@ void expectSameTau(const fs::path& file, const poresph::SteadySettings& s, const
   for (int b = 0; b < m.particles.dim; ++b)
     EXPECT_NEAR(r.flux_direction[std::size_t(b)], builtin.flux_direction[std::size_t(b)], kAgree) << what << " " << b;
   EXPECT_LE(r.residual, s.tolerance) << what;
-  EXPECT_EQ(box.stats.ranks, session->size());
-  EXPECT_EQ(box.stats.ksp_type, "cg");
-  EXPECT_EQ(box.stats.pc_type, "hypre");
-  // Every rank's rows are its box's fluid sites; together the file's.
-  ASSERT_EQ(box.ranks.size(), std::size_t(session->size()));
-  long long rows = 0;
-  for (const poresph::petsc::RankInput& in : box.ranks) rows += in.fluid_sites;
-  EXPECT_EQ(rows, box.layout.fluid_site_count) << what;
-  EXPECT_EQ(box.stats.unknowns, rows);
+  poresph::test::expectEveryRankReadItsRows(box.stats, box.ranks, box.layout, what);
 }
 
 TEST(BoxSteady, DeadEndsBetweenWallsAndMirrors) {
@@ -198,23 +161,6 @@ TEST(BoxSteady, EachRankReadsExactlyItsBoxAndHalo) {
   EXPECT_THROW(poresph::checkPartitionCounts(l, l.fluid_site_count - 1, l.solid_site_count), poresph::MediumError);
 }
 
-// Throws E on every rank with the same one-line message, containing `part`.
-template <class E, class Fn>
-void expectRefusedAlike(Fn&& fn, const std::string& part) {
-  std::string what;
-  try {
-    fn();
-    ADD_FAILURE() << "not refused: " << part;
-  } catch (const E& e) {
-    what = e.what();
-  }
-  EXPECT_NE(what.find(part), std::string::npos) << what;
-  EXPECT_EQ(what.find('\n'), std::string::npos) << what;
-  int len = int(what.size()), all = 0;
-  MPI_Allreduce(&len, &all, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
-  EXPECT_EQ(len, all) << "the same message on every rank: " << what;
-}
-
 TEST(BoxSteady, RefusesWhatItDoesNotTake) {
   const auto walls = steady({false, false, false}, {false, false, false});
   // A point list: not a lattice medium (volumes other than dx^3 keep a set off the mask).
@@ -228,21 +174,21 @@ TEST(BoxSteady, RefusesWhatItDoesNotTake) {
     poresph::writeMedium(points.string(), m);
   }
   MPI_Barrier(PETSC_COMM_WORLD);
-  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(points.string(), walls); },
+  poresph::test::expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(points.string(), walls); },
                                            "not a lattice medium");
-  expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(tmp("absent").string(), walls); },
+  poresph::test::expectRefusedAlike<poresph::MediumError>([&] { poresph::petsc::solveSteadyByBox(tmp("absent").string(), walls); },
                                            "absent");
   const fs::path unfilled = writeFilled("unfilled", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false}, false);
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(unfilled.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(unfilled.string(), walls); },
                                             "not flood-filled");
   const auto wrapped = steady({true, true, false}, {false, false, false});
   const fs::path periodic = writeFilled("refuse_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), walls); },
                                             "may close pores");
   EXPECT_EQ(poresph::petsc::boxSteadyRefusal(poresph::readLatticeLayout(periodic.string()), wrapped), "");
   auto wide = walls;
   wide.h_factor = 1.3;
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), wide); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(periodic.string(), wide); },
                                             "h <= dx");
 }
 
@@ -251,7 +197,7 @@ TEST(BoxSteady, ABoxThatCannotBeSplitIsRefusedOnEveryRank) {
   const auto walls = steady({false, false, false}, {false, false, false});
   const fs::path f = writeFilled("one_site", 3, {1, 1, 1}, 2, [](int, int, int) { return false; }, walls,
                                  {false, false, false});
-  expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(f.string(), walls); },
+  poresph::test::expectRefusedAlike<std::invalid_argument>([&] { poresph::petsc::solveSteadyByBox(f.string(), walls); },
                                             "cannot be split");
 }
 
