@@ -150,7 +150,10 @@ RowMatrix galerkin(const Aggregation& ag, CoarseCouple&& coarse, int threads) {
           }
         });
       for (const auto& e : row) pos[std::size_t(e.first)] = -1;
-      std::sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+      // Insertion sort: a row holds about 20 distinct columns, where std::sort's set-up dominates
+      // (the same order, as the columns are distinct).
+      for (std::size_t k = 1; k < row.size(); ++k)
+        for (std::size_t j = k; j > 0 && row[j - 1].first > row[j].first; --j) std::swap(row[j - 1], row[j]);
       for (const auto& [J, v] : row) {
         cols[id].push_back(J);
         vals[id].push_back(v);
@@ -561,7 +564,7 @@ void HierarchyOf<Real>::coarsen() {
     if constexpr (kDouble) {
       L.K.swap(finer_);
     } else {
-      L.K = SlicedMatrix(finer_);
+      L.K = SlicedMatrix(finer_, threads_);
       if (coarsest) L.K_direct.swap(finer_);
     }
     RowMatrix().swap(finer_);

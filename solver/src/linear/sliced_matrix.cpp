@@ -3,9 +3,11 @@
 
 #include <algorithm>
 
+#include "common/parallel.hpp"
+
 namespace poresph::detail {
 
-SlicedMatrix::SlicedMatrix(const RowMatrix& K) : rows_(std::size_t(K.rows())) {
+SlicedMatrix::SlicedMatrix(const RowMatrix& K, int threads) : rows_(std::size_t(K.rows())) {
   const int* outer = K.outerIndexPtr();
   const int* inner = K.innerIndexPtr();
   const double* value = K.valuePtr();
@@ -18,15 +20,17 @@ SlicedMatrix::SlicedMatrix(const RowMatrix& K) : rows_(std::size_t(K.rows())) {
   }
   col_.assign(std::size_t(start_[slices]), 0);
   val_.assign(std::size_t(start_[slices]), 0.0f);
-  for (std::size_t c = 0; c < slices; ++c)
-    for (std::size_t l = 0; l < kLanes && c * kLanes + l < n; ++l) {
-      const std::size_t i = c * kLanes + l;
-      for (int p = outer[i]; p < outer[i + 1]; ++p) {
-        const std::size_t at = std::size_t(start_[c]) + std::size_t(p - outer[i]) * kLanes + l;
-        col_[at] = inner[p];
-        val_[at] = float(value[p]);
+  forRange(0, slices, threads, [&](std::size_t c0, std::size_t c1) {
+    for (std::size_t c = c0; c < c1; ++c)
+      for (std::size_t l = 0; l < kLanes && c * kLanes + l < n; ++l) {
+        const std::size_t i = c * kLanes + l;
+        for (int p = outer[i]; p < outer[i + 1]; ++p) {
+          const std::size_t at = std::size_t(start_[c]) + std::size_t(p - outer[i]) * kLanes + l;
+          col_[at] = inner[p];
+          val_[at] = float(value[p]);
+        }
       }
-    }
+  });
 }
 
 #if defined(__GNUC__) && defined(__x86_64__) && !defined(__clang__)

@@ -5,7 +5,7 @@
 // a short reduction per row. Each row's sum runs over its entries in CSR order, so the result of a
 // row depends on neither the thread split nor the slice.
 //
-//   SlicedMatrix S(K);                                  // K: row-major CSR (double)
+//   SlicedMatrix S(K, 2);                               // K: row-major CSR (double), 2 threads
 //   slicedProduct(S, mass, x, y, nullptr, 0, 1, 0, 1, 0, S.slices());   // y = K x
 #include <cstddef>
 #include <cstdint>
@@ -19,8 +19,8 @@ class SlicedMatrix {
  public:
   static constexpr std::size_t kLanes = 8;
   SlicedMatrix() = default;
-  /// K's entries rounded to float.
-  explicit SlicedMatrix(const RowMatrix& K);
+  /// K's entries rounded to float, the slices filled on `threads` threads.
+  SlicedMatrix(const RowMatrix& K, int threads);
   std::size_t rows() const { return rows_; }
   std::size_t slices() const { return start_.empty() ? 0 : start_.size() - 1; }
   /// Stored entries, padding included.
