@@ -95,24 +95,10 @@ TEST(Multigrid, FloatCycleOnColumnsDoubleOnTheSingularCell) {
   const auto rs = single.solve(0.0, 1.0, column.inletSource(), xs, 1e-10, 300);
   detail::MultigridSettings settings;
   settings.precision = detail::MultigridPrecision::Double;
-  detail::AggregationMultigrid mg(column, settings);
-  mg.setShift(0.0, 1.0);
-  // CG with the double cycle, by hand (Pcg takes the operator's own preconditioner).
-  Eigen::VectorXd xd = Eigen::VectorXd::Zero(xs.size()), r = column.inletSource(), z, q = xd;
-  mg.apply(r, z);
-  Eigen::VectorXd d = z;
-  double rz = r.dot(z);
-  int it = 0;
-  for (; it < 300 && r.norm() > 1e-10 * column.inletSource().norm(); ++it) {
-    column.apply(d, q, 0.0, 1.0, 0.0, 1.0);
-    const double alpha = rz / d.dot(q);
-    xd += alpha * d;
-    r -= alpha * q;
-    mg.apply(r, z);
-    const double rz_new = r.dot(z);
-    d = z + (rz_new / rz) * d;
-    rz = rz_new;
-  }
+  detail::Pcg in_double(column, detail::multigridPreconditioner(column, settings));
+  Eigen::VectorXd xd = Eigen::VectorXd::Zero(xs.size());
+  const auto rd = in_double.solve(0.0, 1.0, column.inletSource(), xd, 1e-10, 300);
+  const int it = rd.iterations;
   EXPECT_TRUE(rs.converged);
   EXPECT_LE(std::abs(rs.iterations - it), 1) << "float " << rs.iterations << ", double " << it;
   EXPECT_LT((xs - xd).cwiseAbs().maxCoeff(), 1e-8 * xd.cwiseAbs().maxCoeff());

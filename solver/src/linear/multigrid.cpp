@@ -812,7 +812,7 @@ namespace {
 class MultigridPreconditioner final : public Preconditioner {
  public:
   template <class Op>
-  explicit MultigridPreconditioner(const Op& op) : mg_(op) {}
+  MultigridPreconditioner(const Op& op, MultigridSettings settings) : mg_(op, settings) {}
   void setShift(double a, double s) override { mg_.setShift(a, s); }
   void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override { mg_.apply(m, r, z); }
 
@@ -821,12 +821,12 @@ class MultigridPreconditioner final : public Preconditioner {
 };
 }  // namespace
 
-std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op) {
-  return std::make_unique<MultigridPreconditioner>(op);
+std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op, MultigridSettings settings) {
+  return std::make_unique<MultigridPreconditioner>(op, settings);
 }
 
 std::unique_ptr<Preconditioner> multigridPreconditioner(const GeneralOperator& op) {
-  return std::make_unique<MultigridPreconditioner>(op);
+  return std::make_unique<MultigridPreconditioner>(op, MultigridSettings{});
 }
 
 }  // namespace poresph::detail

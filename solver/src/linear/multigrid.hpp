@@ -94,6 +94,6 @@ class AggregationMultigrid {
 
 namespace poresph::detail {
 /// The multigrid as the Preconditioner of an operator (what Operator::preconditioner() returns).
-std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op);
+std::unique_ptr<Preconditioner> multigridPreconditioner(const LatticeOperator& op, MultigridSettings settings = {});
 std::unique_ptr<Preconditioner> multigridPreconditioner(const GeneralOperator& op);
 }  // namespace poresph::detail

@@ -1,5 +1,7 @@
 #include "linear/pcg.hpp"
 
+#include <utility>
+
 #include <cmath>
 
 #include <algorithm>
@@ -10,7 +12,9 @@
 
 namespace poresph::detail {
 
-Pcg::Pcg(const Operator& op) : op_(op), pre_(op.preconditioner()) {
+Pcg::Pcg(const Operator& op) : Pcg(op, op.preconditioner()) {}
+
+Pcg::Pcg(const Operator& op, std::unique_ptr<Preconditioner> pre) : op_(op), pre_(std::move(pre)) {
   const long n = long(op.size());
   r_.setZero(n);
   z_.setZero(n);

@@ -20,7 +20,9 @@ namespace poresph::detail {
 
 class Pcg {
  public:
+  /// With the operator's own preconditioner, or with `pre` (e.g. a multigrid of other settings).
   explicit Pcg(const Operator& op);
+  Pcg(const Operator& op, std::unique_ptr<Preconditioner> pre);
 
   struct Result {
     int iterations = 0;
