@@ -8,6 +8,7 @@
 #include <Eigen/SparseCholesky>
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "discretisation/general_operator.hpp"
 #include "discretisation/lattice_connectivity.hpp"
@@ -186,6 +187,10 @@ TEST(Multigrid, GeneralOperatorCycleIsSymmetricPositiveDefinite) {
   const detail::GeneralOperator op(p.set, p.conn.open, 1e-9, p.set.dx, 1);
   detail::AggregationMultigrid mg(op);
   EXPECT_GE(mg.levels(), 3u);
+  EXPECT_FALSE(mg.single());
+  detail::MultigridSettings single;
+  single.precision = detail::MultigridPrecision::Single;  // the float cycle is the lattice's only
+  EXPECT_THROW(detail::AggregationMultigrid(op, single), std::invalid_argument);
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, 5);
   Eigen::VectorXd x(long(op.size())), y(long(op.size()));
