@@ -50,9 +50,8 @@ Problem problem(int n, int nz) {
 Eigen::VectorXd randomOnDynamic(const detail::LatticeOperator& op, unsigned long seed) {
   gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, seed);
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
-  for (long s = 0; s < x.size(); ++s)
-    if (op.diag()[s] >= 0.0) x[s] = gsl_rng_uniform(rng) - 0.5;
+  Eigen::VectorXd x(static_cast<Eigen::Index>(op.size()));
+  for (long u = 0; u < x.size(); ++u) x[u] = gsl_rng_uniform(rng) - 0.5;
   gsl_rng_free(rng);
   return x;
 }
@@ -92,7 +91,7 @@ TEST(Multigrid, FloatCycleOnColumnsDoubleOnTheSingularCell) {
   EXPECT_TRUE(column.anchored());
   EXPECT_TRUE(detail::AggregationMultigrid(column).single());
   detail::Pcg single(column);
-  Eigen::VectorXd xs = Eigen::VectorXd::Zero(long(column.sites()));
+  Eigen::VectorXd xs = Eigen::VectorXd::Zero(long(column.size()));
   const auto rs = single.solve(0.0, 1.0, column.inletSource(), xs, 1e-10, 300);
   detail::MultigridSettings settings;
   settings.precision = detail::MultigridPrecision::Double;
@@ -114,18 +113,19 @@ TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
   const Problem p = problem(10, 14);
   const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
   const detail::SphSystem sys = detail::buildSphSystem(p.set, p.conn.open, p.held, 1e-9, p.set.dx, 1);
-  ASSERT_EQ(std::size_t(sys.A.rows()), op.dynamicCount());
+  ASSERT_EQ(std::size_t(sys.A.rows()), op.size());
   EXPECT_EQ(sys.interactions, op.interactions());
   const Eigen::VectorXd x = randomOnDynamic(op, 3);
   Eigen::VectorXd y = Eigen::VectorXd::Zero(x.size());
   op.apply(x, y, 0.0, 1.0, 0.0, 1.0);  // K x = -A x
   Eigen::VectorXd xc(sys.A.rows());
-  for (long r = 0; r < sys.A.rows(); ++r) xc[r] = x[p.grid.site[sys.particle[std::size_t(r)]]];
+  auto unknown = [&](std::size_t i) { return op.unknownAt()[std::size_t(p.grid.site[i])]; };
+  for (long r = 0; r < sys.A.rows(); ++r) xc[r] = x[unknown(sys.particle[std::size_t(r)])];
   const Eigen::VectorXd yc = -(sys.A * xc);
   for (long r = 0; r < sys.A.rows(); ++r) {
     const std::size_t i = sys.particle[std::size_t(r)];
-    EXPECT_NEAR(y[p.grid.site[i]], yc[r], 1e-12 * yc.cwiseAbs().maxCoeff());
-    EXPECT_NEAR(op.inletSource()[p.grid.site[i]], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(y[unknown(i)], yc[r], 1e-12 * yc.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(op.inletSource()[unknown(i)], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
   }
 }
 
@@ -138,7 +138,8 @@ TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
   for (long r = 0; r < A.rows(); ++r) A.coeffRef(r, r) += a;
   const Eigen::VectorXd b = randomOnDynamic(op, 4);
   Eigen::VectorXd bc(A.rows());
-  for (long r = 0; r < A.rows(); ++r) bc[r] = b[p.grid.site[sys.particle[std::size_t(r)]]];
+  auto unknown = [&](long r) { return op.unknownAt()[std::size_t(p.grid.site[sys.particle[std::size_t(r)]])]; };
+  for (long r = 0; r < A.rows(); ++r) bc[r] = b[unknown(r)];
   const Eigen::VectorXd xc = Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>(A).solve(bc);
   detail::Pcg pcg(op);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
@@ -146,7 +147,7 @@ TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
   EXPECT_TRUE(res.converged);
   EXPECT_LT(res.iterations, 20);
   for (long r = 0; r < A.rows(); ++r)
-    EXPECT_NEAR(x[p.grid.site[sys.particle[std::size_t(r)]]], xc[r], 1e-10 * xc.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(x[unknown(r)], xc[r], 1e-10 * xc.cwiseAbs().maxCoeff());
 }
 
 TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
@@ -155,7 +156,7 @@ TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {
     const Problem p = problem(n, n + n / 2);
     const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
     detail::Pcg pcg(op);
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.sites()));
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.size()));
     const auto r = pcg.solve(0.0, 1.0, op.inletSource(), x, 1e-10, 300);
     std::printf("%d x %d x %d sites: %zu levels, %d CG iterations\n", n, n, n + n / 2,
                 detail::AggregationMultigrid(op).levels(), r.iterations);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -36,8 +37,8 @@ struct PetscSolver::State {
   Vec b = nullptr, x = nullptr, all = nullptr;
   VecScatter to_all = nullptr;
   std::unique_ptr<detail::KspSolve> ksp;
-  std::vector<PetscInt> unknown;  // per dense site: its row of A, or -1 (not an unknown)
-  std::vector<long> rows;         // this rank's rows: their dense sites, in row order
+  std::vector<PetscInt> global;   // per unknown of the operator: its row of A
+  std::vector<long> rows;         // this rank's rows: their box sites, in row order
   detail::SplitCsr csr;           // A's storage
   // What the assembled system is (a solve on the same operator and shift reuses it: the tensor's axes).
   const poresph::detail::Operator* op = nullptr;
@@ -56,7 +57,7 @@ struct PetscSolver::State {
     op = nullptr;
   }
   bool holds(const poresph::detail::LatticeOperator& lop, double s) const {
-    return op == &lop && shift == s && diag.size() == lop.sites() &&
+    return op == &lop && shift == s && diag.size() == lop.size() &&
            std::memcmp(diag.data(), lop.diag().data(), diag.size() * sizeof(double)) == 0;
   }
   void number(const poresph::detail::LatticeOperator& lop);
@@ -82,9 +83,9 @@ void PetscSolver::State::number(const poresph::detail::LatticeOperator& lop) {
   stats.grid = {n[0], n[1], n[2]};
   stats.split = split.ranks_per_axis;
 
-  const Eigen::VectorXd& diag_k = lop.diag();
+  const std::vector<std::int32_t>& unknown = lop.unknownAt();
   const long nx = dims[0], ny = dims[1];
-  unknown.assign(lop.sites(), -1);
+  global.assign(lop.size(), -1);
   rows.clear();
   PetscInt next = 0;
   int owner = 0;  // DMDA ranks run x-fastest over the split
@@ -98,8 +99,9 @@ void PetscSolver::State::number(const poresph::detail::LatticeOperator& lop) {
           for (PetscInt j = y0; j < y0 + ry; ++j)
             for (PetscInt i = x0; i < x0 + rx; ++i) {
               const long site = (long(i) + pad[0]) + nx * ((long(j) + pad[1]) + ny * (long(k) + pad[2]));
-              if (diag_k[site] < 0.0) continue;
-              unknown[std::size_t(site)] = next++;
+              const std::int32_t u = unknown[std::size_t(site)];
+              if (u < 0) continue;
+              global[std::size_t(u)] = next++;
               if (owner == rank) rows.push_back(site);
             }
         x0 += rx;
@@ -119,11 +121,13 @@ void PetscSolver::State::assemble(const poresph::detail::LatticeOperator& lop, d
   // This rank's rows, each the operator's own couplings (detail::SplitCsr merges a column met twice).
   const Eigen::VectorXd& diag_k = lop.diag();
   const PetscInt local = PetscInt(rows.size());
-  const PetscInt first = local > 0 ? unknown[std::size_t(rows.front())] : 0;
+  const std::vector<std::int32_t>& unknown = lop.unknownAt();
+  const PetscInt first = local > 0 ? global[std::size_t(unknown[std::size_t(rows.front())])] : 0;
   csr.reset(first, local, lop.neighbours().size() + 1);
   for (long site : rows) {
-    csr.beginRow(unknown[std::size_t(site)], diag_k[site] + s);
-    lop.forEachCoupling(site, [&](long j, const std::array<int, 3>&, double w) { csr.add(unknown[std::size_t(j)], -w); });
+    const std::int32_t u = unknown[std::size_t(site)];
+    csr.beginRow(global[std::size_t(u)], diag_k[u] + s);
+    lop.forEachCoupling(site, [&](std::int32_t J, const std::array<int, 3>&, double w) { csr.add(global[std::size_t(J)], -w); });
     csr.endRow();
   }
   A = csr.create();
@@ -156,9 +160,11 @@ SystemSolve PetscSolver::solve(const poresph::detail::Operator& op, double shift
     PetscScalar *bv, *xv;
     check(VecGetArray(st.b, &bv), "VecGetArray");
     check(VecGetArray(st.x, &xv), "VecGetArray");
+    const std::vector<std::int32_t>& unknown = lop->unknownAt();
     for (std::size_t l = 0; l < st.rows.size(); ++l) {
-      bv[l] = f[st.rows[l]];
-      xv[l] = xs_out[st.rows[l]];
+      const std::int32_t u = unknown[std::size_t(st.rows[l])];
+      bv[l] = f[u];
+      xv[l] = xs_out[u];
     }
     check(VecRestoreArray(st.x, &xv), "VecRestoreArray");
     check(VecRestoreArray(st.b, &bv), "VecRestoreArray");
@@ -171,8 +177,7 @@ SystemSolve PetscSolver::solve(const poresph::detail::Operator& op, double shift
   check(VecScatterEnd(st.to_all, st.x, st.all, INSERT_VALUES, SCATTER_FORWARD), "VecScatter");
   const PetscScalar* av;
   check(VecGetArrayRead(st.all, &av), "VecGetArrayRead");
-  for (std::size_t site = 0; site < st.unknown.size(); ++site)
-    xs_out[site] = st.unknown[site] < 0 ? 0.0 : double(av[st.unknown[site]]);
+  for (std::size_t u = 0; u < st.global.size(); ++u) xs_out[u] = double(av[st.global[u]]);
   check(VecRestoreArrayRead(st.all, &av), "VecRestoreArrayRead");
   return out;
 }

@@ -52,8 +52,6 @@ class GeneralOperator final : public Operator {
   const std::vector<std::size_t>& unknownParticles() const { return sys_.particle; }
 
   std::size_t size() const override { return std::size_t(K_.rows()); }
-  std::size_t begin() const override { return 0; }
-  std::size_t end() const override { return size(); }
   int threads() const override { return threads_; }
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <numeric>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <omp.h>
@@ -33,56 +36,75 @@ struct Coef {
   T a, s, gamma, delta, w1, w2, w3;
 };
 
-// y[x] = gamma base[x] + ax(x) on the dynamic sites of [x0, x1), 0 elsewhere. base is read only
-// when gamma != 0, decided outside the loop: a load under a condition would keep the loop scalar
-// on AVX2 (so does the select under -ftrapping-math: solver/CMakeLists.txt). Inlined into each
-// clone, so it vectorises for the clone's target.
-template <class T, class B, class Ax>
-[[gnu::always_inline]] inline void storeRow(const T* __restrict dg, const B* base, T* y, T gamma, long x0, long x1,
-                                            Ax&& ax) {
-  if (gamma != T(0)) {
+// acc[x] = the weighted sum of row c's neighbours at x, for x in [x0, x1). 3-D: n/s = y -+ 1;
+// b/t = z -+ 1; nb, nt, sb, st the four diagonal rows. Dense rows, zero where no unknown sits.
+template <class T>
+PORESPH_OP_CLONES void neighbourSum3(const T* __restrict c, const T* __restrict n, const T* __restrict s,
+                                     const T* __restrict b, const T* __restrict t, const T* __restrict nb,
+                                     const T* __restrict nt, const T* __restrict sb, const T* __restrict st,
+                                     T* __restrict acc, T w1, T w2, T w3, long x0, long x1) {
 #pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const T v = gamma * T(base[x]) + ax(x);
-      y[x] = dg[x] < T(0) ? T(0) : v;
-    }
-  } else {
-#pragma omp simd
-    for (long x = x0; x < x1; ++x) {
-      const T v = ax(x);
-      y[x] = dg[x] < T(0) ? T(0) : v;
-    }
-  }
-}
-
-// 3-D: c = row (y, z); n/s = y -+ 1; b/t = z -+ 1; nb, nt, sb, st the four diagonal rows.
-// T: the state, diagonal and arithmetic (double for CG, float for the multigrid's smoother); B: base.
-template <class T, class B>
-PORESPH_OP_CLONES void row3(const T* __restrict c, const T* __restrict n, const T* __restrict s,
-                            const T* __restrict b, const T* __restrict t, const T* __restrict nb,
-                            const T* __restrict nt, const T* __restrict sb, const T* __restrict st,
-                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
-  auto ax = [&](long x) {
+  for (long x = x0; x < x1; ++x) {
     const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]) + (b[x] + t[x]);
     const T edge = ((n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1])) + ((b[x - 1] + b[x + 1]) + (t[x - 1] + t[x + 1])) +
                    ((nb[x] + nt[x]) + (sb[x] + st[x]));
     const T corner = ((nb[x - 1] + nb[x + 1]) + (nt[x - 1] + nt[x + 1])) + ((sb[x - 1] + sb[x + 1]) + (st[x - 1] + st[x + 1]));
-    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * edge + k.w3 * corner);
-    return k.delta * (k.a * c[x] + k.s * kx);
-  };
-  storeRow(dg, base, y, k.gamma, x0, x1, ax);
+    acc[x] = w1 * face + w2 * edge + w3 * corner;
+  }
 }
 
-template <class T, class B>
-PORESPH_OP_CLONES void row2(const T* __restrict c, const T* __restrict n, const T* __restrict s,
-                            const T* __restrict dg, const B* base, T* y, Coef<T> k, long x0, long x1) {
-  auto ax = [&](long x) {
+template <class T>
+PORESPH_OP_CLONES void neighbourSum2(const T* __restrict c, const T* __restrict n, const T* __restrict s,
+                                     T* __restrict acc, T w1, T w2, long x0, long x1) {
+#pragma omp simd
+  for (long x = x0; x < x1; ++x) {
     const T face = (c[x - 1] + c[x + 1]) + (n[x] + s[x]);
     const T diagonal = (n[x - 1] + n[x + 1]) + (s[x - 1] + s[x + 1]);
-    const T kx = dg[x] * c[x] - (k.w1 * face + k.w2 * diagonal);
-    return k.delta * (k.a * c[x] + k.s * kx);
-  };
-  storeRow(dg, base, y, k.gamma, x0, x1, ax);
+    acc[x] = w1 * face + w2 * diagonal;
+  }
+}
+
+// y_u = gamma base_u + delta (a x_u + s (diag_u x_u - acc[x of u])) for the row's unknowns
+// [u0, u1). base is read only when gamma != 0, decided outside the loop: a load under a condition
+// would keep the loop scalar on AVX2 (so does the select under -ftrapping-math: solver/CMakeLists.txt).
+template <class T, class B>
+PORESPH_OP_CLONES void rowUpdate(const T* __restrict acc, const std::int32_t* __restrict xpos, const T* __restrict dg,
+                                 const T* __restrict x, const B* base, T* y, Coef<T> k, long u0, long u1) {
+  if (k.gamma != T(0)) {
+#pragma omp simd
+    for (long u = u0; u < u1; ++u) {
+      const T kx = dg[u] * x[u] - acc[xpos[u]];
+      y[u] = k.gamma * T(base[u]) + k.delta * (k.a * x[u] + k.s * kx);
+    }
+  } else {
+#pragma omp simd
+    for (long u = u0; u < u1; ++u) {
+      const T kx = dg[u] * x[u] - acc[xpos[u]];
+      y[u] = k.delta * (k.a * x[u] + k.s * kx);
+    }
+  }
+}
+
+// A thread's dense rows for the sweep: `window` rows in a ring and one row of neighbour sums,
+// kept by the thread from one sweep to the next (a sweep runs thousands of times per solve).
+template <class T>
+struct Ring {
+  long nx = 0, window = 0;
+  std::vector<T> rows;      // window rows of nx, then the sums' row
+  std::vector<char> dirty;  // per slot: whether it holds a nonzero value (else it is all zeros)
+  T* slot(long row) { return rows.data() + (row % window) * nx; }
+  T* sums() { return rows.data() + window * nx; }
+};
+template <class T>
+Ring<T>& threadRing(long nx, long window) {
+  thread_local Ring<T> ring;
+  if (ring.nx != nx || ring.window != window) {
+    ring.nx = nx;
+    ring.window = window;
+    ring.rows.assign(std::size_t((window + 1) * nx), T(0));
+    ring.dirty.assign(std::size_t(window), 0);
+  }
+  return ring;
 }
 
 }  // namespace
@@ -99,27 +121,35 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   // The 2-D sweep has no corner class.
   if (nz == 1) w_[2] = 0.0;
   const std::size_t n = sites();
-  // diag_ = 0 marks dynamic sites, -1 the rest.
-  diag_ = Eigen::VectorXd::Constant(long(n), -1.0);
   std::vector<std::uint8_t> present(n, 0);  // 1: a particle, 2: an inlet particle; | kDynamic
   constexpr std::uint8_t kDynamic = 4;
-  for (std::size_t i = 0; i < g.site.size(); ++i) {
-    present[std::size_t(g.site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
-    if (dynamic[i]) {
-      diag_[g.site[i]] = 0.0;
-      present[std::size_t(g.site[i])] |= kDynamic;
-      ++dynamic_count_;
-    }
-  }
+  for (std::size_t i = 0; i < g.site.size(); ++i)
+    present[std::size_t(g.site[i])] = std::uint8_t((p.kind[i] == Kind::Inlet ? 2 : 1) | (dynamic[i] ? kDynamic : 0));
+  // The unknowns in site order: each row's count, their starts, then each row's numbering.
   const long rows = ny * nz;
-  xb_.assign(std::size_t(rows), 0);
-  xe_.assign(std::size_t(rows), 0);
+  row_start_.assign(std::size_t(rows) + 1, 0);
+  forRange(0, std::size_t(rows), threads_, [&](std::size_t r0, std::size_t r1) {
+    for (std::size_t r = r0; r < r1; ++r) {
+      std::int64_t count = 0;
+      for (long x = 0; x < nx; ++x) count += (present[r * std::size_t(nx) + std::size_t(x)] & kDynamic) != 0;
+      row_start_[r + 1] = count;
+    }
+  });
+  std::partial_sum(row_start_.begin(), row_start_.end(), row_start_.begin());
+  const std::size_t unknowns = std::size_t(row_start_.back());
+  if (unknowns > std::size_t(std::numeric_limits<std::int32_t>::max()))
+    throw std::length_error("the lattice operator numbers at most 2^31 - 1 unknowns; this set has " +
+                            std::to_string(unknowns));
+  unknown_.assign(n, -1);
+  xpos_.resize(unknowns);
+  diag_.resize(long(unknowns));
   std::size_t pairs = 0, held = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : pairs, held)
   for (long r = 0; r < rows; ++r) {
+    std::int64_t u = row_start_[std::size_t(r)];
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
-      if (diag_[s] < 0.0) continue;
+      if (!(present[std::size_t(s)] & kDynamic)) continue;
       const bool face = g.imagesAny() && g.onImageFace(s);
       double d = 0.0;
       for (const auto& [off, w] : nbr_) {
@@ -129,29 +159,25 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
         ++pairs;
         if (!(t & kDynamic)) ++held;
       }
-      diag_[s] = d;
-      if (xe_[std::size_t(r)] == 0) xb_[std::size_t(r)] = std::int32_t(x);
-      xe_[std::size_t(r)] = std::int32_t(x + 1);
+      unknown_[std::size_t(s)] = std::int32_t(u);
+      xpos_[std::size_t(u)] = std::int32_t(x);
+      diag_[long(u)] = d;
+      ++u;
     }
   }
   interactions_ = pairs;
   anchored_ = held > 0;
-  begin_ = end_ = 0;
-  for (long r = 0; r < rows; ++r)
-    if (xe_[std::size_t(r)] > 0) {
-      if (end_ == 0) begin_ = std::size_t(r * nx + xb_[std::size_t(r)]);
-      end_ = std::size_t(r * nx + xe_[std::size_t(r)]);
-    }
   // The couplings across wrapped and mirrored faces, which the sweep (reading zeros in the
   // padding) leaves out.
   image_start_.assign(std::size_t(rows) + 1, 0);
   if (g.imagesAny()) {
     for (long r = 0; r < rows; ++r) {
-      for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
-        const long s = r * nx + x;
-        if (diag_[s] < 0.0 || !g.onImageFace(s)) continue;
+      for (std::int64_t u = row_start_[std::size_t(r)]; u < row_start_[std::size_t(r) + 1]; ++u) {
+        const long s = r * nx + xpos_[std::size_t(u)];
+        if (!g.onImageFace(s)) continue;
         for (const auto& [off, w] : nbr_)
-          if (const long j = g.image(s + off); j != s + off && diag_[j] >= 0.0) images_.push_back({s, j, w});
+          if (const long j = g.image(s + off); j != s + off && unknown_[std::size_t(j)] >= 0)
+            images_.push_back({s, std::int32_t(u), unknown_[std::size_t(j)], w});
       }
       image_start_[std::size_t(r) + 1] = images_.size();
     }
@@ -163,6 +189,23 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   });
 }
 
+template <class Fn>
+void LatticeOperator::forEachRow(int threads, Fn&& fn) const {
+  const long rows = dims_[1] * dims_[2];
+#pragma omp parallel for num_threads(threadsFor(size(), threads)) schedule(static)
+  for (long r = 0; r < rows; ++r)
+    if (row_start_[std::size_t(r)] < row_start_[std::size_t(r) + 1])
+      fn(r, long(row_start_[std::size_t(r)]), long(row_start_[std::size_t(r) + 1]));
+}
+
+std::vector<std::int64_t> LatticeOperator::unknownSites() const {
+  std::vector<std::int64_t> site(size());
+  forEachRow(threads_, [&](long r, long u0, long u1) {
+    for (long u = u0; u < u1; ++u) site[std::size_t(u)] = r * dims_[0] + xpos_[std::size_t(u)];
+  });
+  return site;
+}
+
 Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) const {
   Eigen::VectorXd value = Eigen::VectorXd::Constant(long(sites()), kNone);
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
@@ -172,23 +215,21 @@ Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) con
 
 template <class Held>
 Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
-  Eigen::VectorXd b = Eigen::VectorXd::Zero(long(sites()));
-  const long nx = dims_[0], rows = dims_[1] * dims_[2];
-#pragma omp parallel for num_threads(threads_) schedule(static)
-  for (long r = 0; r < rows; ++r)
-    for (long x = xb_[std::size_t(r)]; x < xe_[std::size_t(r)]; ++x) {
-      const long s = r * nx + x;
-      if (diag_[s] < 0.0) continue;
+  Eigen::VectorXd b(static_cast<Eigen::Index>(size()));
+  forEachRow(threads_, [&](long r, long u0, long u1) {
+    for (long u = u0; u < u1; ++u) {
+      const long s = r * dims_[0] + xpos_[std::size_t(u)];
       const bool face = grid_->imagesAny() && grid_->onImageFace(s);
       double src = 0.0;
       for (const auto& [off, w] : nbr_) {
         const long j = face ? grid_->image(s + off) : s + off;
-        if (diag_[j] >= 0.0) continue;
+        if (unknown_[std::size_t(j)] >= 0) continue;
         const double v = held(j);
         if (!std::isnan(v)) src += w * v;
       }
-      b[s] = src;
+      b[u] = src;
     }
+  });
   return b;
 }
 
@@ -210,20 +251,35 @@ void LatticeOperator::applyFloat(const Member& m, const float* diag, const float
 template <class T, class B>
 void LatticeOperator::sweep(const Member& m, const T* dg, const T* x, T* y, double a, double s, double gamma,
                             double delta, const B* base) const {
-  const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
+  const long nx = dims_[0], ny = dims_[1], nz = dims_[2], rows = ny * nz;
   const Coef<T> k{T(a), T(s), T(gamma), T(delta), T(w_[0]), T(w_[1]), T(w_[2])};
-  const auto [r0, r1] = m.range(0, std::size_t(ny * nz), std::size_t(nx));
+  // Row r's neighbours lie in rows r - reach .. r + reach; the ring holds that window.
+  const long reach = nz > 1 ? ny + 1 : 1, window = 2 * reach + 1;
+  const auto [r0, r1] = m.range(0, std::size_t(rows), std::size_t(nx));
+  Ring<T>& ring = threadRing<T>(nx, window);
+  T* acc = ring.sums();
+  long next = 0;  // the next row to expand into the ring
   for (long r = long(r0); r < long(r1); ++r) {
-    if (xe_[std::size_t(r)] == 0) continue;
-    const long o = nx * r;
-    const long x0 = xb_[std::size_t(r)], x1 = xe_[std::size_t(r)];
+    const long u0 = row_start_[std::size_t(r)], u1 = row_start_[std::size_t(r) + 1];
+    if (u0 == u1) continue;  // no unknowns; rows holding some are never on the box's faces
+    for (next = std::max(next, r - reach); next <= r + reach; ++next) {
+      const long v0 = row_start_[std::size_t(next)], v1 = row_start_[std::size_t(next) + 1];
+      T* dense = ring.slot(next);
+      char& dirty = ring.dirty[std::size_t(next % window)];
+      if (dirty) std::fill(dense, dense + nx, T(0));
+      for (long v = v0; v < v1; ++v) dense[xpos_[std::size_t(v)]] = x[v];
+      dirty = v1 > v0;
+    }
+    const long x0 = xpos_[std::size_t(u0)], x1 = xpos_[std::size_t(u1 - 1)] + 1;
     if (nz > 1)
-      row3(x + o, x + o - nx, x + o + nx, x + o - plane, x + o + plane, x + o - nx - plane, x + o - nx + plane,
-           x + o + nx - plane, x + o + nx + plane, dg + o, base + o, y + o, k, x0, x1);
+      neighbourSum3(ring.slot(r), ring.slot(r - 1), ring.slot(r + 1), ring.slot(r - ny), ring.slot(r + ny),
+                    ring.slot(r - 1 - ny), ring.slot(r - 1 + ny), ring.slot(r + 1 - ny), ring.slot(r + 1 + ny), acc,
+                    k.w1, k.w2, k.w3, x0, x1);
     else
-      row2(x + o, x + o - nx, x + o + nx, dg + o, base + o, y + o, k, x0, x1);
+      neighbourSum2(ring.slot(r), ring.slot(r - 1), ring.slot(r + 1), acc, k.w1, k.w2, x0, x1);
+    rowUpdate(acc, xpos_.data(), dg, x, base, y, k, u0, u1);
     for (std::size_t p = image_start_[std::size_t(r)]; p < image_start_[std::size_t(r) + 1]; ++p)
-      y[images_[p].site] -= T(delta * s * images_[p].w) * x[images_[p].image];
+      y[images_[p].u] -= T(delta * s * images_[p].w) * x[images_[p].image];
   }
   m.sync();
 }
@@ -239,7 +295,8 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
     if (p.kind[o] != Kind::Outlet) continue;
     for (const auto& [off, w] : nbr_) {
       const long j = grid_->image(long(grid_->site[o]) + off);
-      flow += w * (diag_[j] >= 0.0 ? x[j] : inlet[std::size_t(j)] ? 1.0 : 0.0);
+      const std::int32_t J = unknown_[std::size_t(j)];
+      flow += w * (J >= 0 ? x[J] : inlet[std::size_t(j)] ? 1.0 : 0.0);
     }
   }
   return grid_->volume * flow;
@@ -247,24 +304,24 @@ double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
 
 template <class Weight>
 std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
-  // Each plane's sum over its sites in order, in any thread, then the planes in order: the same
+  // Each plane's sum over its unknowns in order, in any thread, then the planes in order: the same
   // value whatever the thread count.
   const double dx = particles_->dx;
-  const long plane = dims_[0] * dims_[1], nz = dims_[2];
+  const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
   std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
-#pragma omp parallel for num_threads(threadsFor(end_ - begin_, threads_)) schedule(static)
+#pragma omp parallel for num_threads(threadsFor(size(), threads_)) schedule(static)
   for (long z = 0; z < nz; ++z) {
     std::array<double, 3>& sum = part[std::size_t(z)];
-    const long s0 = std::max(long(begin_), z * plane), s1 = std::min(long(end_), (z + 1) * plane);
-    for (long s = s0; s < s1; ++s) {
-      if (diag_[s] < 0.0) continue;
-      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
-      for (std::size_t k = 0; k < nbr_.size(); ++k) {
-        const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
-        const double u = weight(s, j, k);
-        for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * u;
+    for (long r = z * ny; r < (z + 1) * ny; ++r)
+      for (std::int64_t u = row_start_[std::size_t(r)]; u < row_start_[std::size_t(r) + 1]; ++u) {
+        const long s = r * nx + xpos_[std::size_t(u)];
+        const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+        for (std::size_t k = 0; k < nbr_.size(); ++k) {
+          const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
+          const double v = weight(long(u), j, k);
+          for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * v;
+        }
       }
-    }
   }
   std::array<double, 3> sum{0, 0, 0};
   for (const auto& p : part)
@@ -278,27 +335,27 @@ std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const 
   std::vector<std::uint8_t> held(sites(), 0);  // 1: a held particle at 0, 2: an inlet one at 1
   for (std::size_t i = 0; i < p.size(); ++i)
     if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
-  return pairMoments([&](long s, long j, std::size_t) {
-    const bool unknown = diag_[j] >= 0.0;
-    if (!unknown && held[std::size_t(j)] == 0) return 0.0;  // no particle there
-    const double cj = unknown ? x[j] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
-    return (unknown ? 0.5 : 1.0) * (cj - x[s]);  // a pair of unknowns is met from both ends
+  return pairMoments([&](long u, long j, std::size_t) {
+    const std::int32_t J = unknown_[std::size_t(j)];
+    if (J < 0 && held[std::size_t(j)] == 0) return 0.0;  // no particle there
+    const double cj = J >= 0 ? x[J] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
+    return (J >= 0 ? 0.5 : 1.0) * (cj - x[u]);  // a pair of unknowns is met from both ends
   });
 }
 
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
   const double dx = particles_->dx;
-  Eigen::VectorXd f = Eigen::VectorXd::Zero(long(sites()));
-  forRange(begin_, end_, threads_, [&](std::size_t s0, std::size_t s1) {
-    for (long s = long(s0); s < long(s1); ++s) {
-      if (diag_[s] < 0.0) continue;
+  Eigen::VectorXd f(static_cast<Eigen::Index>(size()));
+  forEachRow(threads_, [&](long r, long u0, long u1) {
+    for (long u = u0; u < u1; ++u) {
+      const long s = r * dims_[0] + xpos_[std::size_t(u)];
       const bool face = grid_->imagesAny() && grid_->onImageFace(s);
       double sum = 0.0;
       for (std::size_t k = 0; k < nbr_.size(); ++k) {
         const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
-        if (diag_[j] >= 0.0) sum += nbr_[k].second * nbr_d_[k][std::size_t(axis)];
+        if (unknown_[std::size_t(j)] >= 0) sum += nbr_[k].second * nbr_d_[k][std::size_t(axis)];
       }
-      f[s] = dx * sum;
+      f[u] = dx * sum;
     }
   });
   return f;
@@ -306,22 +363,23 @@ Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
 
 std::array<double, 3> LatticeOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
   const double dx = particles_->dx;
-  return pairMoments([&](long s, long j, std::size_t k) {
-    if (diag_[j] < 0.0) return 0.0;
-    return 0.5 * (nbr_d_[k][std::size_t(axis)] * dx + chi[j] - chi[s]);
+  return pairMoments([&](long u, long j, std::size_t k) {
+    const std::int32_t J = unknown_[std::size_t(j)];
+    if (J < 0) return 0.0;
+    return 0.5 * (nbr_d_[k][std::size_t(axis)] * dx + chi[J] - chi[u]);
   });
 }
 
 Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(sites()));
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(size()));
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
-    if ((*dynamic_)[i]) x[grid_->site[i]] = c[i];
+    if ((*dynamic_)[i]) x[unknown_[std::size_t(grid_->site[i])]] = c[i];
   return x;
 }
 
 void LatticeOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) const {
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
-    if ((*dynamic_)[i]) c[i] = x[grid_->site[i]];
+    if ((*dynamic_)[i]) c[i] = x[unknown_[std::size_t(grid_->site[i])]];
 }
 
 std::unique_ptr<Preconditioner> LatticeOperator::preconditioner() const {

@@ -1,14 +1,16 @@
 #pragma once
-// The SPH diffusion operator of a uniform lattice set (lattice_detect.hpp), matrix-free, on dense
-// vectors over the padded box of sites. With V and D uniform, diag(V) is a multiple of the
-// identity, so the symmetric form of dC/dt = A C + b is simply  K = -A:
-//   (K x)_i = diag_i x_i - sum_{j dynamic} w_c(ij) x_j   on dynamic sites i, 0 elsewhere,
+// The SPH diffusion operator of a uniform lattice set (lattice_detect.hpp), matrix-free. Its
+// vectors hold the unknowns only (the dynamic sites, numbered in the box's site order), not the
+// padded box: a porous medium's solid and closed sites cost no vector memory. With V and D
+// uniform, diag(V) is a multiple of the identity, so the symmetric form of dC/dt = A C + b is K = -A:
+//   (K x)_i = diag_i x_i - sum_{j dynamic} w_c(ij) x_j   on the unknowns i,
 // diag_i = sum of w over every particle around i (dynamic or held), b_i = sum over held j of w C_j.
 // The implicit and steady systems are  (a I + s K) x = rhs;  apply() computes
 //   y = gamma base + delta (a I + s K) x   (base = y, or b for a residual)
-// with one 27-point (3-D) or 9-point (2-D) sweep, vectorised, rows split statically over the
-// threads (each site's arithmetic is fixed, so the thread count cannot change a result).
-// Dense vectors hold 0 on every site that is not dynamic; every operation here keeps it so.
+// with one 27-point (3-D) or 9-point (2-D) sweep: each thread expands the rows of x it reads into
+// a ring of dense rows (zeros on the sites that are not unknowns), sums each row's neighbours in
+// a vectorised loop, and writes its unknowns back. Rows are split statically over the threads,
+// and each unknown's arithmetic is fixed, so the thread count cannot change a result.
 //
 // The held particles keep the steady problem's values: C = 1 on inlet particles, 0 on the rest.
 // Across a wrapped or mirrored face (LatticeGrid::image) the sweep reads the padding's zeros; those couplings
@@ -16,7 +18,7 @@
 // runs the sweep alone.
 //
 //   LatticeOperator op(particles, grid, dynamic, threads);
-//   Eigen::VectorXd x = Eigen::VectorXd::Zero(op.sites()), y = x;
+//   Eigen::VectorXd x = Eigen::VectorXd::Zero(op.size()), y = x;
 //   op.apply(x, y, 0.0, 1.0, 0.0, 1.0);   // y = K x
 #include <array>
 #include <cstdint>
@@ -36,8 +38,8 @@ class LatticeOperator final : public Operator {
   LatticeOperator(const ParticleSet& particles, const LatticeGrid& grid, const std::vector<bool>& dynamic,
                   int threads);
 
-  /// y = gamma base + delta (a I + s K) x on dynamic sites, base = y when null (y must not alias
-  /// x); gamma = 0 ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
+  /// y = gamma base + delta (a I + s K) x, base = y when null (y must not alias x); gamma = 0
+  /// ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
   void apply(const Member& m, const Eigen::VectorXd& x, Eigen::VectorXd& y, double a, double s, double gamma,
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
@@ -59,13 +61,17 @@ class LatticeOperator final : public Operator {
   void gather(const Eigen::VectorXd& x, std::vector<double>& c) const override;
   std::unique_ptr<Preconditioner> preconditioner() const override;
   int defaultMaxIterations() const override { return 1000; }
-  std::size_t size() const override { return sites(); }
+  std::size_t size() const override { return std::size_t(diag_.size()); }
 
+  /// Sites of the padded box.
   std::size_t sites() const { return std::size_t(dims_[0] * dims_[1] * dims_[2]); }
   const std::array<long, 3>& dims() const { return dims_; }
-  /// diag_i on dynamic sites, -1 elsewhere (the mask).
+  /// diag_i, per unknown.
   const Eigen::VectorXd& diag() const { return diag_; }
-  std::size_t dynamicCount() const { return dynamic_count_; }
+  /// Per box site, its unknown; -1 on a site that is not one.
+  const std::vector<std::int32_t>& unknownAt() const { return unknown_; }
+  /// Per unknown, its box site.
+  std::vector<std::int64_t> unknownSites() const;
   /// Whether some dynamic site couples to a held particle. Not so in the periodic cell problem
   /// (every particle an unknown), whose K is singular; a column's K, with its closed pores left
   /// out, is nonsingular.
@@ -73,44 +79,46 @@ class LatticeOperator final : public Operator {
   /// Ordered interacting pairs (i dynamic, j any particle), as the general operator counts them.
   std::size_t interactions() const override { return interactions_; }
   int threads() const override { return threads_; }
-  /// Dense-index offsets of the interacting neighbours and their weights w (nonzero classes only).
+  /// Box-site offsets of the interacting neighbours and their weights w (nonzero classes only).
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
   /// The lattice offset of each entry of neighbours().
   const std::vector<std::array<int, 3>>& neighbourOffsets() const { return nbr_d_; }
-  /// Calls fn(j, w) for each coupling of dynamic site s to a dynamic site j across a wrapped or
-  /// mirrored face (j = s for a site's own mirror image)
-  /// (those neighbours() does not reach).
+  /// Calls fn(J, w) for each coupling of the unknown on box site s to an unknown J across a
+  /// wrapped or mirrored face (J = s's own unknown for its mirror image): those neighbours() does
+  /// not reach.
   template <class Fn>
   void forEachImageCoupling(long s, Fn&& fn) const {
     const std::size_t row = std::size_t(s / dims_[0]);
     for (std::size_t p = image_start_[row]; p < image_start_[row + 1]; ++p)
       if (images_[p].site == s) fn(images_[p].image, images_[p].w);
   }
-  /// Calls fn(j, d, w) for each off-diagonal entry -w of dynamic site s's row of K: the dynamic
-  /// site j (dense index) its lattice neighbour at offset d stands for (itself, or its image across
-  /// a wrapped or mirrored face; j = s for a site's own mirror image). With diag()[s] the whole row:
-  /// what an assembled copy of the operator (petsc/) is built from.
+  /// Calls fn(J, d, w) for each off-diagonal entry -w of the row of K of the unknown on box site
+  /// s: the unknown J its lattice neighbour at offset d stands for (that site's, or its image's
+  /// across a wrapped or mirrored face). With diag() the whole row: what an assembled copy of the
+  /// operator (petsc/) is built from.
   template <class Fn>
   void forEachCoupling(long s, Fn&& fn) const {
     const bool face = grid_->imagesAny() && grid_->onImageFace(s);
     for (std::size_t k = 0; k < nbr_.size(); ++k) {
-      const long raw = s + nbr_[k].first, j = face ? grid_->image(raw) : raw;
-      if (diag_[j] >= 0.0) fn(j, nbr_d_[k], nbr_[k].second);
+      const long raw = s + nbr_[k].first;
+      if (const std::int32_t J = unknown_[std::size_t(face ? grid_->image(raw) : raw)]; J >= 0)
+        fn(J, nbr_d_[k], nbr_[k].second);
     }
   }
   const LatticeGrid& grid() const { return *grid_; }
-  /// Dense index range [begin, end) holding every dynamic site.
-  std::size_t begin() const override { return begin_; }
-  std::size_t end() const override { return end_; }
 
  private:
-  /// sum over dynamic sites s and their neighbours j (offset k) of weight(s, j, k) w_k d_k V:
-  /// the lattice form of the general operator's pair moments.
+  /// sum over the unknowns u (on site s) and their neighbour sites j (offset k) of
+  /// weight(u, j, k) w_k d_k V: the lattice form of the general operator's pair moments.
   template <class Weight>
   std::array<double, 3> pairMoments(Weight&& weight) const;
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
+  /// Calls fn(r, u0, u1) for each row r = y + ny z of the box holding unknowns, [u0, u1) its
+  /// unknowns, on `threads` threads.
+  template <class Fn>
+  void forEachRow(int threads, Fn&& fn) const;
   /// apply() on raw arrays: T the state, diagonal and arithmetic, B the base's type (never null).
   template <class T, class B>
   void sweep(const Member& m, const T* diag, const T* x, T* y, double a, double s, double gamma, double delta,
@@ -123,15 +131,18 @@ class LatticeOperator final : public Operator {
   std::array<double, 3> w_;
   std::vector<std::pair<long, double>> nbr_;
   std::vector<std::array<int, 3>> nbr_d_;  // the lattice offset of each entry of nbr_
-  Eigen::VectorXd diag_, b_;
-  std::vector<std::int32_t> xb_, xe_;  // per row (y, z): x range of dynamic sites (empty if xe = 0)
+  Eigen::VectorXd diag_, b_;               // per unknown
+  std::vector<std::int32_t> unknown_;      // per box site: its unknown, or -1
+  std::vector<std::int64_t> row_start_;    // per row (y, z): its first unknown; size rows + 1
+  std::vector<std::int32_t> xpos_;         // per unknown: its x on the row
   struct ImageCoupling {
-    long site, image;  // dynamic site, and the dynamic site it couples to across a face
+    long site;             // the box site of an unknown on a wrapped or mirrored face
+    std::int32_t u, image;  // its unknown, and the unknown it couples to across the face
     double w;
   };
   std::vector<ImageCoupling> images_;     // by row
   std::vector<std::size_t> image_start_;  // per row, into images_; size rows + 1
-  std::size_t dynamic_count_ = 0, interactions_ = 0, begin_ = 0, end_ = 0;
+  std::size_t interactions_ = 0;
   bool anchored_ = false;
   int threads_ = 1;
 };

@@ -3,10 +3,10 @@
 // interface every solver works through (the implicit integrators, the steady solve, CG):
 //   M dC/dt = -K C + f,
 // M = diag(V) the mass, K = -M A symmetric positive semi-definite, f the held neighbours' source.
-// Two implementations: the lattice one (lattice_operator.hpp: dense vectors over the padded box of
-// sites, matrix-free, M = I after dividing by the common V) and the general one
-// (general_operator.hpp: any particle set, K assembled). State vectors are the implementation's
-// own (see size()); scatter and gather translate to and from per-particle values.
+// Two implementations: the lattice one (lattice_operator.hpp: matrix-free on the dx lattice, M = I
+// after dividing by the common V) and the general one (general_operator.hpp: any particle set, K
+// assembled). State vectors hold one entry per unknown, in the implementation's order; scatter and
+// gather translate to and from per-particle values.
 #include <array>
 #include <cstddef>
 #include <memory>
@@ -31,11 +31,8 @@ class Operator {
  public:
   virtual ~Operator() = default;
 
-  /// Length of the state vectors; every unknown lies in [begin(), end()), and entries that are
-  /// not unknowns are 0 and stay 0 under every operation here.
+  /// Length of the state vectors: one entry per unknown.
   virtual std::size_t size() const = 0;
-  virtual std::size_t begin() const = 0;
-  virtual std::size_t end() const = 0;
   /// Threads the products and reductions over these vectors use.
   virtual int threads() const = 0;
 

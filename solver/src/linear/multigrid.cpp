@@ -385,9 +385,8 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   using Vec = VectorOf<Real>;
 
   /// Level 1 from the fine level's aggregation `ag` on the block grid `grid` and its Galerkin
-  /// operator K; `entry` gives each fine unknown's index in the operator's vectors.
-  void addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid,
-                     const std::vector<std::int64_t>& entry);
+  /// operator K.
+  void addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid);
   /// The levels below level 1, the fine level's lmax and the levels' vectors.
   void coarsen();
   /// y = gamma base + delta (a M + s K) x on the fine level, in Real (base double or Real).
@@ -405,7 +404,7 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   const Operator& op_;
   const LatticeOperator* lattice_ = nullptr;    // the lattice operator, for its float sweep
   MultigridSettings settings_;
-  const Eigen::VectorXd& fine_diag_;            // diag(K) on the unknowns, < 0 on other entries
+  const Eigen::VectorXd& fine_diag_;            // diag(K), per unknown
   const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
   std::size_t fine_unknowns_ = 0;
   std::vector<std::unique_ptr<Level<Real>>> coarse_;  // levels 1, 2, ...
@@ -423,18 +422,14 @@ HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSetting
   const Eigen::VectorXd& dg = op.diag();
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
-  // Fine level: dynamic sites, numbered in site order; their blocks on the level-1 grid.
-  std::vector<std::int64_t> sites;
-  sites.reserve(op.dynamicCount());
-  for (std::size_t s = op.begin(); s < op.end(); ++s)
-    if (dg[long(s)] >= 0.0) sites.push_back(std::int64_t(s));
-  std::vector<int> unknown(op.sites(), -1);
+  // Fine level: the unknowns (in site order); their sites, and their blocks on the level-1 grid.
+  const std::vector<std::int64_t> sites = op.unknownSites();
+  const std::vector<std::int32_t>& unknown = op.unknownAt();
   const std::array<long, 3> grid1{(nx - 1) / 2, (ny - 1) / 2, nz > 1 ? (nz - 1) / 2 : 1};
   std::vector<std::int64_t> fkey(sites.size());
   forRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
     for (std::size_t u = u0; u < u1; ++u) {
       const long s = long(sites[u]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
-      unknown[std::size_t(s)] = int(u);
       fkey[u] = (x - 1) / 2 + grid1[0] * ((y - 1) / 2 + grid1[1] * (nz > 1 ? (z - 1) / 2 : 0));
     }
   });
@@ -457,31 +452,26 @@ HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSetting
     const long s = long(sites[std::size_t(u)]), x = s % nx, y = (s / nx) % ny, z = s / (nx * ny);
     const int place = int((x - 1) & 1) | int((y - 1) & 1) << 1 | (nz > 1 ? int((z - 1) & 1) << 2 : 0);
     for (const auto& [off, w] : in_block[std::size_t(place)])
-      if (dg[s + off] >= 0.0) fn(unknown[std::size_t(s + off)], -w);
-    op.forEachImageCoupling(s, [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+      if (const std::int32_t J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
+    op.forEachImageCoupling(s, [&](std::int32_t J, double w) { fn(J, -w); });
   };
   if (sites.empty()) {
     coarsen();
     return;
   }
   Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple_in_block, threads_);
-  // From here each dynamic site's entry of `unknown` is its coarse unknown, and the Galerkin rows
-  // read it straight off the lattice.
-  forRange(0, sites.size(), threads_, [&](std::size_t u0, std::size_t u1) {
-    for (std::size_t u = u0; u < u1; ++u) unknown[std::size_t(sites[u])] = ag.agg[u];
-  });
+  // The Galerkin rows read each neighbour's coarse unknown straight off the lattice.
   RowMatrix K = galerkin(
       ag,
       [&](int u, auto&& fn) {
         const std::int64_t s = sites[std::size_t(u)];
-        fn(unknown[std::size_t(s)], dg[long(s)]);
+        fn(ag.agg[std::size_t(u)], dg[u]);
         for (const auto& [off, w] : nbr)
-          if (const int J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
-        op.forEachImageCoupling(long(s), [&](long j, double w) { fn(unknown[std::size_t(j)], -w); });
+          if (const std::int32_t J = unknown[std::size_t(s + off)]; J >= 0) fn(ag.agg[std::size_t(J)], -w);
+        op.forEachImageCoupling(long(s), [&](std::int32_t J, double w) { fn(ag.agg[std::size_t(J)], -w); });
       },
       threads_);
-  std::vector<int>().swap(unknown);
-  addFirstLevel(ag, std::move(K), grid1, sites);
+  addFirstLevel(ag, std::move(K), grid1);
   coarsen();
 }
 
@@ -495,7 +485,7 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
   std::array<long, 3> grid1{1, 1, 1};
   for (int a = 0; a < p.dim; ++a)
     grid1[std::size_t(a)] = long(std::ceil((p.hi[std::size_t(a)] - p.lo[std::size_t(a)]) / p.dx)) / 2 + 1;
-  std::vector<std::int64_t> fkey(particle.size()), entry(particle.size());
+  std::vector<std::int64_t> fkey(particle.size());
   forRange(0, particle.size(), threads_, [&](std::size_t u0, std::size_t u1) {
     for (std::size_t u = u0; u < u1; ++u) {
       std::int64_t key = 0;
@@ -504,7 +494,6 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
         key = key * grid1[std::size_t(a)] + std::clamp(long(cell) / 2, 0L, grid1[std::size_t(a)] - 1);
       }
       fkey[u] = key;
-      entry[u] = std::int64_t(u);
     }
   });
   const RowMatrix& K = op.K();
@@ -514,29 +503,25 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
   auto couple = [&](int u, auto&& fn) {
     for (int q = outer[u]; q < outer[u + 1]; ++q) fn(inner[q], val[q]);
   };
-  if (entry.empty()) {
+  if (particle.empty()) {
     coarsen();
     return;
   }
   Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple, threads_);
   RowMatrix K1 = galerkin(ag, through(ag, couple), threads_);
-  addFirstLevel(ag, std::move(K1), grid1, entry);
+  addFirstLevel(ag, std::move(K1), grid1);
   coarsen();
 }
 
 template <class Real>
-void HierarchyOf<Real>::addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid1,
-                                      const std::vector<std::int64_t>& entry) {
-  fine_unknowns_ = entry.size();
+void HierarchyOf<Real>::addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid1) {
+  fine_unknowns_ = op_.size();
   finer_.swap(K);  // Eigen 3.4 copies a sparse matrix on move-assignment
   auto L = std::make_unique<Level<Real>>();
   L->grid = grid1;
   L->key = std::move(ag.key);
   L->start = std::move(ag.start);
-  L->child.resize(ag.members.size());
-  forRange(0, ag.members.size(), threads_, [&](std::size_t q0, std::size_t q1) {
-    for (std::size_t q = q0; q < q1; ++q) L->child[q] = entry[std::size_t(ag.members[q])];
-  });
+  L->child.assign(ag.members.begin(), ag.members.end());
   L->mass.resize(long(L->key.size()));
   for (std::size_t I = 0; I < L->key.size(); ++I) {
     double m = 0.0;
@@ -600,18 +585,18 @@ void HierarchyOf<Real>::coarsen() {
     coarse_.push_back(std::move(L));
   }
   store(*coarse_.back(), true);
-  // Spectral bound of D^{-1} K on the fine level (on its dense vectors, in the cycle's precision).
+  // Spectral bound of D^{-1} K on the fine level (in the cycle's precision).
   auto diag = [&](std::size_t i) { return dg[long(i)]; };
   auto active = [&](std::size_t i) { return dg[long(i)] > 0.0; };
   if constexpr (kDouble)
     lmax_fine_ = estimateLmax([&](const Member& m, const Vec& x, Vec& y) { op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0); },
-                              diag, active, r0_, d0_, op_.begin(), op_.end(), threads_);
+                              diag, active, r0_, d0_, 0, op_.size(), threads_);
   else
     lmax_fine_ = estimateLmax(
         [&](const Member& m, const Vec& x, Vec& y) {
           lattice_->applyFloat(m, diag_f_.data(), x.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
         },
-        diag, active, r0_, d0_, op_.begin(), op_.end(), threads_);
+        diag, active, r0_, d0_, 0, op_.size(), threads_);
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
   // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
   // would cost as much as the fine level's estimate and gain nothing.
@@ -668,26 +653,26 @@ void HierarchyOf<Real>::smoothFine(const Member& m, const Eigen::VectorXd& b, Ve
     fineApply(m, in, y, g, d, base);
   };
   auto smooth = [&](auto&& invd) {
-    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, op_.begin(), op_.end(), out);
+    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, 0, op_.size(), out);
   };
-  // 1 / diag(a M + s K) on the unknowns, 0 elsewhere (M = I: the lattice's loop without a load).
+  // 1 / diag(a M + s K), 0 where it vanishes (M = I: the lattice's loop without a load).
   if constexpr (kDouble) {
     const double* dg = fine_diag_.data();
     if (const double* mass = fine_mass_ ? fine_mass_->data() : nullptr)
       smooth([&](std::size_t i) {
-        const double D = dg[i] < 0.0 ? 0.0 : a * mass[i] + s * dg[i];
+        const double D = a * mass[i] + s * dg[i];
         return D > 0.0 ? 1.0 / D : 0.0;
       });
     else
       smooth([&](std::size_t i) {
-        const double D = dg[i] < 0.0 ? 0.0 : a + s * dg[i];
+        const double D = a + s * dg[i];
         return D > 0.0 ? 1.0 / D : 0.0;
       });
   } else {
     const float* dg = diag_f_.data();
     const float af = float(a), sf = float(s);
     smooth([&](std::size_t i) {
-      const float D = dg[i] < 0.0f ? 0.0f : af + sf * dg[i];
+      const float D = af + sf * dg[i];
       return D > 0.0f ? 1.0f / D : 0.0f;
     });
   }
@@ -705,9 +690,6 @@ template <class Real>
 void HierarchyOf<Real>::apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) {
   if (m.leader()) {
     if (z.size() != r.size() || coarse_.empty()) z.setZero(r.size());
-    // The cycle writes z on [begin, end) only; the stencil also reads the sites around it.
-    z.head(long(op_.begin())).setZero();
-    z.tail(z.size() - long(op_.end())).setZero();
   }
   m.sync();
   if (coarse_.empty()) return;

@@ -37,7 +37,7 @@ Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorX
   // Every member runs the same iteration on its pieces, and every dot product gives each member
   // the same value, so all take the same branches and return the same result.
   if (max_iterations <= 0) max_iterations = op_.defaultMaxIterations();
-  const std::size_t lo = op_.begin(), hi = op_.end();
+  const std::size_t lo = 0, hi = op_.size();
   Result out;
   const double bnorm = std::sqrt(m.dot(b.data(), b.data(), lo, hi));
   if (bnorm == 0.0) {

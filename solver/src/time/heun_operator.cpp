@@ -20,7 +20,7 @@ class OperatorHeunStepper final : public Stepper {
 
   void advance(long steps, double dt, double dt_last) override {
     Team(op_.threads()).run([&](const Member& m) {
-      const auto [i0, i1] = m.range(op_.begin(), op_.end());
+      const auto [i0, i1] = m.range(0, op_.size());
       for (long k = 0; k < steps; ++k) {
         const double h = k + 1 < steps ? dt : dt_last;
         op_.apply(m, c_, ct_, 1.0, -h, h, 1.0, &b_);
