@@ -202,7 +202,8 @@ struct Level {
   std::conditional_t<kDouble, RowMatrix, SlicedMatrix> K;
   RowMatrix K_direct;                   // float levels: the coarsest one's K in double, for its direct solve
   VectorOf<Real> mass, kdiag, invD;     // P^T M P (diagonal), diag(K), 1 / diag(a mass + s K)
-  std::vector<std::int64_t> start, child;  // children on the finer level (level 1: the fine entries)
+  std::vector<std::int64_t> start;      // per unknown, its range in child
+  std::vector<int> child;               // children on the finer level, grouped by unknown
   std::vector<std::int64_t> key;        // block on this level's grid
   std::array<long, 3> grid{1, 1, 1};
   double lmax = 2.0;                    // upper end of the smoothing interval (Gershgorin)
@@ -386,7 +387,9 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
 
   /// Level 1 from the fine level's aggregation `ag` on the block grid `grid` and its Galerkin
   /// operator K.
-  void addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid);
+  void addFirstLevel(Aggregation&& ag, RowMatrix&& K, const std::array<long, 3>& grid);
+  /// Level 1 of a lattice operator, from the couplings inside its 2 x 2 x 2 blocks.
+  void buildFirstLevel(const LatticeOperator& op);
   /// The levels below level 1, the fine level's lmax and the levels' vectors.
   void coarsen();
   /// y = gamma base + delta (a M + s K) x on the fine level, in Real (base double or Real).
@@ -419,6 +422,12 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
 template <class Real>
 HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSettings& settings)
     : op_(op), lattice_(&op), settings_(settings), fine_diag_(op.diag()), fine_mass_(nullptr), threads_(op.threads()) {
+  buildFirstLevel(op);  // its temporaries (sites, keys, the aggregation) are gone before the coarser levels
+  coarsen();
+}
+
+template <class Real>
+void HierarchyOf<Real>::buildFirstLevel(const LatticeOperator& op) {
   const Eigen::VectorXd& dg = op.diag();
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
@@ -455,10 +464,7 @@ HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSetting
       if (const std::int32_t J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
     op.forEachImageCoupling(s, [&](std::int32_t J, double w) { fn(J, -w); });
   };
-  if (sites.empty()) {
-    coarsen();
-    return;
-  }
+  if (sites.empty()) return;
   Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple_in_block, threads_);
   // The Galerkin rows read each neighbour's coarse unknown straight off the lattice.
   RowMatrix K = galerkin(
@@ -471,8 +477,7 @@ HierarchyOf<Real>::HierarchyOf(const LatticeOperator& op, const MultigridSetting
         op.forEachImageCoupling(long(s), [&](std::int32_t J, double w) { fn(ag.agg[std::size_t(J)], -w); });
       },
       threads_);
-  addFirstLevel(ag, std::move(K), grid1);
-  coarsen();
+  addFirstLevel(std::move(ag), std::move(K), grid1);
 }
 
 template <class Real>
@@ -509,19 +514,19 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
   }
   Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple, threads_);
   RowMatrix K1 = galerkin(ag, through(ag, couple), threads_);
-  addFirstLevel(ag, std::move(K1), grid1);
+  addFirstLevel(std::move(ag), std::move(K1), grid1);
   coarsen();
 }
 
 template <class Real>
-void HierarchyOf<Real>::addFirstLevel(Aggregation& ag, RowMatrix&& K, const std::array<long, 3>& grid1) {
+void HierarchyOf<Real>::addFirstLevel(Aggregation&& ag, RowMatrix&& K, const std::array<long, 3>& grid1) {
   fine_unknowns_ = op_.size();
   finer_.swap(K);  // Eigen 3.4 copies a sparse matrix on move-assignment
   auto L = std::make_unique<Level<Real>>();
   L->grid = grid1;
   L->key = std::move(ag.key);
   L->start = std::move(ag.start);
-  L->child.assign(ag.members.begin(), ag.members.end());
+  L->child = std::move(ag.members);
   L->mass.resize(long(L->key.size()));
   for (std::size_t I = 0; I < L->key.size(); ++I) {
     double m = 0.0;
@@ -578,7 +583,7 @@ void HierarchyOf<Real>::coarsen() {
     L->grid = g;
     L->key = std::move(ag.key);
     L->start = std::move(ag.start);
-    L->child.assign(ag.members.begin(), ag.members.end());
+    L->child = std::move(ag.members);
     L->mass.setZero(long(L->key.size()));
     for (std::size_t I = 0; I < L->key.size(); ++I)
       for (std::int64_t q = L->start[I]; q < L->start[I + 1]; ++q) L->mass[long(I)] += F.mass[long(L->child[std::size_t(q)])];
