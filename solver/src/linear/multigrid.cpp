@@ -168,11 +168,15 @@ RowMatrix galerkin(const Aggregation& ag, CoarseCouple&& coarse, int threads) {
   int* outer = K.outerIndexPtr();
   outer[0] = 0;
   for (std::size_t I = 0; I < nc; ++I) outer[I + 1] = outer[I] + count[I];
+  // Each thread's part is freed once copied: K's pages are touched only as they are filled, so
+  // at most one part is held twice.
   std::size_t at = 0;
   for (std::size_t t = 0; t < cols.size(); ++t) {
     std::copy(cols[t].begin(), cols[t].end(), K.innerIndexPtr() + at);
     std::copy(vals[t].begin(), vals[t].end(), K.valuePtr() + at);
     at += cols[t].size();
+    std::vector<int>().swap(cols[t]);
+    std::vector<double>().swap(vals[t]);
   }
   return K;
 }
@@ -466,6 +470,7 @@ void HierarchyOf<Real>::buildFirstLevel(const LatticeOperator& op) {
   };
   if (sites.empty()) return;
   Aggregation ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple_in_block, threads_);
+  std::vector<std::int64_t>().swap(fkey);
   // The Galerkin rows read each neighbour's coarse unknown straight off the lattice.
   RowMatrix K = galerkin(
       ag,

@@ -73,7 +73,7 @@ class AggregationMultigrid {
 
   /// Precondition a M + s K from now on (refactors the coarsest level when (a, s) changes).
   void setShift(double a, double s);
-  /// z = B r: one cycle (z's old content is ignored). r must vanish off the dynamic sites; so will z.
+  /// z = B r: one cycle (z's old content is ignored).
   void apply(const Eigen::VectorXd& r, Eigen::VectorXd& z);
   /// The same, run by every member of a team (common/team.hpp) after setShift; returns after a sync.
   void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z);
