@@ -122,10 +122,11 @@ TEST(Multigrid, LatticeOperatorEqualsTheAssembledOperator) {
   auto unknown = [&](std::size_t i) { return op.unknownAt()[std::size_t(p.grid.site[i])]; };
   for (long r = 0; r < sys.A.rows(); ++r) xc[r] = x[unknown(sys.particle[std::size_t(r)])];
   const Eigen::VectorXd yc = -(sys.A * xc);
+  const Eigen::VectorXd f = op.inletSource();
   for (long r = 0; r < sys.A.rows(); ++r) {
     const std::size_t i = sys.particle[std::size_t(r)];
     EXPECT_NEAR(y[unknown(i)], yc[r], 1e-12 * yc.cwiseAbs().maxCoeff());
-    EXPECT_NEAR(op.inletSource()[unknown(i)], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
+    EXPECT_NEAR(f[unknown(i)], sys.b[r], 1e-12 * sys.b.cwiseAbs().maxCoeff());
   }
 }
 
@@ -148,6 +149,27 @@ TEST(Multigrid, ShiftedSolveMatchesSparseCholesky) {
   EXPECT_LT(res.iterations, 20);
   for (long r = 0; r < A.rows(); ++r)
     EXPECT_NEAR(x[unknown(r)], xc[r], 1e-10 * xc.cwiseAbs().maxCoeff());
+}
+
+TEST(Multigrid, ARightHandSideHandedOverBecomesTheResidual) {
+  // CG on b's own storage (Pcg::solve with an rvalue) takes the same iterations to the same bits
+  // as with b kept, and leaves b - A x in it.
+  const Problem p = problem(16, 24);
+  const detail::LatticeOperator op(p.set, p.grid, p.conn.open, 1);
+  const Eigen::VectorXd b = op.inletSource();
+  detail::Pcg kept(op), handed(op);
+  Eigen::VectorXd xk = Eigen::VectorXd::Zero(b.size()), xh = xk;
+  const auto rk = kept.solve(0.0, 1.0, b, xk, 1e-10, 300);
+  Eigen::VectorXd r = b;
+  const auto rh = handed.solve(0.0, 1.0, std::move(r), xh, 1e-10, 300);
+  EXPECT_TRUE(rk.converged);
+  EXPECT_EQ(rk.iterations, rh.iterations);
+  EXPECT_EQ(rk.residual, rh.residual);
+  EXPECT_TRUE(xk == xh);
+  Eigen::VectorXd kx = Eigen::VectorXd::Zero(b.size());
+  op.apply(xh, kx, 0.0, 1.0, 0.0, 1.0);
+  ASSERT_EQ(r.size(), b.size());
+  EXPECT_LT((r - (b - kx)).norm(), 1e-8 * b.norm());  // CG's recurrence against the true residual
 }
 
 TEST(Multigrid, IterationsStayFlatAsTheMediumGrows) {

@@ -83,9 +83,8 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
   const double shift = cellProblemShift(t.free_diffusivity, cell.dx);
   detail::SystemSolveOn solve(op, settings.solver);
   for (int a = 0; a < dim; ++a) {
-    const Eigen::VectorXd f = op.cellSource(a);
     Eigen::VectorXd chi = Eigen::VectorXd::Zero(long(op.size()));
-    const SystemSolve r = solve(shift, f, chi, settings.tolerance, settings.max_iterations);
+    const SystemSolve r = solve(shift, op.cellSource(a), chi, settings.tolerance, settings.max_iterations);
     requireCellSolveConverged(r, a);
     t.iterations[std::size_t(a)] = r.iterations;
     t.residual[std::size_t(a)] = r.residual;

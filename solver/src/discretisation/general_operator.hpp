@@ -57,7 +57,7 @@ class GeneralOperator final : public Operator {
              double delta, const Eigen::VectorXd* base = nullptr) const override;
   using Operator::apply;
   const Eigen::VectorXd* mass() const override { return &v_; }
-  const Eigen::VectorXd& inletSource() const override { return f_; }
+  Eigen::VectorXd inletSource() const override { return f_; }
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;
   std::array<double, 3> pairFlux(const Eigen::VectorXd& x) const override;

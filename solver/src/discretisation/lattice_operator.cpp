@@ -182,11 +182,20 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
       image_start_[std::size_t(r) + 1] = images_.size();
     }
   }
+}
+
+std::vector<std::uint8_t> LatticeOperator::heldSites() const {
+  const ParticleSet& p = *particles_;
+  std::vector<std::uint8_t> held(sites(), 0);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
+  return held;
+}
+
+Eigen::VectorXd LatticeOperator::inletSource() const {
   // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
-  b_ = sourceFrom([&](long j) {
-    const std::uint8_t t = present[std::size_t(j)] & ~kDynamic;  // sourceFrom asks of held sites only
-    return t == 0 ? kNone : t == 2 ? 1.0 : 0.0;
-  });
+  const std::vector<std::uint8_t> held = heldSites();
+  return sourceFrom([&](long j) { return held[std::size_t(j)] == 0 ? kNone : held[std::size_t(j)] == 2 ? 1.0 : 0.0; });
 }
 
 template <class Fn>
@@ -331,10 +340,7 @@ std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
 }
 
 std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const {
-  const ParticleSet& p = *particles_;
-  std::vector<std::uint8_t> held(sites(), 0);  // 1: a held particle at 0, 2: an inlet one at 1
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
+  const std::vector<std::uint8_t> held = heldSites();
   return pairMoments([&](long u, long j, std::size_t) {
     const std::int32_t J = unknown_[std::size_t(j)];
     if (J < 0 && held[std::size_t(j)] == 0) return 0.0;  // no particle there

@@ -51,7 +51,7 @@ class LatticeOperator final : public Operator {
   void applyFloat(const Member& m, const float* diag, const float* x, float* y, double a, double s, double gamma,
                   double delta, const double* base) const;
   const Eigen::VectorXd* mass() const override { return nullptr; }  // M = I: the system is divided by V
-  const Eigen::VectorXd& inletSource() const override { return b_; }
+  Eigen::VectorXd inletSource() const override;
   Eigen::VectorXd heldSource(const std::vector<double>& held) const override;
   double outletFlow(const Eigen::VectorXd& x) const override;
   std::array<double, 3> pairFlux(const Eigen::VectorXd& x) const override;
@@ -112,6 +112,8 @@ class LatticeOperator final : public Operator {
   /// weight(u, j, k) w_k d_k V: the lattice form of the general operator's pair moments.
   template <class Weight>
   std::array<double, 3> pairMoments(Weight&& weight) const;
+  /// Per box site: 1 for a held particle (at 0 in the steady problem), 2 for an inlet one (at 1), else 0.
+  std::vector<std::uint8_t> heldSites() const;
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
@@ -131,7 +133,7 @@ class LatticeOperator final : public Operator {
   std::array<double, 3> w_;
   std::vector<std::pair<long, double>> nbr_;
   std::vector<std::array<int, 3>> nbr_d_;  // the lattice offset of each entry of nbr_
-  Eigen::VectorXd diag_, b_;               // per unknown
+  Eigen::VectorXd diag_;                   // per unknown
   std::vector<std::int32_t> unknown_;      // per box site: its unknown, or -1
   std::vector<std::int64_t> row_start_;    // per row (y, z): its first unknown; size rows + 1
   std::vector<std::int32_t> xpos_;         // per unknown: its x on the row

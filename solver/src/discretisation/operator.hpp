@@ -54,7 +54,7 @@ class Operator {
   }
   /// f when the inlet particles are held at C = 1 and every other held particle at 0: the steady
   /// problem's right-hand side.
-  virtual const Eigen::VectorXd& inletSource() const = 0;
+  virtual Eigen::VectorXd inletSource() const = 0;
   /// b of dC/dt = A C + b (so f = M b) when the particles that are not unknowns are held at
   /// `held` (per particle); the transient holds its boundaries at 0.
   virtual Eigen::VectorXd heldSource(const std::vector<double>& held) const = 0;

@@ -16,9 +16,21 @@ Pcg::Pcg(const Operator& op) : Pcg(op, op.preconditioner()) {}
 
 Pcg::Pcg(const Operator& op, std::unique_ptr<Preconditioner> pre) : op_(op), pre_(std::move(pre)) {
   const long n = long(op.size());
-  r_.setZero(n);
   z_.setZero(n);
   p_.setZero(n);
+}
+
+Pcg::Result Pcg::solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd& x, double tolerance,
+                       int max_iterations) {
+  r_.swap(b);
+  Result out;
+  Team(op_.threads()).run([&](const Member& m) {
+    const Result r = iterate(m, a, s, nullptr, x, tolerance, max_iterations);
+    if (m.leader()) out = r;
+  });
+  r_.swap(b);
+  if (!failure_.empty()) throw std::runtime_error(failure_);
+  return out;
 }
 
 Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
@@ -34,12 +46,20 @@ Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::Vect
 
 Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x,
                        double tolerance, int max_iterations) {
+  if (m.leader() && r_.size() != b.size()) r_.setZero(b.size());
+  m.sync();
+  return iterate(m, a, s, &b, x, tolerance, max_iterations);
+}
+
+Pcg::Result Pcg::iterate(const Member& m, double a, double s, const Eigen::VectorXd* bp, Eigen::VectorXd& x,
+                         double tolerance, int max_iterations) {
   // Every member runs the same iteration on its pieces, and every dot product gives each member
   // the same value, so all take the same branches and return the same result.
   if (max_iterations <= 0) max_iterations = op_.defaultMaxIterations();
   const std::size_t lo = 0, hi = op_.size();
   Result out;
-  const double bnorm = std::sqrt(m.dot(b.data(), b.data(), lo, hi));
+  const double* b = bp ? bp->data() : r_.data();
+  const double bnorm = std::sqrt(m.dot(b, b, lo, hi));
   if (bnorm == 0.0) {
     if (m.leader()) x.setZero();
     m.sync();
@@ -67,7 +87,7 @@ Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorX
   Eigen::VectorXd& ap = z_;
   double* q = ap.data();
   const auto [i0, i1] = m.range(lo, hi);
-  op_.apply(m, x, r_, a, s, 1.0, -1.0, &b);
+  op_.apply(m, x, r_, a, s, 1.0, -1.0, bp);  // bp null: r_ = r_ - A x
   double rnorm = std::sqrt(m.dot(r, r, lo, hi));
   if (rnorm <= threshold) {
     out.residual = rnorm / bnorm;

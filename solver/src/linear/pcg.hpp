@@ -2,10 +2,11 @@
 // Preconditioned conjugate gradients on the systems (a M + s K) x = b of an Operator
 // (discretisation/operator.hpp), with the operator's own preconditioner (one aggregation
 // multigrid cycle per iteration on either operator, multigrid.hpp). The stopping rule is
-// Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The three work vectors (r, z and p; A p shares
-// z's storage) are kept between solves, so time steps allocate nothing. Dot products are summed
-// in fixed chunks and every vector update is split statically: the thread count cannot change a
-// result.
+// Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The work vectors z and p (A p shares z's storage)
+// are kept between solves, and so is r once a solve has needed it, so time steps allocate
+// nothing; a right-hand side handed over as an rvalue becomes r itself (one vector fewer for a
+// solve that does not need b afterwards). Dot products are summed in fixed chunks and every
+// vector update is split statically: the thread count cannot change a result.
 //
 //   Pcg cg(op);
 //   Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, 1e-10);   // K x = f, the steady problem
@@ -29,9 +30,12 @@ class Pcg {
     double residual = 0.0;  ///< final ||r|| / ||b||
     bool converged = false;
   };
-  /// Solves from the guess in x (which must vanish off the unknowns); max_iterations 0 = the
-  /// operator's default. One parallel region for the whole solve.
+  /// Solves from the guess in x; max_iterations 0 = the operator's default. One parallel region
+  /// for the whole solve.
   Result solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
+               int max_iterations = 0);
+  /// The same with b's storage as the residual's: on return b holds the final b - A x.
+  Result solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd& x, double tolerance,
                int max_iterations = 0);
   /// The same, run by every member of a team (common/team.hpp): each gets the same result. A
   /// preconditioner that cannot be set up (the one-member overload throws std::runtime_error)
@@ -42,6 +46,10 @@ class Pcg {
   const std::string& failure() const { return failure_; }
 
  private:
+  /// The iteration on every member; b null: r_ holds b.
+  Result iterate(const Member& m, double a, double s, const Eigen::VectorXd* b, Eigen::VectorXd& x,
+                 double tolerance, int max_iterations);
+
   const Operator& op_;
   std::unique_ptr<Preconditioner> pre_;
   std::string failure_;

@@ -10,7 +10,17 @@ SystemSolve SystemSolveOn::operator()(double shift, const Eigen::VectorXd& f, Ei
                                       int max_iterations) {
   if (solver_) return solver_->solve(op_, shift, f.data(), x.data(), tolerance, max_iterations);
   prepare();
-  const Pcg::Result r = cg_->solve(shift, 1.0, f, x, tolerance, max_iterations);
+  return report(cg_->solve(shift, 1.0, f, x, tolerance, max_iterations));
+}
+
+SystemSolve SystemSolveOn::operator()(double shift, Eigen::VectorXd&& f, Eigen::VectorXd& x, double tolerance,
+                                      int max_iterations) {
+  if (solver_) return solver_->solve(op_, shift, f.data(), x.data(), tolerance, max_iterations);
+  prepare();
+  return report(cg_->solve(shift, 1.0, std::move(f), x, tolerance, max_iterations));
+}
+
+SystemSolve SystemSolveOn::report(const Pcg::Result& r) const {
   SystemSolve out;
   out.iterations = r.iterations;
   out.residual = r.residual;

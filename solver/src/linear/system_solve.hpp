@@ -25,11 +25,15 @@ class SystemSolveOn {
   /// (shift M + K) x = f from the guess in x; max_iterations 0 = the operator's default.
   SystemSolve operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,
                          int max_iterations);
+  /// The same with f's storage as the built-in CG's residual (one vector fewer); f is consumed.
+  SystemSolve operator()(double shift, Eigen::VectorXd&& f, Eigen::VectorXd& x, double tolerance,
+                         int max_iterations);
 
  private:
   const Operator& op_;
   const SystemSolver* solver_;
   std::unique_ptr<Pcg> cg_;
+  SystemSolve report(const Pcg::Result& r) const;
 };
 
 }  // namespace poresph::detail
