@@ -143,6 +143,7 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   unknown_.assign(n, -1);
   xpos_.resize(unknowns);
   diag_.resize(long(unknowns));
+  std::vector<std::uint8_t> near_held(unknowns, 0);
   std::size_t pairs = 0, held = 0;
 #pragma omp parallel for num_threads(threads_) schedule(static) reduction(+ : pairs, held)
   for (long r = 0; r < rows; ++r) {
@@ -152,13 +153,16 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
       if (!(present[std::size_t(s)] & kDynamic)) continue;
       const bool face = g.imagesAny() && g.onImageFace(s);
       double d = 0.0;
+      bool near = false;
       for (const auto& [off, w] : nbr_) {
         const std::uint8_t t = present[std::size_t(face ? g.image(s + off) : s + off)];
         if (!t) continue;
         d += w;
         ++pairs;
-        if (!(t & kDynamic)) ++held;
+        near = near || !(t & kDynamic);
       }
+      held += near;
+      near_held[std::size_t(u)] = near;
       unknown_[std::size_t(s)] = std::int32_t(u);
       xpos_[std::size_t(u)] = std::int32_t(x);
       diag_[long(u)] = d;
@@ -167,6 +171,10 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   }
   interactions_ = pairs;
   anchored_ = held > 0;
+  held_near_.reserve(held);
+  for (long r = 0; r < rows; ++r)
+    for (std::int64_t u = row_start_[std::size_t(r)]; u < row_start_[std::size_t(r) + 1]; ++u)
+      if (near_held[std::size_t(u)]) held_near_.push_back(r * nx + xpos_[std::size_t(u)]);
   // The couplings across wrapped and mirrored faces, which the sweep (reading zeros in the
   // padding) leaves out.
   image_start_.assign(std::size_t(rows) + 1, 0);
@@ -224,21 +232,21 @@ Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) con
 
 template <class Held>
 Eigen::VectorXd LatticeOperator::sourceFrom(Held&& held) const {
-  Eigen::VectorXd b(static_cast<Eigen::Index>(size()));
-  forEachRow(threads_, [&](long r, long u0, long u1) {
-    for (long u = u0; u < u1; ++u) {
-      const long s = r * dims_[0] + xpos_[std::size_t(u)];
-      const bool face = grid_->imagesAny() && grid_->onImageFace(s);
-      double src = 0.0;
-      for (const auto& [off, w] : nbr_) {
-        const long j = face ? grid_->image(s + off) : s + off;
-        if (unknown_[std::size_t(j)] >= 0) continue;
-        const double v = held(j);
-        if (!std::isnan(v)) src += w * v;
-      }
-      b[u] = src;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(size()));
+  const long n = long(held_near_.size());
+#pragma omp parallel for num_threads(threadsFor(held_near_.size(), threads_)) schedule(static)
+  for (long i = 0; i < n; ++i) {
+    const long s = long(held_near_[std::size_t(i)]);
+    const bool face = grid_->imagesAny() && grid_->onImageFace(s);
+    double src = 0.0;
+    for (const auto& [off, w] : nbr_) {
+      const long j = face ? grid_->image(s + off) : s + off;
+      if (unknown_[std::size_t(j)] >= 0) continue;
+      const double v = held(j);
+      if (!std::isnan(v)) src += w * v;
     }
-  });
+    b[unknown_[std::size_t(s)]] = src;
+  }
   return b;
 }
 

@@ -114,7 +114,8 @@ class LatticeOperator final : public Operator {
   std::array<double, 3> pairMoments(Weight&& weight) const;
   /// Per box site: 1 for a held particle (at 0 in the steady problem), 2 for an inlet one (at 1), else 0.
   std::vector<std::uint8_t> heldSites() const;
-  /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle sits.
+  /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle
+  /// sits. Only the unknowns with a held neighbour (held_near_) can have b_s != 0.
   template <class Held>
   Eigen::VectorXd sourceFrom(Held&& held) const;
   /// Calls fn(r, u0, u1) for each row r = y + ny z of the box holding unknowns, [u0, u1) its
@@ -137,6 +138,7 @@ class LatticeOperator final : public Operator {
   std::vector<std::int32_t> unknown_;      // per box site: its unknown, or -1
   std::vector<std::int64_t> row_start_;    // per row (y, z): its first unknown; size rows + 1
   std::vector<std::int32_t> xpos_;         // per unknown: its x on the row
+  std::vector<std::int64_t> held_near_;    // the sites of the unknowns with a held neighbour (sources), in order
   struct ImageCoupling {
     long site;             // the box site of an unknown on a wrapped or mirrored face
     std::int32_t u, image;  // its unknown, and the unknown it couples to across the face
