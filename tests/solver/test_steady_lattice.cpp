@@ -153,7 +153,18 @@ TEST(SteadyLattice, FloodFillConnectivityEqualsTheCellListUnionFind) {
   for (double h : {1.0, 0.8, 0.6}) {
     // A full wall across the column: no span, and the outlet's side is open by its own search.
     const auto wall = poresph::test::latticeColumn(3, {6, 6, 10}, 2e-4, 2, [](int, int, int k) { return k == 5; });
-    for (const auto& p : {baffles(), sphereColumn(16, 24, 0.4, 2), wall}) {
+    // Serpentines: baffles open at alternate sides, so the path runs back against x (2-D and 3-D),
+    // and a one-site post in each straight.
+    auto serpentine = [](int i, int j, int k) {
+      const int along = k, across = i;
+      if (along % 4 == 1) return (along / 4) % 2 == 0 ? across < 9 : across > 1;
+      return along % 4 == 3 && across == 5 && j == 0;
+    };
+    const auto s3 = poresph::test::latticeColumn(3, {11, 3, 21}, 2e-4, 2, serpentine);
+    const auto s2 = poresph::test::latticeColumn(2, {11, 21, 1}, 2e-4, 1, [&](int i, int j, int) {
+      return serpentine(i, 0, j);
+    });
+    for (const auto& p : {baffles(), sphereColumn(16, 24, 0.4, 2), wall, s3, s2}) {
       const auto grid = poresph::detail::detectLattice(p, h * p.dx, 1e-9);
       ASSERT_TRUE(grid.has_value());
       const auto a = poresph::detail::latticeConnectivity(p, *grid);

@@ -325,10 +325,13 @@ std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
   // value whatever the thread count.
   const double dx = particles_->dx;
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
+  std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
+  for (std::size_t k = 0; k < nbr_.size(); ++k)
+    for (int b = 0; b < 3; ++b) wd[k][std::size_t(b)] = nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx;
   std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
 #pragma omp parallel for num_threads(threadsFor(size(), threads_)) schedule(static)
   for (long z = 0; z < nz; ++z) {
-    std::array<double, 3>& sum = part[std::size_t(z)];
+    double s0 = 0.0, s1 = 0.0, s2 = 0.0;
     for (long r = z * ny; r < (z + 1) * ny; ++r)
       for (std::int64_t u = row_start_[std::size_t(r)]; u < row_start_[std::size_t(r) + 1]; ++u) {
         const long s = r * nx + xpos_[std::size_t(u)];
@@ -336,9 +339,12 @@ std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
         for (std::size_t k = 0; k < nbr_.size(); ++k) {
           const long j = face ? grid_->image(s + nbr_[k].first) : s + nbr_[k].first;
           const double v = weight(long(u), j, k);
-          for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx * v;
+          s0 += wd[k][0] * v;
+          s1 += wd[k][1] * v;
+          s2 += wd[k][2] * v;
         }
       }
+    part[std::size_t(z)] = {s0, s1, s2};
   }
   std::array<double, 3> sum{0, 0, 0};
   for (const auto& p : part)
