@@ -35,7 +35,9 @@ Connectivity latticeConnectivity(const ParticleSet& p, const LatticeGrid& g) {
   // The padding layer is never present, so a site's neighbours are always inside the box; across a
   // wrapped face they are the padding's images.
   const bool images = g.imagesAny();
-  auto open = [&](long s, std::uint8_t mark) { return (state[std::size_t(s)] & kPresent) && !(state[std::size_t(s)] & mark); };
+  auto open = [&](long s, std::uint8_t mark) {
+    return (state[std::size_t(s)] & kPresent) && !(state[std::size_t(s)] & mark);
+  };
   // Marks every present site reached from the seeds (already marked), calling seen(state) for each
   // seed and each site reached. With images: breadth first over the stencil. Without: by runs
   // along x (the row's in-line neighbours are the run itself; a run's neighbour rows are scanned
