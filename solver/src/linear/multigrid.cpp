@@ -380,7 +380,7 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   void apply(const Member& m, const Eigen::VectorXd& r, Eigen::VectorXd& z) override;
   std::size_t levels() const override { return coarse_.size() + 1; }
   std::size_t unknowns(std::size_t level) const override {
-    return level == 0 ? fine_unknowns_ : coarse_[level - 1]->size();
+    return level == 0 ? op_.size() : coarse_[level - 1]->size();
   }
   bool single() const override { return !kDouble; }
   int threads() const override { return threads_; }
@@ -413,7 +413,6 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   MultigridSettings settings_;
   const Eigen::VectorXd& fine_diag_;            // diag(K), per unknown
   const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
-  std::size_t fine_unknowns_ = 0;
   std::vector<std::unique_ptr<Level<Real>>> coarse_;  // levels 1, 2, ...
   double lmax_fine_ = 2.0;                      // power-iteration estimate for D^{-1} K on the fine level
   double a_ = -1.0, s_ = -1.0;
@@ -525,7 +524,6 @@ HierarchyOf<Real>::HierarchyOf(const GeneralOperator& op, const MultigridSetting
 
 template <class Real>
 void HierarchyOf<Real>::addFirstLevel(Aggregation&& ag, RowMatrix&& K, const std::array<long, 3>& grid1) {
-  fine_unknowns_ = op_.size();
   finer_.swap(K);  // Eigen 3.4 copies a sparse matrix on move-assignment
   auto L = std::make_unique<Level<Real>>();
   L->grid = grid1;
