@@ -16,7 +16,7 @@
 #include <string>
 
 #include "lattice_file.hpp"
-#include "lattice_media.hpp"
+#include "../solver/lattice_media.hpp"
 #include "mpi_test_main.hpp"
 #include "poresph/discretisation.hpp"
 #include "poresph/lattice_box.hpp"

@@ -10,7 +10,7 @@
 #include <string>
 
 #include "../solver/lattice_column.hpp"
-#include "lattice_media.hpp"
+#include "../solver/lattice_media.hpp"
 #include "mpi_test_main.hpp"
 #include "poresph/connectivity.hpp"
 #include "poresph/discretisation.hpp"

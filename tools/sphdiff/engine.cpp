@@ -8,6 +8,8 @@
 #include <thread>
 #include <vector>
 
+#include "poresph/steady_lattice_file.hpp"
+
 #ifdef PORESPH_WITH_PETSC
 #include "poresph/petsc_box_steady.hpp"
 #include "poresph/petsc_box_tensor.hpp"
@@ -106,8 +108,7 @@ std::string Engine::boxRefusal(const LatticeLayout& layout, const SteadySettings
 #ifdef PORESPH_WITH_PETSC
   if (petsc_) return petsc::boxSteadyRefusal(layout, settings);
 #endif
-  (void)layout, (void)settings;
-  return "--engine builtin reads the medium whole";
+  return latticeFileSteadyRefusal(layout, settings);
 }
 
 BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& settings) const {
@@ -118,8 +119,8 @@ BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& set
     return {r.steady, perRankInput(r.ranks)};
   }
 #endif
-  (void)path, (void)settings;
-  throw std::logic_error("steadyByBox needs --engine petsc");
+  const LatticeFileSteady r = solveSteadyFromLatticeFile(path, settings);
+  return {r.steady, {{"read", "sites"}, {"voxels_read", r.voxels_read}}};
 }
 
 std::string Engine::tensorBoxRefusal(const LatticeLayout& layout, const TensorSettings& settings) const {

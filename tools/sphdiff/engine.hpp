@@ -3,7 +3,9 @@
 // library's own CG; "petsc" (a build configured with -DPORESPH_WITH_PETSC=ON) is poresph::petsc
 // over the MPI ranks sphdiff was started on (mpirun -np N sphdiff ...): every rank reads the
 // medium and runs the analysis, rank 0 alone prints and writes; or, for the steady solve and the
-// tensor of a lattice file, each rank reads only its box of it (steadyByBox, tensorByBox).
+// tensor of a lattice file, each rank reads only its box of it (steadyByBox, tensorByBox). The
+// builtin engine's steadyByBox is the solve from the file's sites (one box: the whole lattice,
+// poresph/steady_lattice_file.hpp), which needs no particle set.
 //
 //   Engine e("petsc", "-pc_type hypre");        // MPI and PETSc up until e is destroyed
 //   settings.solver = e.solver();
@@ -26,7 +28,7 @@ bool leadProcess();
 /// The number of processes in the MPI job this one was started in (1 outside mpirun).
 int jobSize();
 
-/// The distributed steady solve's answer (Engine::steadyByBox).
+/// The steady solve's answer when it read the file's sites (Engine::steadyByBox).
 struct BoxSteady {
   SteadyResult steady;
   nlohmann::json input;  ///< the report's "input" entry: read per rank, each rank's box and sites
@@ -51,10 +53,11 @@ class Engine {
   bool writes() const;
   /// Threads per rank for a --threads of `threads` (0: the node's cores shared by its ranks).
   int threads(int threads) const;
-  /// Why the distributed steady solve does not take this lattice file with these settings, or ""
-  /// when it does (petsc only; "" never for builtin).
+  /// Why the steady solve from the sites of this lattice file does not take these settings, or ""
+  /// when it does.
   std::string boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const;
-  /// The steady solve of `path` with each rank reading only its box (petsc only; collective).
+  /// The steady solve of `path` from its sites: petsc with each rank reading only its box
+  /// (collective), builtin reading the whole lattice as one box.
   BoxSteady steadyByBox(const std::string& path, const SteadySettings& settings) const;
   /// The same for the tensor's cell problems: why the distributed tensor does not take these
   /// settings, or "" (petsc only); and the tensor with each rank reading its box and a wrapped halo.

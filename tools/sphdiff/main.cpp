@@ -152,11 +152,12 @@ TensorSettings tensorSettings(const AnalysisSettings& s) {
   return ts;
 }
 
-// The medium's layout when its steady solve (and --tensor) runs with each rank reading its box
-// alone: --engine petsc --steady-only on a schema-3 lattice file the distributed solves take
-// (with the lateral conditions set from it); nothing when the medium is to be read whole.
+// The medium's layout when its steady solve (and --tensor) runs from the file's sites, without a
+// particle set: --steady-only on a schema-3 lattice file the engine's solves from sites take (with
+// the lateral conditions set from it; with petsc each rank reads its box alone); nothing when the
+// medium is to be read whole.
 std::optional<LatticeLayout> byBox(Options& o, const Engine& engine) {
-  if (o.engine != "petsc" || o.analysis.transient_estimate) return std::nullopt;
+  if (o.analysis.transient_estimate) return std::nullopt;
   std::optional<LatticeLayout> layout;
   try {
     layout = readLatticeLayout(o.medium);

@@ -2,8 +2,6 @@
 // (lattice_share.hpp), build the rows with the inlet and outlet layers held, solve, reduce the fluxes.
 #include "poresph/petsc_box_steady.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -13,6 +11,7 @@
 #include "ksp_solve.hpp"
 #include "lattice_share.hpp"
 #include "petsc_error.hpp"
+#include "poresph/steady_lattice_file.hpp"
 #include "poresph/steady_tau.hpp"
 
 namespace poresph::petsc {
@@ -22,33 +21,11 @@ using detail::check;
 namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-std::string axisName(int a) { return std::string(1, "xyz"[a]); }
 }  // namespace
 
-std::string boxSteadyRefusal(const LatticeLayout& l, const SteadySettings& s) {
-  const ParticleSet& p = l.frame;
-  if (s.h_factor > 1.0 + 1e-12)
-    return "the distributed steady solve takes h <= dx (h_factor " + std::to_string(s.h_factor) + ")";
-  if (!l.info.flood_filled)
-    return l.path + ": not flood-filled (closed pores may remain, which only a flood fill of the whole medium finds)";
-  for (int a = 0; a < 3; ++a) {
-    const std::size_t u = std::size_t(a);
-    if ((s.wrap[u] || s.mirror[u]) && (a == p.axis || a >= p.dim))
-      return "the distributed steady solve wraps or mirrors lateral axes only, not " + axisName(a);
-    if (s.wrap[u] && s.mirror[u]) return "axis " + axisName(a) + " cannot be both wrapped and mirrored";
-    if (a != p.axis && a < p.dim && p.periodic[u] && !s.wrap[u])
-      return l.path + " is periodic along " + axisName(a) +
-             " and its flood fill wrapped there: walls or mirror planes there may close pores, which only a flood "
-             "fill of the whole medium finds";
-  }
-  // The fill's connectivity: sites joined when r < 2 h_fill. A smaller h here could split a pore.
-  const nlohmann::json params = nlohmann::json::parse(l.info.generator_params, nullptr, false);
-  if (params.is_object() && params.contains("h_factor") && params["h_factor"].is_number() &&
-      params["h_factor"].get<double>() > s.h_factor * (1.0 + 1e-12))
-    return l.path + " was flood-filled at h_factor " + std::to_string(params["h_factor"].get<double>()) +
-           ", above this solve's " + std::to_string(s.h_factor) + ": pores joined there may be split here";
-  return "";
-}
+// The same media and settings as the built-in solve from the file's sites: both rely on the file's
+// flood fill instead of one of their own.
+std::string boxSteadyRefusal(const LatticeLayout& l, const SteadySettings& s) { return latticeFileSteadyRefusal(l, s); }
 
 BoxSteadyResult solveSteadyByBox(const std::string& path, const SteadySettings& s) {
   const auto start = Clock::now();

@@ -15,6 +15,7 @@
 
 #include "common/validate.hpp"
 #include "discretisation/operator.hpp"
+#include "analysis/steady_flux.hpp"
 #include "linear/system_solve.hpp"
 #include "poresph/kernel.hpp"
 #include "poresph/stencil.hpp"
@@ -25,39 +26,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-struct FluxSolve {
-  double flow = 0.0;  // mass per time into the outlet particles, per unit C_0
-  std::array<double, 3> pair_flux{0, 0, 0};  // Operator::pairFlux of the solution
-  int iterations = 0;
-  double residual = 0.0;
-  double setup_seconds = 0.0, solve_seconds = 0.0, flux_seconds = 0.0;
-};
-
-/// K x = f on the discretisation's operator, and the outlet flow of the solution.
-FluxSolve solveFlux(const Discretisation& d, const SteadySettings& s) {
-  const auto t0 = Clock::now();
-  const detail::Operator& op = d.op();
-  detail::SystemSolveOn solve(op, s.solver);
-  solve.prepare();  // the multigrid hierarchy belongs to the set-up
-  FluxSolve out;
-  out.setup_seconds = since(t0);
-  const auto t1 = Clock::now();
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.size()));
-  const SystemSolve r = solve(0.0, op.inletSource(), x, s.tolerance, s.max_iterations);
-  out.solve_seconds = since(t1);
-  out.iterations = r.iterations;
-  out.residual = r.residual;
-  if (!r.converged)
-    throw std::runtime_error("steady CG did not converge: residual " + std::to_string(r.residual) + " after " +
-                             std::to_string(r.iterations) + " iterations" +
-                             (r.failure.empty() ? "" : " (" + r.failure + ")"));
-  const auto t2 = Clock::now();
-  out.flow = op.outletFlow(x);
-  out.pair_flux = op.pairFlux(x);
-  out.flux_seconds = since(t2);
-  return out;
-}
 
 /// The same box and dx with no solid: fluid on every lattice site, free diffusivity, and as many
 /// boundary layers as the kernel reaches (at least METHOD.md's three) beyond each end.
@@ -84,6 +52,45 @@ ParticleSet openColumn(const ParticleSet& p, double h_factor) {
 }
 
 }  // namespace
+
+namespace detail {
+
+FluxSolve solveFlux(const Operator& op, const SteadySettings& s) {
+  const auto t0 = Clock::now();
+  SystemSolveOn solve(op, s.solver);
+  solve.prepare();  // the multigrid hierarchy belongs to the set-up
+  FluxSolve out;
+  out.setup_seconds = since(t0);
+  const auto t1 = Clock::now();
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(long(op.size()));
+  const SystemSolve r = solve(0.0, op.inletSource(), x, s.tolerance, s.max_iterations);
+  out.solve_seconds = since(t1);
+  out.iterations = r.iterations;
+  out.residual = r.residual;
+  if (!r.converged)
+    throw std::runtime_error("steady CG did not converge: residual " + std::to_string(r.residual) + " after " +
+                             std::to_string(r.iterations) + " iterations" +
+                             (r.failure.empty() ? "" : " (" + r.failure + ")"));
+  const auto t2 = Clock::now();
+  out.flow = op.outletFlow(x);
+  out.pair_flux = op.pairFlux(x);
+  out.flux_seconds = since(t2);
+  return out;
+}
+
+void takeFlux(const FluxSolve& f, double area, int axis, int dim, SteadyResult& r) {
+  r.flux = f.flow / area;
+  r.iterations = f.iterations;
+  r.residual = f.residual;
+  r.setup_seconds = f.setup_seconds;
+  r.solve_seconds = f.solve_seconds;
+  r.flux_seconds = f.flux_seconds;
+  if (f.pair_flux[std::size_t(axis)] != 0.0)
+    for (int b = 0; b < dim; ++b) r.flux_direction[std::size_t(b)] = f.pair_flux[std::size_t(b)] / f.pair_flux[std::size_t(axis)];
+  r.connected = r.flux > 0.0;
+}
+
+}  // namespace detail
 
 void validateSteadySettings(const SteadySettings& s) {
   detail::requireMeaningful(s);
@@ -160,22 +167,17 @@ SteadyResult solveSteady(const Discretisation& d, const SteadySettings& s) {
     SteadySettings os = s;
     os.general_path = true;  // h > dx: the lattice implementation does not apply anyway
     os.solver = nullptr;     // a small column, and off the lattice an outside solver may not apply
-    r.flux_open = solveFlux(Discretisation(open, os), os).flow / area;
+    r.flux_open = detail::solveFlux(Discretisation(open, os).op(), os).flow / area;
   }
 
   r.connected = conn.spans;
   if (conn.spans) {
-    const FluxSolve f = solveFlux(d, s);
-    r.flux = f.flow / area;
-    r.iterations = f.iterations;
-    r.residual = f.residual;
-    r.setup_seconds = f.setup_seconds;
-    r.solve_seconds = f.solve_seconds;
-    r.flux_seconds = f.flux_seconds;
-    if (f.pair_flux[std::size_t(p.axis)] != 0.0)
-      for (int b = 0; b < p.dim; ++b)
-        r.flux_direction[std::size_t(b)] = f.pair_flux[std::size_t(b)] / f.pair_flux[std::size_t(p.axis)];
-    r.connected = r.flux > 0.0;
+    const auto t_op = Clock::now();
+    const detail::Operator& op = d.op();  // built on first use: part of the set-up
+    const double op_seconds = since(t_op);
+    detail::FluxSolve f = detail::solveFlux(op, s);
+    f.setup_seconds += op_seconds;
+    detail::takeFlux(f, area, p.axis, p.dim, r);
   }
   r.tau = r.connected ? steadyTau(r.porosity_open, r.flux_open, r.flux) : std::numeric_limits<double>::infinity();
   r.wall_seconds = r.connectivity_seconds + since(start);

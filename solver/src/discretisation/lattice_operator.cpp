@@ -107,11 +107,38 @@ Ring<T>& threadRing(long nx, long window) {
   return ring;
 }
 
+// Per box site what the particles put there (LatticeOperator's site states).
+std::vector<std::uint8_t> siteStates(const ParticleSet& p, const LatticeGrid& g, const std::vector<bool>& dynamic) {
+  std::vector<std::uint8_t> state(g.sites(), 0);
+  for (std::size_t i = 0; i < g.site.size(); ++i)
+    state[std::size_t(g.site[i])] = std::uint8_t((p.kind[i] == Kind::Inlet ? LatticeOperator::kInlet : LatticeOperator::kParticle) |
+                                                 (dynamic[i] ? LatticeOperator::kUnknown : 0));
+  return state;
+}
+
+// The outlet particles' box sites, ascending: the outlet flow sums them in site order, whatever
+// order the particles came in.
+std::vector<std::int64_t> outletSites(const ParticleSet& p, const LatticeGrid& g) {
+  std::vector<std::int64_t> outlet;
+  for (std::size_t i = 0; i < g.site.size(); ++i)
+    if (p.kind[i] == Kind::Outlet) outlet.push_back(g.site[i]);
+  std::sort(outlet.begin(), outlet.end());
+  return outlet;
+}
+
 }  // namespace
 
 LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, const std::vector<bool>& dynamic,
                                  int threads)
-    : particles_(&p), grid_(&g), dynamic_(&dynamic), dims_(g.dims), w_(g.w), threads_(threads) {
+    : LatticeOperator(g, siteStates(p, g, dynamic), outletSites(p, g), p.dx, threads) {
+  particles_ = &p;
+  dynamic_ = &dynamic;
+}
+
+LatticeOperator::LatticeOperator(const LatticeGrid& g, std::vector<std::uint8_t> state, std::vector<std::int64_t> outlet,
+                                 double dx, int threads)
+    : grid_(&g), dx_(dx), dims_(g.dims), w_(g.w), state_(std::move(state)), outlet_(std::move(outlet)),
+      threads_(threads) {
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
   for (const StencilOffset& o : interactionStencil(nz > 1 ? 3 : 2, 1.0))  // h <= dx: the 3^d cube at most
     if (const double w = w_[std::size_t(o.r2 - 1)]; w != 0.0) {
@@ -121,17 +148,14 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   // The 2-D sweep has no corner class.
   if (nz == 1) w_[2] = 0.0;
   const std::size_t n = sites();
-  std::vector<std::uint8_t> present(n, 0);  // 1: a particle, 2: an inlet particle; | kDynamic
-  constexpr std::uint8_t kDynamic = 4;
-  for (std::size_t i = 0; i < g.site.size(); ++i)
-    present[std::size_t(g.site[i])] = std::uint8_t((p.kind[i] == Kind::Inlet ? 2 : 1) | (dynamic[i] ? kDynamic : 0));
+  if (state_.size() != n) throw std::invalid_argument("lattice operator: one state per box site");
   // The unknowns in site order: each row's count, their starts, then each row's numbering.
   const long rows = ny * nz;
   row_start_.assign(std::size_t(rows) + 1, 0);
   forRange(0, std::size_t(rows), threads_, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {
       std::int64_t count = 0;
-      for (long x = 0; x < nx; ++x) count += (present[r * std::size_t(nx) + std::size_t(x)] & kDynamic) != 0;
+      for (long x = 0; x < nx; ++x) count += (state_[r * std::size_t(nx) + std::size_t(x)] & kUnknown) != 0;
       row_start_[r + 1] = count;
     }
   });
@@ -150,16 +174,16 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
     std::int64_t u = row_start_[std::size_t(r)];
     for (long x = 0; x < nx; ++x) {
       const long s = r * nx + x;
-      if (!(present[std::size_t(s)] & kDynamic)) continue;
+      if (!(state_[std::size_t(s)] & kUnknown)) continue;
       const bool face = g.imagesAny() && g.onImageFace(s);
       double d = 0.0;
       bool near = false;
       for (const auto& [off, w] : nbr_) {
-        const std::uint8_t t = present[std::size_t(face ? g.image(s + off) : s + off)];
+        const std::uint8_t t = state_[std::size_t(face ? g.image(s + off) : s + off)];
         if (!t) continue;
         d += w;
         ++pairs;
-        near = near || !(t & kDynamic);
+        near = near || !(t & kUnknown);
       }
       held += near;
       near_held[std::size_t(u)] = near;
@@ -192,18 +216,13 @@ LatticeOperator::LatticeOperator(const ParticleSet& p, const LatticeGrid& g, con
   }
 }
 
-std::vector<std::uint8_t> LatticeOperator::heldSites() const {
-  const ParticleSet& p = *particles_;
-  std::vector<std::uint8_t> held(sites(), 0);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (!(*dynamic_)[i]) held[std::size_t(grid_->site[i])] = p.kind[i] == Kind::Inlet ? 2 : 1;
-  return held;
+void LatticeOperator::requireParticles(const char* what) const {
+  if (!particles_) throw std::logic_error(std::string("LatticeOperator::") + what + " speaks of particles: this operator was built from its sites");
 }
 
 Eigen::VectorXd LatticeOperator::inletSource() const {
   // The steady problem's held values: 1 on inlet sites, 0 on the other held ones.
-  const std::vector<std::uint8_t> held = heldSites();
-  return sourceFrom([&](long j) { return held[std::size_t(j)] == 0 ? kNone : held[std::size_t(j)] == 2 ? 1.0 : 0.0; });
+  return sourceFrom([&](long j) { return !held(j) ? kNone : heldAtOne(j) ? 1.0 : 0.0; });
 }
 
 template <class Fn>
@@ -224,6 +243,7 @@ std::vector<std::int64_t> LatticeOperator::unknownSites() const {
 }
 
 Eigen::VectorXd LatticeOperator::heldSource(const std::vector<double>& held) const {
+  requireParticles("heldSource");
   Eigen::VectorXd value = Eigen::VectorXd::Constant(long(sites()), kNone);
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
     if (!(*dynamic_)[i]) value[grid_->site[i]] = held[i];
@@ -303,19 +323,13 @@ void LatticeOperator::sweep(const Member& m, const T* dg, const T* x, T* y, doub
 
 double LatticeOperator::outletFlow(const Eigen::VectorXd& x) const {
   // An outlet site's neighbours are unknowns, held at 0, or inlet sites held at 1.
-  const ParticleSet& p = *particles_;
-  std::vector<std::uint8_t> inlet(sites(), 0);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.kind[i] == Kind::Inlet) inlet[std::size_t(grid_->site[i])] = 1;
   double flow = 0.0;
-  for (std::size_t o = 0; o < p.size(); ++o) {
-    if (p.kind[o] != Kind::Outlet) continue;
+  for (const std::int64_t o : outlet_)
     for (const auto& [off, w] : nbr_) {
-      const long j = grid_->image(long(grid_->site[o]) + off);
+      const long j = grid_->image(long(o) + off);
       const std::int32_t J = unknown_[std::size_t(j)];
-      flow += w * (J >= 0 ? x[J] : inlet[std::size_t(j)] ? 1.0 : 0.0);
+      flow += w * (J >= 0 ? x[J] : heldAtOne(j) ? 1.0 : 0.0);
     }
-  }
   return grid_->volume * flow;
 }
 
@@ -323,7 +337,7 @@ template <class Weight>
 std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
   // Each plane's sum over its unknowns in order, in any thread, then the planes in order: the same
   // value whatever the thread count.
-  const double dx = particles_->dx;
+  const double dx = dx_;
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
   std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
   for (std::size_t k = 0; k < nbr_.size(); ++k)
@@ -354,17 +368,16 @@ std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
 }
 
 std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const {
-  const std::vector<std::uint8_t> held = heldSites();
   return pairMoments([&](long u, long j, std::size_t) {
     const std::int32_t J = unknown_[std::size_t(j)];
-    if (J < 0 && held[std::size_t(j)] == 0) return 0.0;  // no particle there
-    const double cj = J >= 0 ? x[J] : held[std::size_t(j)] == 2 ? 1.0 : 0.0;
+    if (J < 0 && !held(j)) return 0.0;  // no particle there
+    const double cj = J >= 0 ? x[J] : heldAtOne(j) ? 1.0 : 0.0;
     return (J >= 0 ? 0.5 : 1.0) * (cj - x[u]);  // a pair of unknowns is met from both ends
   });
 }
 
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
-  const double dx = particles_->dx;
+  const double dx = dx_;
   Eigen::VectorXd f(static_cast<Eigen::Index>(size()));
   forEachRow(threads_, [&](long r, long u0, long u1) {
     for (long u = u0; u < u1; ++u) {
@@ -382,7 +395,7 @@ Eigen::VectorXd LatticeOperator::cellSource(int axis) const {
 }
 
 std::array<double, 3> LatticeOperator::cellFlux(const Eigen::VectorXd& chi, int axis) const {
-  const double dx = particles_->dx;
+  const double dx = dx_;
   return pairMoments([&](long u, long j, std::size_t k) {
     const std::int32_t J = unknown_[std::size_t(j)];
     if (J < 0) return 0.0;
@@ -391,6 +404,7 @@ std::array<double, 3> LatticeOperator::cellFlux(const Eigen::VectorXd& chi, int 
 }
 
 Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {
+  requireParticles("scatter");
   Eigen::VectorXd x = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(size()));
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
     if ((*dynamic_)[i]) x[unknown_[std::size_t(grid_->site[i])]] = c[i];
@@ -398,6 +412,7 @@ Eigen::VectorXd LatticeOperator::scatter(const std::vector<double>& c) const {
 }
 
 void LatticeOperator::gather(const Eigen::VectorXd& x, std::vector<double>& c) const {
+  requireParticles("gather");
   for (std::size_t i = 0; i < grid_->site.size(); ++i)
     if ((*dynamic_)[i]) c[i] = x[unknown_[std::size_t(grid_->site[i])]];
 }

@@ -17,6 +17,10 @@
 // are kept in a short list per row and added after the row's sweep, so a box without wrapped axes
 // runs the sweep alone.
 //
+// Built from a particle set (its sites from the grid, its unknowns from `dynamic`) or from the
+// sites alone (what each box site holds; solveSteadyFromLatticeFile, which has no particle set):
+// the same operator either way.
+//
 //   LatticeOperator op(particles, grid, dynamic, threads);
 //   Eigen::VectorXd x = Eigen::VectorXd::Zero(op.size()), y = x;
 //   op.apply(x, y, 0.0, 1.0, 0.0, 1.0);   // y = K x
@@ -34,9 +38,19 @@ namespace poresph::detail {
 
 class LatticeOperator final : public Operator {
  public:
+  /// What a box site holds: nothing (0), or a particle (kParticle), an inlet one (kInlet), either
+  /// with kUnknown when it is an unknown (else it is held: at 1 on an inlet site, at 0 elsewhere).
+  static constexpr std::uint8_t kParticle = 1, kInlet = 2, kUnknown = 4;
+
   /// dynamic: per particle, the unknowns. particles, grid and dynamic must outlive the operator.
   LatticeOperator(const ParticleSet& particles, const LatticeGrid& grid, const std::vector<bool>& dynamic,
                   int threads);
+  /// From the sites alone: `state` per box site of `grid` (above), `outlet` the box sites of the
+  /// outlet particles in ascending order, dx the lattice spacing. grid must outlive the operator
+  /// (its particle-to-site list may be empty). Without a particle set, heldSource, scatter and
+  /// gather (which speak of particles) throw std::logic_error.
+  LatticeOperator(const LatticeGrid& grid, std::vector<std::uint8_t> state, std::vector<std::int64_t> outlet,
+                  double dx, int threads);
 
   /// y = gamma base + delta (a I + s K) x, base = y when null (y must not alias x); gamma = 0
   /// ignores base. With base = b, gamma = 1, delta = -1: the residual in one sweep.
@@ -112,8 +126,15 @@ class LatticeOperator final : public Operator {
   /// weight(u, j, k) w_k d_k V: the lattice form of the general operator's pair moments.
   template <class Weight>
   std::array<double, 3> pairMoments(Weight&& weight) const;
-  /// Per box site: 1 for a held particle (at 0 in the steady problem), 2 for an inlet one (at 1), else 0.
-  std::vector<std::uint8_t> heldSites() const;
+  /// Box site s holds a held particle at 1 (an inlet one not an unknown).
+  bool heldAtOne(long s) const { return state_[std::size_t(s)] == kInlet; }
+  /// Box site s holds a held particle (at 0 unless heldAtOne).
+  bool held(long s) const {
+    const std::uint8_t t = state_[std::size_t(s)];
+    return t != 0 && !(t & kUnknown);
+  }
+  /// The particle set's per-particle view: throws std::logic_error when built from the sites alone.
+  void requireParticles(const char* what) const;
   /// b_s = sum over the held neighbours j of site s of w held(j); held(j) is NaN where no particle
   /// sits. Only the unknowns with a held neighbour (held_near_) can have b_s != 0.
   template <class Held>
@@ -127,15 +148,18 @@ class LatticeOperator final : public Operator {
   void sweep(const Member& m, const T* diag, const T* x, T* y, double a, double s, double gamma, double delta,
              const B* base) const;
 
-  const ParticleSet* particles_;
+  const ParticleSet* particles_ = nullptr;   // null when built from the sites alone
   const LatticeGrid* grid_;
-  const std::vector<bool>* dynamic_;
+  const std::vector<bool>* dynamic_ = nullptr;
+  double dx_;
   std::array<long, 3> dims_;
   std::array<double, 3> w_;
   std::vector<std::pair<long, double>> nbr_;
   std::vector<std::array<int, 3>> nbr_d_;  // the lattice offset of each entry of nbr_
   Eigen::VectorXd diag_;                   // per unknown
+  std::vector<std::uint8_t> state_;        // per box site: what it holds (kParticle, kInlet, kUnknown)
   std::vector<std::int32_t> unknown_;      // per box site: its unknown, or -1
+  std::vector<std::int64_t> outlet_;       // the outlet particles' box sites, ascending
   std::vector<std::int64_t> row_start_;    // per row (y, z): its first unknown; size rows + 1
   std::vector<std::int32_t> xpos_;         // per unknown: its x on the row
   std::vector<std::int64_t> held_near_;    // the sites of the unknowns with a held neighbour (sources), in order

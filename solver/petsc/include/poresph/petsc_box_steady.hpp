@@ -12,13 +12,11 @@
 /// summed over owned sites and reduced; tau is the built-in formula (steady_tau.hpp), so tau
 /// equals solveSteady's on the same file to the solve's tolerance.
 ///
-/// What it takes: a schema-3 lattice file (grid `fluid`) with flood_filled set, h <= dx, and
-/// lateral conditions that keep every pore the file's flood fill kept: mkmedium removes every pore
-/// that reaches neither end face (with its --h-factor, wrapping its periodic axes), so each fluid
+/// What it takes: the files and settings the built-in solve from a file's sites takes
+/// (latticeFileSteadyRefusal, poresph/steady_lattice_file.hpp: a flood-filled schema-3 lattice
+/// file, h <= dx, lateral conditions that keep every pore its flood fill kept), so each fluid
 /// component touches a held layer and the matrix is SPD without a flood fill of the whole medium.
-/// That holds when the solve's h is at least the fill's (generator_params.h_factor, where given)
-/// and the solve wraps every lateral axis the file is periodic along. Anything else is refused
-/// (std::invalid_argument, one line): sphdiff then reads the medium whole.
+/// Anything else is refused (std::invalid_argument, one line): sphdiff then reads the medium whole.
 /// Collective: every rank calls it alike and every rank throws alike (the message of the lowest
 /// rank that failed), MediumError for a file fault.
 ///

@@ -1,7 +1,8 @@
 #pragma once
-// Test media of the PETSc engine's tests: solid(i, j, k) of lattice site (i, j, k), for
-// latticeColumn (../solver/lattice_column.hpp) or a mask, each with a feature that can break a
-// distributed solve (dead ends, closed pores, a cavity to go round, a one-voxel throat).
+// Test media of the lattice-file and PETSc engine tests: solid(i, j, k) of lattice site (i, j, k),
+// for latticeColumn (lattice_column.hpp) or a mask (lattice_medium_file.hpp), each with a feature
+// that can break a solve from a file's sites or a distributed one (dead ends, closed pores, a
+// cavity to go round, a one-voxel throat).
 //
 //   ParticleSet p = latticeColumn(3, {10, 9, 14}, dx, 2, poresph::test::media::throat);
 #include <cstdlib>
