@@ -408,7 +408,9 @@ TEST(SphdiffCli, PeriodicMediumReportsTheTensorAndItsLateralFaces) {
 // --steady-only: the steady estimate alone, reported as tau, with no transient and no CSVs.
 TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   const fs::path dir = freshDir("steadyonly");
-  poresph::writeMedium((dir / "medium.vdb").string(), smallMedium());
+  poresph::Medium filled = smallMedium();  // no closed pore: what mkmedium's flood fill writes
+  filled.info.flood_filled = true;
+  poresph::writeMedium((dir / "medium.vdb").string(), filled);
   ASSERT_EQ(sphdiff(dir, (dir / "medium.vdb").string() + " --tv 0.05,0.1 --integrator bdf2 --report " +
                              (dir / "full.json").string()).status, 0);
   const double steady = nlohmann::json::parse(slurp(dir / "full.json"))["tau_steady"];
@@ -417,6 +419,15 @@ TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   const auto j = nlohmann::json::parse(slurp(dir / "report.json"));
   EXPECT_EQ(j["tau"].get<double>(), steady);
   EXPECT_EQ(j["tau_steady"].get<double>(), steady);
+  // A flood-filled lattice file: solved from its sites, to the last bit of the whole read's solve.
+  EXPECT_EQ(j["input"]["read"], "sites");
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir / "full.json"))["input"]["read"], "whole");
+  // Not flood-filled: closed pores may remain, so the medium is read whole (and flood-filled here).
+  poresph::writeMedium((dir / "kept.vdb").string(), smallMedium());
+  ASSERT_EQ(sphdiff(dir, (dir / "kept.vdb").string() + " --steady-only --report " + (dir / "kept.json").string()).status, 0);
+  const auto k = nlohmann::json::parse(slurp(dir / "kept.json"));
+  EXPECT_EQ(k["input"]["read"], "whole");
+  EXPECT_EQ(k["tau"].get<double>(), steady);
   EXPECT_EQ(j["estimates"], nlohmann::json::array({"steady"}));
   EXPECT_TRUE(j["series"].empty());
   EXPECT_TRUE(j["transient"].is_null());

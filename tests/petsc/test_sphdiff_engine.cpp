@@ -118,7 +118,7 @@ TEST(SphdiffEngine, AFloodFilledLatticeFileIsReadByBoxOnEachRank) {
   const RunResult b = sphdiff(dir, 0, m + " --steady-only --threads 1 --report " + (dir / "b.json").string());
   ASSERT_EQ(b.status, 0) << b.err;
   const nlohmann::json jb = nlohmann::json::parse(slurp(dir / "b.json"));
-  EXPECT_EQ(jb["input"]["read"], "whole");
+  EXPECT_EQ(jb["input"]["read"], "sites");  // the built-in engine's solve from the file's sites
   for (int np : {1, 2}) {
     const std::string report = (dir / ("p" + std::to_string(np) + ".json")).string();
     const RunResult p = sphdiff(dir, np, m + " --steady-only --engine petsc --report " + report);
