@@ -38,7 +38,7 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
   }
   threads_ = detail::threadsFor(p.size(), detail::resolveThreads(s.threads));
   if (!s.general_path && p.aperture.empty())  // the lattice operator has one weight per neighbour class
-    if (auto grid = detail::detectLattice(p, h(), s.D_e, s.wrap, s.mirror))
+    if (auto grid = detail::detectLattice(p, h(), s.D_e, s.wrap, s.mirror, threads_))
       lattice_ = std::make_unique<detail::LatticeGrid>(std::move(*grid));
   if (!lattice_)  // the cell list's minimum image sees one image of each neighbour
     for (int a = 0; a < p.dim; ++a)

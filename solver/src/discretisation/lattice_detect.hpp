@@ -66,9 +66,10 @@ std::array<double, 3> latticePairWeights(int dim, double dx, double h, double vo
 /// The dense-box description of a uniform lattice set, or nothing (h > dx, off-lattice positions,
 /// mixed volumes or diffusivities, a box too sparse to be worth it). Throws std::invalid_argument
 /// when two particles of a lattice set sit on one site. `wrap`: the periodic axes (the caller has
-/// checked that every particle lies in the box along them); `mirror`: the mirrored axes.
+/// checked that every particle lies in the box along them); `mirror`: the mirrored axes; the
+/// positions are read on `threads` threads (the result does not depend on them).
 std::optional<LatticeGrid> detectLattice(const ParticleSet& particles, double h, double D_e,
                                          const std::array<bool, 3>& wrap = {false, false, false},
-                                         const std::array<bool, 3>& mirror = {false, false, false});
+                                         const std::array<bool, 3>& mirror = {false, false, false}, int threads = 1);
 
 }  // namespace poresph::detail
