@@ -1,9 +1,7 @@
 // The distributed steady solve (solveSteadyByBox: each rank reads only its box of a lattice file)
 // against the built-in solver on the same file read whole: tau, the flux and its direction within
-// 1e-6 relative, under mpirun -np 1 and -np 2 (ctest runs both). Media written as mkmedium
-// writes them (closed pores removed, flood_filled set): speckle with dead ends, a cavity the flow
-// must go round, a one-voxel throat; walls, periodic and mirror lateral faces; 2-D; gradient along
-// x. Also: each rank's read holds exactly its box and halo (not the medium); what it refuses
+// 1e-6 relative, under mpirun -np 1 and -np 2 (ctest runs both), on every case of
+// ../solver/lattice_file_cases.hpp (media written as mkmedium writes them). Also: each rank's read holds exactly its box and halo (not the medium); what it refuses
 // (a point list, a file not flood-filled, lateral walls on a periodic file, h > dx, a box that
 // cannot be split), alike on every rank.
 #include <gtest/gtest.h>
@@ -16,6 +14,7 @@
 #include <string>
 
 #include "lattice_file.hpp"
+#include "../solver/lattice_file_cases.hpp"
 #include "../solver/lattice_media.hpp"
 #include "mpi_test_main.hpp"
 #include "poresph/discretisation.hpp"
@@ -38,12 +37,10 @@ using SolidFn = std::function<bool(int, int, int)>;
 using namespace poresph::test::media;
 
 poresph::SteadySettings steady(std::array<bool, 3> wrap, std::array<bool, 3> mirror) {
-  poresph::SteadySettings s;
-  s.wrap = wrap;
-  s.mirror = mirror;
-  s.tolerance = 1e-11;
-  s.threads = 1;
-  return s;
+  poresph::test::LatticeFileCase c;
+  c.wrap = wrap;
+  c.mirror = mirror;
+  return c.settings(1);
 }
 
 // Per rank count: ctest may run the -np 1 and -np 2 runs at once.
@@ -53,7 +50,7 @@ fs::path tmp(const std::string& name) {
 
 // The medium as mkmedium writes it (lattice_file.hpp), closed pores made solid unless not flood_filled.
 fs::path writeFilled(const std::string& name, int dim, std::array<int, 3> n, int axis, const SolidFn& solid,
-                     const poresph::SteadySettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
+                     const poresph::DiscretisationSettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
   const fs::path path = tmp(name);
   poresph::test::writeLatticeFile(path, dim, n, axis, solid, flood_filled ? &fill : nullptr, periodic);
   return path;
@@ -77,40 +74,10 @@ void expectSameTau(const fs::path& file, const poresph::SteadySettings& s, const
   poresph::test::expectEveryRankReadItsRows(box.stats, box.ranks, box.layout, what);
 }
 
-TEST(BoxSteady, DeadEndsBetweenWallsAndMirrors) {
-  const auto walls = steady({false, false, false}, {false, false, false});
-  const fs::path f = writeFilled("speckle", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false});
-  expectSameTau(f, walls, "speckle, walls");
-  expectSameTau(f, steady({false, false, false}, {true, true, false}), "speckle, mirror x y");
-}
-
-TEST(BoxSteady, PeriodicLateralFaces) {
-  const auto wrapped = steady({true, true, false}, {false, false, false});
-  const fs::path f = writeFilled("speckle_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
-  expectSameTau(f, wrapped, "speckle, periodic x y");
-  const auto half = steady({true, false, false}, {false, false, false});
-  const fs::path g = writeFilled("speckle_periodic_x", 3, {10, 9, 14}, 2, speckle, half, {true, false, false});
-  expectSameTau(g, half, "speckle, periodic x, walls y");
-  expectSameTau(g, steady({true, false, false}, {false, true, false}), "speckle, periodic x, mirror y");
-}
-
-TEST(BoxSteady, CavityAndOneVoxelThroat) {
-  const auto walls = steady({false, false, false}, {false, false, false});
-  expectSameTau(writeFilled("cavity", 3, {9, 9, 14}, 2, cavity, walls, {false, false, false}), walls, "cavity");
-  const fs::path t = writeFilled("throat", 3, {10, 9, 14}, 2, throat, walls, {false, false, false});
-  expectSameTau(t, walls, "throat, walls");
-  expectSameTau(t, steady({true, true, false}, {false, false, false}), "throat, wrapped (seamed)");
-  // Whole 8^3 leaves of fluid, which OpenVDB's clipped read returns as tiles.
-  expectSameTau(writeFilled("throat_wide", 3, {16, 16, 20}, 2, throat, walls, {false, false, false}), walls,
-                "throat, 16 x 16 x 20 (all-fluid leaves)");
-}
-
-TEST(BoxSteady, TwoDimensionsAndGradientAlongX) {
-  const auto px = steady({true, false, false}, {false, false, false});
-  expectSameTau(writeFilled("speckle_2d", 2, {24, 30, 1}, 1, speckle, px, {true, false, false}), px, "2-D, periodic x");
-  const auto gx = steady({false, false, true}, {false, true, false});
-  expectSameTau(writeFilled("speckle_x", 3, {14, 9, 10}, 0, speckle, gx, {false, false, true}), gx,
-                "gradient x, mirror y, periodic z");
+TEST(BoxSteady, EveryLatticeFileCaseAgreesWithTheBuiltIn) {
+  for (const poresph::test::LatticeFileCase& c : poresph::test::latticeFileCases()) {
+    expectSameTau(writeFilled(c.file, c.dim, c.n, c.axis, c.solid, c.fill(), c.periodic), c.settings(1), c.what);
+  }
 }
 
 TEST(BoxSteady, EachRankReadsExactlyItsBoxAndHalo) {

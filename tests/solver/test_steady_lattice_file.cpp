@@ -1,9 +1,8 @@
 // The steady solve from a lattice file's sites (solveSteadyFromLatticeFile) against solveSteady
 // on the particle set readMedium gives for the same file: the same operator, so tau, the fluxes,
-// the flux direction and the iteration count agree to the last bit. Media written as mkmedium
-// writes them (closed pores removed, flood_filled set; lattice_medium_file.hpp): dead ends, a
-// cavity to go round, a one-voxel throat; walls, periodic and mirror lateral faces; 2-D; gradient
-// along x. Also: a medium with no spanning path (tau infinite, no NaN), and what it
+// the flux direction and the iteration count agree to the last bit, on every case of
+// lattice_file_cases.hpp (media written as mkmedium writes them: closed pores removed,
+// flood_filled set). Also: a medium with no spanning path (tau infinite, no NaN), and what it
 // refuses (a file not flood-filled, h > dx, the general path, a periodic file with walls, a fill
 // at a larger h, a wrapped gradient axis).
 #include <gtest/gtest.h>
@@ -13,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "lattice_file_cases.hpp"
 #include "lattice_media.hpp"
 #include "lattice_medium_file.hpp"
 #include "poresph/lattice_box.hpp"
@@ -27,78 +27,47 @@ namespace {
 using SolidFn = std::function<bool(int, int, int)>;
 using namespace poresph::test::media;
 
-poresph::SteadySettings steady(std::array<bool, 3> wrap, std::array<bool, 3> mirror) {
-  poresph::SteadySettings s;
-  s.wrap = wrap;
-  s.mirror = mirror;
-  s.tolerance = 1e-11;
-  s.threads = 2;
-  return s;
-}
+poresph::SteadySettings walls() { return poresph::test::LatticeFileCase{}.settings(2); }
 
 fs::path writeFilled(const std::string& name, int dim, std::array<int, 3> n, int axis, const SolidFn& solid,
-                     const poresph::SteadySettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
+                     const poresph::DiscretisationSettings& fill, std::array<bool, 3> periodic, bool flood_filled = true) {
   const fs::path path = fs::path(PORESPH_TEST_TMPDIR) / ("sites_" + name + ".vdb");
   poresph::test::writeLatticeMedium(path, dim, n, axis, solid, flood_filled ? &fill : nullptr, periodic);
   return path;
 }
 
-void expectSameResult(const fs::path& file, const poresph::SteadySettings& s, const std::string& what) {
-  const poresph::Medium m = poresph::readMedium(file.string());
-  const poresph::SteadyResult whole = poresph::solveSteady(m.particles, s);
-  const poresph::LatticeFileSteady sites = poresph::solveSteadyFromLatticeFile(file.string(), s);
-  const poresph::SteadyResult& r = sites.steady;
-  ASSERT_TRUE(whole.connected) << what;
-  EXPECT_TRUE(r.connected) << what;
-  EXPECT_TRUE(r.lattice_path) << what;
-  EXPECT_GT(whole.tau, 1.0) << what;  // the medium does obstruct
-  EXPECT_EQ(r.tau, whole.tau) << what;
-  EXPECT_EQ(r.flux, whole.flux) << what;
-  EXPECT_EQ(r.flux_open, whole.flux_open) << what;
-  EXPECT_EQ(r.porosity_open, whole.porosity_open) << what;
-  EXPECT_EQ(r.iterations, whole.iterations) << what;
-  EXPECT_EQ(r.residual, whole.residual) << what;
-  for (int b = 0; b < 3; ++b) EXPECT_EQ(r.flux_direction[std::size_t(b)], whole.flux_direction[std::size_t(b)]) << what << " " << b;
-  const poresph::LatticeLayout& l = sites.layout;
-  EXPECT_EQ(sites.voxels_read, std::size_t(l.fluid_site_count + l.solid_site_count)) << what;  // the lattice, once
-}
-
-TEST(SteadyFromLatticeFile, DeadEndsBetweenWallsAndMirrors) {
-  const auto walls = steady({false, false, false}, {false, false, false});
-  const fs::path f = writeFilled("speckle", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false});
-  expectSameResult(f, walls, "speckle, walls");
-  expectSameResult(f, steady({false, false, false}, {true, true, false}), "speckle, mirror x y");
-}
-
-TEST(SteadyFromLatticeFile, PeriodicLateralFaces) {
-  const auto wrapped = steady({true, true, false}, {false, false, false});
-  expectSameResult(writeFilled("speckle_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false}), wrapped,
-                   "speckle, periodic x y");
-  const auto half = steady({true, false, false}, {false, false, false});
-  const fs::path g = writeFilled("speckle_periodic_x", 3, {10, 9, 14}, 2, speckle, half, {true, false, false});
-  expectSameResult(g, half, "speckle, periodic x, walls y");
-  expectSameResult(g, steady({true, false, false}, {false, true, false}), "speckle, periodic x, mirror y");
-}
-
-TEST(SteadyFromLatticeFile, CavityThroatTwoDimensionsAndGradientAlongX) {
-  const auto walls = steady({false, false, false}, {false, false, false});
-  expectSameResult(writeFilled("cavity", 3, {9, 9, 14}, 2, cavity, walls, {false, false, false}), walls, "cavity");
-  expectSameResult(writeFilled("throat", 3, {16, 16, 20}, 2, throat, walls, {false, false, false}), walls,
-                   "throat, 16 x 16 x 20 (all-fluid leaves)");
-  const auto px = steady({true, false, false}, {false, false, false});
-  expectSameResult(writeFilled("speckle_2d", 2, {24, 30, 1}, 1, speckle, px, {true, false, false}), px, "2-D, periodic x");
-  const auto gx = steady({false, false, true}, {false, true, false});
-  expectSameResult(writeFilled("speckle_x", 3, {14, 9, 10}, 0, speckle, gx, {false, false, true}), gx,
-                   "gradient x, mirror y, periodic z");
+TEST(SteadyFromLatticeFile, SameResultAsTheWholeReadToTheLastBit) {
+  for (const poresph::test::LatticeFileCase& c : poresph::test::latticeFileCases()) {
+    const fs::path file = writeFilled(c.file, c.dim, c.n, c.axis, c.solid, c.fill(), c.periodic);
+    const poresph::SteadySettings s = c.settings(2);
+    const poresph::Medium m = poresph::readMedium(file.string());
+    const poresph::SteadyResult whole = poresph::solveSteady(m.particles, s);
+    const poresph::LatticeFileSteady sites = poresph::solveSteadyFromLatticeFile(file.string(), s);
+    const poresph::SteadyResult& r = sites.steady;
+    const std::string& what = c.what;
+    ASSERT_TRUE(whole.connected) << what;
+    EXPECT_TRUE(r.connected) << what;
+    EXPECT_TRUE(r.lattice_path) << what;
+    EXPECT_GT(whole.tau, 1.0) << what;  // the medium does obstruct
+    EXPECT_EQ(r.tau, whole.tau) << what;
+    EXPECT_EQ(r.flux, whole.flux) << what;
+    EXPECT_EQ(r.flux_open, whole.flux_open) << what;
+    EXPECT_EQ(r.porosity_open, whole.porosity_open) << what;
+    EXPECT_EQ(r.iterations, whole.iterations) << what;
+    EXPECT_EQ(r.residual, whole.residual) << what;
+    for (int b = 0; b < 3; ++b)
+      EXPECT_EQ(r.flux_direction[std::size_t(b)], whole.flux_direction[std::size_t(b)]) << what << " " << b;
+    const poresph::LatticeLayout& l = sites.layout;
+    EXPECT_EQ(sites.voxels_read, std::size_t(l.fluid_site_count + l.solid_site_count)) << what;  // the lattice, once
+  }
 }
 
 TEST(SteadyFromLatticeFile, NoSpanningPathGivesInfiniteTau) {
-  const auto walls = steady({false, false, false}, {false, false, false});
   // A solid plate across the column at z = 7: the pores on either side touch one end each.
-  const fs::path plate = writeFilled("plate", 3, {8, 8, 14}, 2, [](int, int, int k) { return k == 7; }, walls,
+  const fs::path plate = writeFilled("plate", 3, {8, 8, 14}, 2, [](int, int, int k) { return k == 7; }, walls(),
                                      {false, false, false});
-  const poresph::SteadyResult whole = poresph::solveSteady(poresph::readMedium(plate.string()).particles, walls);
-  const poresph::SteadyResult r = poresph::solveSteadyFromLatticeFile(plate.string(), walls).steady;
+  const poresph::SteadyResult whole = poresph::solveSteady(poresph::readMedium(plate.string()).particles, walls());
+  const poresph::SteadyResult r = poresph::solveSteadyFromLatticeFile(plate.string(), walls()).steady;
   EXPECT_FALSE(whole.connected);
   EXPECT_FALSE(r.connected);
   EXPECT_TRUE(std::isinf(r.tau) && r.tau > 0);
@@ -120,7 +89,7 @@ void expectRefused(const fs::path& file, const poresph::SteadySettings& s, const
 }
 
 TEST(SteadyFromLatticeFile, RefusesWhatOnlyAWholeReadCanSolve) {
-  const auto walls = steady({false, false, false}, {false, false, false});
+  const poresph::SteadySettings walls = ::walls();
   const fs::path kept = writeFilled("not_filled", 3, {10, 9, 14}, 2, speckleWithPore, walls, {false, false, false}, false);
   expectRefused(kept, walls, "not flood-filled");
   const fs::path f = writeFilled("refusals", 3, {10, 9, 14}, 2, speckle, walls, {false, false, false});
@@ -136,7 +105,8 @@ TEST(SteadyFromLatticeFile, RefusesWhatOnlyAWholeReadCanSolve) {
   auto along = walls;
   along.wrap = {false, false, true};
   expectRefused(f, along, "lateral axes only");
-  const auto wrapped = steady({true, true, false}, {false, false, false});
+  auto wrapped = walls;
+  wrapped.wrap = {true, true, false};
   const fs::path p = writeFilled("refusals_periodic", 3, {10, 9, 14}, 2, speckle, wrapped, {true, true, false});
   expectRefused(p, walls, "is periodic along x");
   EXPECT_EQ(poresph::latticeFileSteadyRefusal(poresph::readLatticeLayout(p.string()), wrapped), "");
