@@ -1,6 +1,9 @@
 # poresph.tortuosity against exact values of the operator and against the CLIs on the same voxels.
+import _thread
 import json
 import math
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -144,3 +147,17 @@ def test_an_image_file_reads_as_its_array_with_crop_coarsening_and_raw_layout(tm
         poresph.medium_from_image(npy, 1e-4, pore_value=1, raw_type="u8")
     with pytest.raises(ValueError, match="missing.npy"):
         poresph.medium_from_image(tmp_path / "missing.npy", 1e-4, pore_value=1)
+
+
+def test_ctrl_c_stops_a_long_run_and_the_module_still_works():
+    # Heun to T_v = 0.6 on 40 x 40 x 120 voxels: tens of seconds. A simulated Ctrl-C after 0.5 s.
+    labels = porous_labels((40, 40, 120), seed=5)
+    timer = threading.Timer(0.5, _thread.interrupt_main)
+    start = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        poresph.tortuosity(labels, dx=1e-4, pore_value=0, method="transient", threads=1)
+    timer.join()
+    assert time.monotonic() - start < 5.0
+    r = poresph.tortuosity(porous_labels((10, 10, 16), seed=3), dx=1e-4, pore_value=0)
+    assert r["connected"] and r["tau"] > 1.0

@@ -8,16 +8,23 @@
 //   print(r["tau"], r["porosity_open"])
 //
 // It changes no process-wide state: threads are an argument of each call (OpenMP's num_threads
-// clause, never omp_set_num_threads), and the GIL is released while C++ works.
+// clause, never omp_set_num_threads), and the GIL is released while C++ works. Ctrl-C stops a
+// tortuosity() call between time-step batches or CG iterations (interruptibly).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <variant>
 
 #include "options.hpp"           // mkmedium's Options, buildColumn, makeColumnMedium
@@ -54,6 +61,51 @@ json ruleArguments(const std::optional<double>& pore_value, const std::optional<
 }
 
 json toJson(const py::handle& o) { return json::parse(py::module_::import("json").attr("dumps")(o).cast<std::string>()); }
+
+/// fn() on a worker thread with the GIL released, while this thread (holding the GIL between
+/// waits) runs Python's signal handlers every 50 ms: on Ctrl-C (KeyboardInterrupt, or any handler
+/// that raises) it sets `cancel`, which fn's solvers check between time-step batches and CG
+/// iterations (poresph::Cancelled), waits for the worker and raises the handler's exception.
+/// Python runs signal handlers on its main thread only: called from another thread, fn runs to
+/// its end. fn must not touch Python objects.
+template <class Fn>
+auto interruptibly(std::atomic<bool>& cancel, Fn&& fn) -> decltype(fn()) {
+  std::optional<decltype(fn())> result;
+  std::exception_ptr error;
+  std::mutex mutex;
+  std::condition_variable finished;
+  bool done = false;
+  bool interrupted = false;
+  {
+    py::gil_scoped_release release;
+    std::thread worker([&] {
+      try {
+        result.emplace(fn());
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mutex);
+      done = true;
+      finished.notify_one();
+    });
+    std::unique_lock<std::mutex> lock(mutex);
+    while (!finished.wait_for(lock, std::chrono::milliseconds(50), [&] { return done; })) {
+      if (interrupted) continue;
+      lock.unlock();
+      {
+        py::gil_scoped_acquire acquire;
+        interrupted = PyErr_CheckSignals() != 0;  // the handler's exception stays set
+      }
+      if (interrupted) cancel = true;
+      lock.lock();
+    }
+    lock.unlock();
+    worker.join();
+  }
+  if (interrupted) throw py::error_already_set();
+  if (error) std::rethrow_exception(error);
+  return std::move(*result);
+}
 
 /// A UserWarning (an exception where the warnings filter makes it one).
 void warn(const std::string& message) {
@@ -410,13 +462,13 @@ py::object analyseMedium(const PyMedium& pm, const std::string& method, double D
                            : integrator == "cn" ? poresph::Integrator::CrankNicolson
                                                 : poresph::Integrator::Heun;
   s.transient.output_tv = tv ? *tv : poresph::tvRange(0.02, 0.6, 0.02);
-  json report;
-  {
-    py::gil_scoped_release release;
+  std::atomic<bool> cancel{false};
+  s.transient.cancel = &cancel;  // Ctrl-C stops the run (interruptibly)
+  json report = interruptibly(cancel, [&] {
     sd::prepareAnalysis(o, pm.medium);
     const poresph::AnalysisResult r = poresph::analyse(pm.medium.particles, s);
-    report = sd::buildReport(o, pm.medium, r, sd::OutputPaths{});
-  }
+    return sd::buildReport(o, pm.medium, r, sd::OutputPaths{});
+  });
   report["outputs"] = {{"series_csv", nullptr}, {"profiles_csv", nullptr}, {"snapshots", json::array()}};
   report["engine"] = {{"name", "builtin"}, {"ranks", 1}};  // sphdiff's default --engine; PETSc is not offered here
   report["python"] = {{"function", "poresph.tortuosity"}, {"arguments", arguments}};

@@ -26,8 +26,10 @@
 ///   }
 /// \endcode
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "poresph/connectivity.hpp"
@@ -39,6 +41,13 @@ namespace detail {
 class Operator;
 struct LatticeGrid;
 }  // namespace detail
+
+/// Thrown by a solver whose settings' `cancel` flag was set while it ran: the run stops at its
+/// next check (between batches of time steps, between iterations of the built-in CG) and its
+/// results are lost; nothing else is.
+struct Cancelled : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 /// What a discretisation is built from, besides the particles. TransientSettings and
 /// SteadySettings extend it, so a solver run on a particle set builds its own from them.
@@ -61,6 +70,11 @@ struct DiscretisationSettings {
   /// support beyond it, which reads as extra resistance). Not with wrap on the same axis, nor on
   /// the gradient axis; every particle must lie in the box along a mirrored axis.
   std::array<bool, 3> mirror{false, false, false};
+  /// May be set (from another thread) to stop the run: the transient looks at it between batches
+  /// of steps (about 0.1 s each), the steady and tensor solves between CG iterations (the built-in
+  /// CG; not an outside SystemSolver), and they throw Cancelled. Set-up (connectivity, multigrid
+  /// hierarchy) runs to its end first. Not owned; null: never cancelled.
+  const std::atomic<bool>* cancel = nullptr;
   bool wrapsAny() const { return wrap[0] || wrap[1] || wrap[2]; }
   /// Some axis is wrapped or mirrored: the operator reaches across a face.
   bool imagesAny() const { return wrapsAny() || mirror[0] || mirror[1] || mirror[2]; }

@@ -57,7 +57,7 @@ namespace detail {
 
 FluxSolve solveFlux(const Operator& op, const SteadySettings& s) {
   const auto t0 = Clock::now();
-  SystemSolveOn solve(op, s.solver);
+  SystemSolveOn solve(op, s.solver, s.cancel);
   solve.prepare();  // the multigrid hierarchy belongs to the set-up
   FluxSolve out;
   out.setup_seconds = since(t0);

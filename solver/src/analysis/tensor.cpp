@@ -81,7 +81,7 @@ TensorResult solveTensor(const ParticleSet& particles, const TensorSettings& set
   t.free_diffusivity = freeLatticeDiffusivity(dim, cell.dx, settings.D_e, disc.h());
 
   const double shift = cellProblemShift(t.free_diffusivity, cell.dx);
-  detail::SystemSolveOn solve(op, settings.solver);
+  detail::SystemSolveOn solve(op, settings.solver, settings.cancel);
   for (int a = 0; a < dim; ++a) {
     Eigen::VectorXd chi = Eigen::VectorXd::Zero(long(op.size()));
     const SystemSolve r = solve(shift, op.cellSource(a), chi, settings.tolerance, settings.max_iterations);

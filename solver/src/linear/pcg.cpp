@@ -6,9 +6,11 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
 
 #include "common/parallel.hpp"
 #include "common/team.hpp"
+#include "poresph/discretisation.hpp"
 
 namespace poresph::detail {
 
@@ -24,11 +26,14 @@ Pcg::Result Pcg::solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd&
                        int max_iterations) {
   r_.swap(b);
   Result out;
+  watch_ = cancel_;
   Team(op_.threads()).run([&](const Member& m) {
     const Result r = iterate(m, a, s, nullptr, x, tolerance, max_iterations);
     if (m.leader()) out = r;
   });
+  watch_ = nullptr;
   r_.swap(b);
+  if (cancelled_) throw Cancelled("CG solve cancelled at iteration " + std::to_string(out.iterations));
   if (!failure_.empty()) throw std::runtime_error(failure_);
   return out;
 }
@@ -36,10 +41,13 @@ Pcg::Result Pcg::solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd&
 Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                        int max_iterations) {
   Result out;
+  watch_ = cancel_;
   Team(op_.threads()).run([&](const Member& m) {
     const Result r = solve(m, a, s, b, x, tolerance, max_iterations);
     if (m.leader()) out = r;
   });
+  watch_ = nullptr;
+  if (cancelled_) throw Cancelled("CG solve cancelled at iteration " + std::to_string(out.iterations));
   if (!failure_.empty()) throw std::runtime_error(failure_);
   return out;
 }
@@ -58,6 +66,14 @@ Pcg::Result Pcg::iterate(const Member& m, double a, double s, const Eigen::Vecto
   if (max_iterations <= 0) max_iterations = op_.defaultMaxIterations();
   const std::size_t lo = 0, hi = op_.size();
   Result out;
+  if (m.leader()) cancelled_ = false;
+  // Whether to stop: the leader's reading, so that every member takes the same branch.
+  auto stop = [&] {
+    if (!watch_) return false;
+    if (m.leader()) cancelled_ = watch_->load(std::memory_order_relaxed);
+    m.sync();
+    return cancelled_;
+  };
   const double* b = bp ? bp->data() : r_.data();
   const double bnorm = std::sqrt(m.dot(b, b, lo, hi));
   if (bnorm == 0.0) {
@@ -106,7 +122,7 @@ Pcg::Result Pcg::iterate(const Member& m, double a, double s, const Eigen::Vecto
       r[i] -= alpha * q[i];
     }
     rnorm = std::sqrt(m.dot(r, r, lo, hi));
-    if (rnorm <= threshold) break;
+    if (rnorm <= threshold || stop()) break;
     pre_->apply(m, r_, z_);
     const double rz_new = m.dot(r, z, lo, hi), beta = rz_new / rz;
     rz = rz_new;

@@ -5,11 +5,13 @@
 // Eigen's: ||b - A x||_2 <= tolerance ||b||_2. The work vectors z and p (A p shares z's storage)
 // are kept between solves, and so is r once a solve has needed it, so time steps allocate
 // nothing; a right-hand side handed over as an rvalue becomes r itself (one vector fewer for a
-// solve that does not need b afterwards). Dot products are summed in fixed chunks and every
+// solve that does not need b afterwards). A one-member solve can be cancelled between iterations
+// (cancelOn). Dot products are summed in fixed chunks and every
 // vector update is split statically: the thread count cannot change a result.
 //
 //   Pcg cg(op);
 //   Pcg::Result r = cg.solve(0.0, 1.0, op.inletSource(), x, 1e-10);   // K x = f, the steady problem
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -44,6 +46,9 @@ class Pcg {
                int max_iterations = 0);
   /// Why the last solve could not start, or "".
   const std::string& failure() const { return failure_; }
+  /// The one-member solves stop between iterations once *flag is set and throw Cancelled
+  /// (discretisation.hpp); null: never. The team overload does not look (its caller does).
+  void cancelOn(const std::atomic<bool>* flag) { cancel_ = flag; }
 
  private:
   /// The iteration on every member; b null: r_ holds b.
@@ -53,6 +58,9 @@ class Pcg {
   const Operator& op_;
   std::unique_ptr<Preconditioner> pre_;
   std::string failure_;
+  const std::atomic<bool>* cancel_ = nullptr;
+  const std::atomic<bool>* watch_ = nullptr;  // cancel_ during a one-member solve
+  bool cancelled_ = false;                     // the leader's reading of *watch_, shared by the team
   Eigen::VectorXd r_, z_, p_;
 };
 

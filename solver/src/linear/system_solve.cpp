@@ -3,7 +3,10 @@
 namespace poresph::detail {
 
 void SystemSolveOn::prepare() {
-  if (!solver_ && !cg_) cg_ = std::make_unique<Pcg>(op_);
+  if (!solver_ && !cg_) {
+    cg_ = std::make_unique<Pcg>(op_);
+    cg_->cancelOn(cancel_);
+  }
 }
 
 SystemSolve SystemSolveOn::operator()(double shift, const Eigen::VectorXd& f, Eigen::VectorXd& x, double tolerance,

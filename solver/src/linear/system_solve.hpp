@@ -5,6 +5,7 @@
 //
 //   SystemSolveOn solve(d.op(), settings.solver);
 //   SystemSolve r = solve(0.0, d.op().inletSource(), x, 1e-10, 0);   // K x = f
+#include <atomic>
 #include <memory>
 
 #include <Eigen/Core>
@@ -17,8 +18,10 @@ namespace poresph::detail {
 
 class SystemSolveOn {
  public:
-  /// op must outlive this; solver may be null (the built-in CG).
-  SystemSolveOn(const Operator& op, const SystemSolver* solver) : op_(op), solver_(solver) {}
+  /// op must outlive this; solver may be null (the built-in CG), and so may cancel (else the
+  /// built-in CG stops between iterations once it is set: Pcg::cancelOn).
+  SystemSolveOn(const Operator& op, const SystemSolver* solver, const std::atomic<bool>* cancel = nullptr)
+      : op_(op), solver_(solver), cancel_(cancel) {}
   /// Builds the built-in CG and its preconditioner now (else on the first solve), so that their
   /// set-up can be timed apart from the solve; nothing with an outside solver.
   void prepare();
@@ -32,6 +35,7 @@ class SystemSolveOn {
  private:
   const Operator& op_;
   const SystemSolver* solver_;
+  const std::atomic<bool>* cancel_;
   std::unique_ptr<Pcg> cg_;
   SystemSolve report(const Pcg::Result& r) const;
 };

@@ -237,6 +237,8 @@ TransientResult runTransient(const Discretisation& d, const TransientSettings& s
     const double dt = implicit ? (t_out - t) / double(n) : r.dt;
     const double dt_last = implicit ? dt : (t_out - t) - double(n - 1) * r.dt;
     for (long done = 0; stepper && done < n;) {
+      if (s.cancel && s.cancel->load(std::memory_order_relaxed))
+        throw Cancelled("transient run cancelled after " + std::to_string(r.steps) + " steps");
       const long m = std::min(batch, n - done);
       const auto b0 = std::chrono::steady_clock::now();
       stepper->advance(m, dt, done + m == n ? dt_last : dt);
