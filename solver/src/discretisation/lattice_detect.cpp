@@ -39,7 +39,10 @@ std::optional<LatticeGrid> detectLattice(const ParticleSet& p, double h, double 
   const long n = long(p.size());
   const int nt = threadsFor(p.size(), threads);
   std::array<long, 3> lo{0, 0, 0}, hi{0, 0, 0};
-  for (int a = 0; a < p.dim; ++a) lo[std::size_t(a)] = std::numeric_limits<long>::max(), hi[std::size_t(a)] = std::numeric_limits<long>::min();
+  for (int a = 0; a < p.dim; ++a) {
+    lo[std::size_t(a)] = std::numeric_limits<long>::max();
+    hi[std::size_t(a)] = std::numeric_limits<long>::min();
+  }
   bool lattice = true;
 #pragma omp parallel num_threads(nt)
   {

@@ -111,8 +111,9 @@ Ring<T>& threadRing(long nx, long window) {
 std::vector<std::uint8_t> siteStates(const ParticleSet& p, const LatticeGrid& g, const std::vector<bool>& dynamic) {
   std::vector<std::uint8_t> state(g.sites(), 0);
   for (std::size_t i = 0; i < g.site.size(); ++i)
-    state[std::size_t(g.site[i])] = std::uint8_t((p.kind[i] == Kind::Inlet ? LatticeOperator::kInlet : LatticeOperator::kParticle) |
-                                                 (dynamic[i] ? LatticeOperator::kUnknown : 0));
+    state[std::size_t(g.site[i])] =
+        std::uint8_t((p.kind[i] == Kind::Inlet ? LatticeOperator::kInlet : LatticeOperator::kParticle) |
+                     (dynamic[i] ? LatticeOperator::kUnknown : 0));
   return state;
 }
 
@@ -217,7 +218,9 @@ LatticeOperator::LatticeOperator(const LatticeGrid& g, std::vector<std::uint8_t>
 }
 
 void LatticeOperator::requireParticles(const char* what) const {
-  if (!particles_) throw std::logic_error(std::string("LatticeOperator::") + what + " speaks of particles: this operator was built from its sites");
+  if (!particles_)
+    throw std::logic_error(std::string("LatticeOperator::") + what +
+                           " speaks of particles: this operator was built from its sites");
 }
 
 Eigen::VectorXd LatticeOperator::inletSource() const {
