@@ -405,6 +405,26 @@ TEST(SphdiffCli, PeriodicMediumReportsTheTensorAndItsLateralFaces) {
   EXPECT_GT(std::abs(jw["tau_steady"].get<double>() - periodic_ss), 1e-4);
 }
 
+// --steady-only on a flood-filled file with no open path: solved from its sites, it reports what
+// the whole read reports (exit 3, tau null, no steady entry, the same counts and slab).
+TEST(SphdiffCli, SteadyOnlyFromTheSitesOfABlockedFileReportsAsTheWholeRead) {
+  const fs::path dir = freshDir("steadyonly_blocked");
+  poresph::Medium filled = smallMedium(true);  // a solid band across: each side reaches one end only
+  filled.info.flood_filled = true;
+  poresph::writeMedium((dir / "filled.vdb").string(), filled);
+  poresph::writeMedium((dir / "whole.vdb").string(), smallMedium(true));
+  for (const char* name : {"filled", "whole"}) {
+    const RunResult r = sphdiff(dir, (dir / (std::string(name) + ".vdb")).string() + " --steady-only --report " +
+                                         (dir / (std::string(name) + ".json")).string());
+    EXPECT_EQ(r.status, 3) << name << ": " << r.err;
+  }
+  const auto a = nlohmann::json::parse(slurp(dir / "filled.json")), b = nlohmann::json::parse(slurp(dir / "whole.json"));
+  EXPECT_EQ(a["input"]["read"], "sites");
+  EXPECT_EQ(b["input"]["read"], "whole");
+  for (const char* key : {"tau", "tau_steady", "steady", "connected", "slab", "n_fluid", "n_boundary", "porosity_open"})
+    EXPECT_EQ(a[key], b[key]) << key;
+}
+
 // --steady-only: the steady estimate alone, reported as tau, with no transient and no CSVs.
 TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   const fs::path dir = freshDir("steadyonly");

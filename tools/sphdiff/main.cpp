@@ -202,7 +202,7 @@ int runByBox(Options& o, const Engine& engine, const LatticeLayout& l) {
   r.n_boundary = 2 * std::size_t(l.boundary_layers) * cross;
   r.n_particles = r.n_fluid + r.n_boundary;
   r.porosity_fluid = r.porosity_open = box.steady.porosity_open;
-  r.slab = slabFrame(m.particles, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
+  if (box.steady.connected) r.slab = slabFrame(m.particles, s.slab_faces, s.free_diffusivity, s.transient.h_factor);
   reportSteadyOnly(r, box.steady, s.transient.D_e);
   r.wall_seconds = box.steady.wall_seconds;
   if (tensor) r.tensor = tensor->tensor, r.wall_seconds += tensor->tensor.wall_seconds;
