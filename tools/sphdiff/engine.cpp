@@ -105,10 +105,7 @@ int Engine::threads(int threads) const {
 }
 
 std::string Engine::boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const {
-#ifdef PORESPH_WITH_PETSC
-  if (petsc_) return petsc::boxSteadyRefusal(layout, settings);
-#endif
-  return latticeFileSteadyRefusal(layout, settings);
+  return latticeFileSteadyRefusal(layout, settings);  // both engines' solves from sites take the same files
 }
 
 BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& settings) const {

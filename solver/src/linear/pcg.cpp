@@ -22,34 +22,34 @@ Pcg::Pcg(const Operator& op, std::unique_ptr<Preconditioner> pre) : op_(op), pre
   p_.setZero(n);
 }
 
-Pcg::Result Pcg::solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd& x, double tolerance,
-                       int max_iterations) {
-  r_.swap(b);
+template <class Run>
+Pcg::Result Pcg::solo(Run&& run) {
   Result out;
   watch_ = cancel_;
   Team(op_.threads()).run([&](const Member& m) {
-    const Result r = iterate(m, a, s, nullptr, x, tolerance, max_iterations);
+    const Result r = run(m);
     if (m.leader()) out = r;
   });
   watch_ = nullptr;
-  r_.swap(b);
   if (cancelled_) throw Cancelled("CG solve cancelled at iteration " + std::to_string(out.iterations));
   if (!failure_.empty()) throw std::runtime_error(failure_);
   return out;
 }
 
+Pcg::Result Pcg::solve(double a, double s, Eigen::VectorXd&& b, Eigen::VectorXd& x, double tolerance,
+                       int max_iterations) {
+  r_.swap(b);
+  struct SwapBack {  // b gets the final residual back, also when the solve throws
+    Eigen::VectorXd& r;
+    Eigen::VectorXd& b;
+    ~SwapBack() { r.swap(b); }
+  } swap_back{r_, b};
+  return solo([&](const Member& m) { return iterate(m, a, s, nullptr, x, tolerance, max_iterations); });
+}
+
 Pcg::Result Pcg::solve(double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x, double tolerance,
                        int max_iterations) {
-  Result out;
-  watch_ = cancel_;
-  Team(op_.threads()).run([&](const Member& m) {
-    const Result r = solve(m, a, s, b, x, tolerance, max_iterations);
-    if (m.leader()) out = r;
-  });
-  watch_ = nullptr;
-  if (cancelled_) throw Cancelled("CG solve cancelled at iteration " + std::to_string(out.iterations));
-  if (!failure_.empty()) throw std::runtime_error(failure_);
-  return out;
+  return solo([&](const Member& m) { return solve(m, a, s, b, x, tolerance, max_iterations); });
 }
 
 Pcg::Result Pcg::solve(const Member& m, double a, double s, const Eigen::VectorXd& b, Eigen::VectorXd& x,

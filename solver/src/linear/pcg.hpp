@@ -51,6 +51,10 @@ class Pcg {
   void cancelOn(const std::atomic<bool>* flag) { cancel_ = flag; }
 
  private:
+  /// run(member) on a team of the operator's threads, watching the cancel flag; throws Cancelled
+  /// or the set-up's failure after the team is done.
+  template <class Run>
+  Result solo(Run&& run);
   /// The iteration on every member; b null: r_ holds b.
   Result iterate(const Member& m, double a, double s, const Eigen::VectorXd* b, Eigen::VectorXd& x,
                  double tolerance, int max_iterations);
