@@ -425,6 +425,25 @@ TEST(SphdiffCli, SteadyOnlyFromTheSitesOfABlockedFileReportsAsTheWholeRead) {
     EXPECT_EQ(a[key], b[key]) << key;
 }
 
+// --steady-only on a damaged flood-filled lattice file (the path from sites would take it): one
+// line naming the file, exit 2, no report, at every cut through it.
+TEST(SphdiffCli, SteadyOnlyOnATruncatedLatticeFileGivesOneLineExitTwo) {
+  const fs::path dir = freshDir("steadyonly_truncated");
+  poresph::Medium filled = smallMedium();
+  filled.info.flood_filled = true;
+  poresph::writeMedium((dir / "whole.vdb").string(), filled);
+  const std::string bytes = slurp(dir / "whole.vdb");
+  for (double part : {0.3, 0.6, 0.9, 0.99}) {
+    const fs::path cut = dir / "cut.vdb", report = dir / "cut.json";
+    std::ofstream(cut, std::ios::binary) << bytes.substr(0, std::size_t(part * double(bytes.size())));
+    const RunResult r = sphdiff(dir, cut.string() + " --steady-only --report " + report.string());
+    EXPECT_EQ(r.status, 2) << part << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1) << part << ": " << r.err;
+    EXPECT_NE(r.err.find(cut.string()), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(report)) << part;
+  }
+}
+
 // --steady-only: the steady estimate alone, reported as tau, with no transient and no CSVs.
 TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   const fs::path dir = freshDir("steadyonly");
