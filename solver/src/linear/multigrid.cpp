@@ -211,6 +211,7 @@ struct Level {
   std::vector<std::int64_t> key;        // block on this level's grid
   std::array<long, 3> grid{1, 1, 1};
   double lmax = 2.0;                    // upper end of the smoothing interval (Gershgorin)
+  std::size_t grain = 1;                // stored entries per row: a product's work per row, for the split
   VectorOf<Real> x, b, r, d, e;
   std::unique_ptr<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>> direct;  // coarsest level only
   std::size_t size() const { return std::size_t(mass.size()); }
@@ -225,9 +226,9 @@ struct Level {
   void apply(const Member& m, const VectorOf<Real>& x, VectorOf<Real>& y, double a, double s, double gamma,
              double delta, const VectorOf<Real>* base = nullptr) const {
     if constexpr (kDouble) {
-      shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, 1);
+      shiftedProduct(m, K, mass, x, y, a, s, gamma, delta, base, grain);
     } else {
-      const auto [c0, c1] = m.range(0, K.slices(), SlicedMatrix::kLanes);
+      const auto [c0, c1] = m.range(0, K.slices(), SlicedMatrix::kLanes * grain);
       slicedProduct(K, mass.data(), x.data(), y.data(), base ? base->data() : y.data(), float(a), float(s),
                     float(gamma), float(delta), c0, c1);
       m.sync();
@@ -556,8 +557,10 @@ void HierarchyOf<Real>::coarsen() {
     L.kdiag = finer_.diagonal().template cast<Real>();
     if constexpr (kDouble) {
       L.K.swap(finer_);
+      L.grain = std::max<std::size_t>(1, std::size_t(L.K.nonZeros()) / std::max<std::size_t>(1, L.size()));
     } else {
       L.K = SlicedMatrix(finer_, threads_);
+      L.grain = std::max<std::size_t>(1, L.K.stored() / std::max<std::size_t>(1, L.size()));
       if (coarsest) L.K_direct.swap(finer_);
     }
     RowMatrix().swap(finer_);
@@ -718,7 +721,7 @@ template <class Real>
 void HierarchyOf<Real>::cycle(const Member& m, std::size_t l) {
   // Every team member runs the same cycle on its pieces; each phase ends with a sync.
   Level<Real>& L = *coarse_[l - 1];
-  if (m.size() > 1 && threadsFor(L.size(), m.size()) == 1) {
+  if (m.size() > 1 && threadsFor(L.size() * L.grain, m.size()) == 1) {
     // Too small to split: the leader runs this level and those below it alone, and the others
     // wait once instead of at every phase.
     if (m.leader()) cycle(Member::solo(), l);
