@@ -97,6 +97,8 @@ class LatticeOperator final : public Operator {
   const std::vector<std::pair<long, double>>& neighbours() const { return nbr_; }
   /// The lattice offset of each entry of neighbours().
   const std::vector<std::array<int, 3>>& neighbourOffsets() const { return nbr_d_; }
+  /// Whether any coupling crosses a wrapped or mirrored face (forEachImageCoupling finds some).
+  bool imageCouplings() const { return !images_.empty(); }
   /// Calls fn(J, w) for each coupling of the unknown on box site s to an unknown J across a
   /// wrapped or mirrored face (J = s's own unknown for its mirror image): those neighbours() does
   /// not reach.
