@@ -151,21 +151,20 @@ RowMatrix galerkinRows(const Aggregation& ag, RowOf&& row_of, int threads) {
     }
   }
   RowMatrix K(static_cast<long>(nc), static_cast<long>(nc));
-  std::size_t nnz = 0;
-  for (const auto& c : cols) nnz += c.size();
-  K.resizeNonZeros(long(nnz));
+  std::vector<std::size_t> at(cols.size() + 1, 0);  // each thread's part's place in K
+  for (std::size_t t = 0; t < cols.size(); ++t) at[t + 1] = at[t] + cols[t].size();
+  K.resizeNonZeros(long(at.back()));
   int* outer = K.outerIndexPtr();
   outer[0] = 0;
   for (std::size_t I = 0; I < nc; ++I) outer[I + 1] = outer[I] + count[I];
-  // Each thread's part is freed once copied: K's pages are touched only as they are filled, so
-  // at most one part is held twice.
-  std::size_t at = 0;
-  for (std::size_t t = 0; t < cols.size(); ++t) {
-    std::copy(cols[t].begin(), cols[t].end(), K.innerIndexPtr() + at);
-    std::copy(vals[t].begin(), vals[t].end(), K.valuePtr() + at);
-    at += cols[t].size();
-    std::vector<int>().swap(cols[t]);
-    std::vector<double>().swap(vals[t]);
+  // Each thread copies its own part (K's pages are first touched there) and frees it.
+#pragma omp parallel num_threads(nt)
+  {
+    const std::size_t id = std::size_t(omp_get_thread_num());
+    std::copy(cols[id].begin(), cols[id].end(), K.innerIndexPtr() + at[id]);
+    std::copy(vals[id].begin(), vals[id].end(), K.valuePtr() + at[id]);
+    std::vector<int>().swap(cols[id]);
+    std::vector<double>().swap(vals[id]);
   }
   return K;
 }
