@@ -149,7 +149,7 @@ TEST(SteadyLattice, OneThreadEqualsTwoThreads) {
   EXPECT_EQ(one.residual, two.residual);
 }
 
-TEST(SteadyLattice, FloodFillConnectivityEqualsTheCellListUnionFind) {
+TEST(SteadyLattice, LatticeConnectivityEqualsTheCellListUnionFind) {
   for (double h : {1.0, 0.8, 0.6}) {
     // A full wall across the column: no span, and the outlet's side is open by its own search.
     const auto wall = poresph::test::latticeColumn(3, {6, 6, 10}, 2e-4, 2, [](int, int, int k) { return k == 5; });
@@ -167,11 +167,13 @@ TEST(SteadyLattice, FloodFillConnectivityEqualsTheCellListUnionFind) {
     for (const auto& p : {baffles(), sphereColumn(16, 24, 0.4, 2), wall, s3, s2}) {
       const auto grid = poresph::detail::detectLattice(p, h * p.dx, 1e-9);
       ASSERT_TRUE(grid.has_value());
-      const auto a = poresph::detail::latticeConnectivity(p, *grid);
       const auto b = poresph::detail::unionFindConnectivity(p, h * p.dx);
-      EXPECT_EQ(a.open, b.open) << "h = " << h;
-      EXPECT_EQ(a.closed_count, b.closed_count);
-      EXPECT_EQ(a.spans, b.spans);
+      for (int threads : {1, 2, 3}) {  // slabs of planes joined across their faces
+        const auto a = poresph::detail::latticeConnectivity(p, *grid, threads);
+        EXPECT_EQ(a.open, b.open) << "h = " << h << ", threads = " << threads;
+        EXPECT_EQ(a.closed_count, b.closed_count);
+        EXPECT_EQ(a.spans, b.spans);
+      }
     }
   }
 }

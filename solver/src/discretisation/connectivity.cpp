@@ -1,7 +1,8 @@
 // Closed-pore detection for any particle set: union-find over the interaction graph (pairs with
 // 0 < r < 2h, and a nonzero aperture where the set has sub-voxel apertures) from a cell list; a
-// fluid particle is open when its component holds a boundary particle. (Lattice sets get the dense-box flood fill of lattice_connectivity.cpp, 7 times
-// faster at 256^3 and one byte per site; the Discretisation chooses.)
+// fluid particle is open when its component holds a boundary particle. (Lattice sets get the
+// dense-box search of lattice_connectivity.cpp, faster and one byte per site; the Discretisation
+// chooses.)
 #include "poresph/connectivity.hpp"
 
 #include <array>

@@ -45,7 +45,7 @@ Discretisation::Discretisation(const ParticleSet& p, const DiscretisationSetting
       if (s.wrap[std::size_t(a)] && p.hi[a] - p.lo[a] < 4.0 * h())
         throw std::invalid_argument(std::string("the period along the wrapped axis ") + "xyz"[a] + " (" +
                                     detail::num(p.hi[a] - p.lo[a]) + " m) is shorter than twice the kernel's reach 2h");
-  connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_) : detail::unionFindConnectivity(p, h(), detail::wrapOf(p, s.wrap, s.mirror));
+  connectivity_ = lattice_ ? detail::latticeConnectivity(p, *lattice_, threads_) : detail::unionFindConnectivity(p, h(), detail::wrapOf(p, s.wrap, s.mirror));
   unknowns_.assign(p.size(), false);
   for (std::size_t i = 0; i < p.size(); ++i)
     unknowns_[i] = s.exclude_closed ? bool(connectivity_.open[i]) : p.kind[i] == Kind::Fluid;
