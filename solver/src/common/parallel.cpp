@@ -43,7 +43,10 @@ double chunkedDot(const double* a, const double* b, std::size_t begin, std::size
 std::pair<std::size_t, std::size_t> Member::range(std::size_t begin, std::size_t end, std::size_t grain) const {
   if (end <= begin) return {begin, begin};
   const std::size_t len = end - begin;
-  const std::size_t n = std::size_t(std::min(size_, threadsFor(len * grain, size_)));
+  // Inside a team every phase ends with a sync whether or not it is split, so a range is worth
+  // splitting from far fewer elements than a new parallel region (threadsFor's 20,000).
+  constexpr std::size_t kPerThread = 2000;
+  const std::size_t n = std::min(std::size_t(size_), 1 + len * grain / kPerThread);
   const std::size_t id = std::size_t(id_);
   if (id >= n) return {end, end};
   return {begin + len * id / n, begin + len * (id + 1) / n};

@@ -29,8 +29,8 @@ class Member {
   int id() const { return id_; }
   int size() const { return size_; }
   bool leader() const { return id_ == 0; }
-  /// This thread's piece of [begin, end), each index standing for `grain` elements: all of it to
-  /// the leader when the range is too small to be worth splitting (threadsFor, parallel.hpp).
+  /// This thread's piece of [begin, end), each index standing for `grain` elements: one piece per
+  /// 2,000 elements at most, all of it to the leader below that.
   std::pair<std::size_t, std::size_t> range(std::size_t begin, std::size_t end, std::size_t grain = 1) const;
   /// Waits until every thread of the team has arrived.
   void sync() const { barrier_->wait(); }
