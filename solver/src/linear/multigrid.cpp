@@ -410,34 +410,56 @@ void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, V
 }
 
 /// lambda_max of D^{-1} A by 12 power iterations from a fixed pseudo-random start, times 1.1 and
-/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix). x, y: scratch.
-template <class Apply, class Diag, class Active>
-double estimateLmax(Apply&& A, Diag&& diag, Active&& active, Eigen::VectorXd& x, Eigen::VectorXd& y, std::size_t lo,
-                    std::size_t hi, int threads) {
-  gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(rng, 12345);
-  x.setZero();
-  for (std::size_t i = lo; i < hi; ++i)
-    if (active(i)) x[long(i)] = gsl_rng_uniform(rng) - 0.5;
-  gsl_rng_free(rng);
+/// at most 2 (the Gershgorin bound of a weakly diagonally dominant M-matrix), run by every
+/// member of a team. x, y: scratch, in the cycle's precision (the sums in double).
+template <class Vec, class Apply, class Diag, class Active>
+double estimateLmax(const Member& m, Apply&& A, Diag&& diag, Active&& active, Vec& x, Vec& y, std::size_t lo,
+                    std::size_t hi) {
+  using T = typename Vec::Scalar;
+  constexpr bool kDouble = std::is_same_v<T, double>;
+  if (m.leader()) {
+    gsl_rng* rng = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(rng, 12345);
+    x.setZero();
+    for (std::size_t i = lo; i < hi; ++i)
+      if (active(i)) x[long(i)] = T(gsl_rng_uniform(rng) - 0.5);
+    gsl_rng_free(rng);
+  }
+  m.sync();
   double lambda = 0.0;
-  Team(threads).run([&](const Member& m) {
-    const auto [i0, i1] = m.range(lo, hi);
-    for (int it = 0; it < 12; ++it) {
-      A(m, x, y);  // y = K x (0 off the active entries)
+  const auto [i0, i1] = m.range(lo, hi);
+  auto xDx = [&] { return m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * double(x[long(i)]) * double(x[long(i)]) : 0.0; }); };
+  // In float each iterate is D-normalised (x^T D x = 1 after the first), and y <- D^{-1} y comes
+  // with its D-norm in one pass; the double cycle keeps its three sums and its bits.
+  double norm = kDouble ? 0.0 : xDx();
+  for (int it = 0; it < 12; ++it) {
+    A(m, x, y);  // y = K x (0 off the active entries)
+    double yDy;
+    if constexpr (kDouble) {
       const double xKx = m.dot(x.data(), y.data(), lo, hi);
-      const double norm = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * x[long(i)] * x[long(i)] : 0.0; });
-      if (m.leader()) lambda = xKx / norm;
+      norm = xDx();
+      lambda = xKx / norm;
       for (std::size_t i = i0; i < i1; ++i)
         if (active(i)) y[long(i)] /= diag(i);
       m.sync();
-      const double yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
-      if (!(yDy > 0.0)) break;
-      const double scale = 1.0 / std::sqrt(yDy);
-      for (std::size_t i = i0; i < i1; ++i) x[long(i)] = scale * y[long(i)];
-      m.sync();
+      yDy = m.sum(lo, hi, [&](std::size_t i) { return active(i) ? diag(i) * y[long(i)] * y[long(i)] : 0.0; });
+    } else {
+      const double xKx = m.sum(lo, hi, [&](std::size_t i) { return double(x[long(i)]) * double(y[long(i)]); });
+      lambda = xKx / norm;
+      // Each entry is written by the one member that sums it.
+      yDy = m.sum(lo, hi, [&](std::size_t i) {
+        if (!active(i)) return 0.0;
+        const double yi = double(y[long(i)]) / diag(i);
+        y[long(i)] = T(yi);
+        return diag(i) * yi * yi;
+      });
+      norm = 1.0;
     }
-  });
+    if (!(yDy > 0.0)) break;
+    const double scale = 1.0 / std::sqrt(yDy);
+    for (std::size_t i = i0; i < i1; ++i) x[long(i)] = T(scale * double(y[long(i)]));
+    m.sync();
+  }
   return std::min(2.0, 1.1 * lambda);
 }
 
@@ -504,7 +526,8 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   const Eigen::VectorXd& fine_diag_;            // diag(K), per unknown
   const Eigen::VectorXd* fine_mass_;            // diag(M), nullptr for M = I
   std::vector<std::unique_ptr<Level<Real>>> coarse_;  // levels 1, 2, ...
-  double lmax_fine_ = 2.0;                      // upper end of the fine level's smoothing interval (coarsen())
+  bool estimated_ = false;                      // lmax_estimate_ made (coarsen(), or smoothFine on a shifted system)
+  double lmax_estimate_ = 2.0;                  // estimateLmax on the fine level
   double a_ = -1.0, s_ = -1.0;
   Eigen::VectorXf diag_f_;                      // float: fine_diag_ in float
   Vec x0_, r0_, d0_;                            // fine iterate (float only: in double the cycle works on z), scratch
@@ -685,18 +708,23 @@ void HierarchyOf<Real>::coarsen() {
     coarse_.push_back(std::move(L));
   }
   store(*coarse_.back(), true);
-  // Upper end of the fine level's smoothing interval. The float cycle (steady columns, implicit
-  // steps) takes the Gershgorin bound 2, as the coarse levels do: 12 power iterations found 1.40
-  // (1.54 with the factor 1.1) on porous columns and 1.64 (1.80) on the paper's plates, and smoothing on [0.8, 2]
-  // instead took the same CG iterations on all three (15 at 100^3 sites, 21 at 256^3, 18 on the
-  // paper's column) at 6 % of the 100^3 run's time saved. The double cycle keeps its estimate:
-  // the periodic cell problem took one CG iteration more per axis without it.
+  // The fine level's smoothing interval for K itself: on the double cycle 12 power iterations
+  // (estimateLmax); on the float cycle (steady columns) the Gershgorin bound 2, as on the coarse
+  // levels. Power iterations found 1.40 (1.54 with the factor 1.1) on porous columns and 1.64
+  // (1.80) on the paper's plates, and smoothing on [0.8, 2] instead took the same CG iterations
+  // on the 100^3 and 256^3 bench columns (15, 21) and the paper's column (18), one more on a
+  // 128^3 medium, at 6 % of the 100^3 run's time saved. The double cycle keeps its estimate: the
+  // periodic cell problem took one CG iteration more per axis without it. Shifted systems (the
+  // implicit steps) take the estimate in either precision (smoothFine): without it BDF2 on the
+  // paper's column took 187 CG iterations instead of 171.
   if constexpr (kDouble)
-    lmax_fine_ = estimateLmax([&](const Member& m, const Vec& x, Vec& y) { op_.apply(m, x, y, 0.0, 1.0, 0.0, 1.0); },
-                              [&](std::size_t i) { return dg[long(i)]; }, [&](std::size_t i) { return dg[long(i)] > 0.0; },
-                              r0_, d0_, 0, op_.size(), threads_);
-  else
-    lmax_fine_ = 2.0;
+    Team(threads_).run([&](const Member& m) {
+      const double lmax = estimateLmax(m, [&](const Member& mm, const Vec& x, Vec& y) { op_.apply(mm, x, y, 0.0, 1.0, 0.0, 1.0); },
+                                       [&](std::size_t i) { return dg[long(i)]; },
+                                       [&](std::size_t i) { return dg[long(i)] > 0.0; }, r0_, d0_, 0, op_.size());
+      if (m.leader()) lmax_estimate_ = lmax;
+    });
+  estimated_ = kDouble;
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
   // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
   // would cost as much as the fine level's estimate and gain nothing.
@@ -748,7 +776,23 @@ void HierarchyOf<Real>::fineApply(const Member& m, const Vec& x, Vec& y, double 
 template <class Real>
 void HierarchyOf<Real>::smoothFine(const Member& m, const Eigen::VectorXd& b, Vec& x, bool zero_start, double* out) {
   const double a = a_, s = s_;
-  const double lmax = a > 0.0 ? std::max(1.0, lmax_fine_) : lmax_fine_;
+  if constexpr (!kDouble) {
+    if (a > 0.0 && !estimated_) {  // the float cycle's first shifted system (coarsen())
+      const double lmax = estimateLmax(
+          m,
+          [&](const Member& mm, const Vec& in, Vec& y) {
+            lattice_->applyFloat(mm, diag_f_.data(), in.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
+          },
+          [&](std::size_t i) { return fine_diag_[long(i)]; }, [&](std::size_t i) { return fine_diag_[long(i)] > 0.0; },
+          r0_, d0_, 0, op_.size());
+      if (m.leader()) {
+        lmax_estimate_ = lmax;
+        estimated_ = true;
+      }
+      m.sync();
+    }
+  }
+  const double lmax = a > 0.0 ? std::max(1.0, lmax_estimate_) : kDouble ? lmax_estimate_ : 2.0;
   auto apply = [&](const Vec& in, Vec& y, double g, double d, const Eigen::VectorXd* base) {
     fineApply(m, in, y, g, d, base);
   };
