@@ -12,9 +12,9 @@
 //    stored as CSR matrices in double, in sliced ELLPACK in float (sliced_matrix.hpp). The shift
 //    (a, s) only combines them, so changing the step size costs no rebuild.
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
-//    the Gershgorin bound 2, except on the fine level of a double cycle (12 power iterations times
-//    1.1); the same polynomial before and after the coarse correction, so the cycle is symmetric
-//    and serves as a CG preconditioner.
+//    the Gershgorin bound 2, except on the fine level of a double cycle or of a shifted system (12
+//    power iterations times 1.1); the same polynomial before and after the coarse correction, so
+//    the cycle is symmetric and serves as a CG preconditioner.
 //  - Cycle: W (two coarse cycles per visit; with 2 x 2 x 2 aggregates a coarse level has 1/6 to
 //    1/8 of the unknowns, so this costs little) and the coarse correction scaled by 1.5, because
 //    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
