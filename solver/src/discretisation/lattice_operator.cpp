@@ -375,7 +375,7 @@ std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const 
   // Per neighbour (J >= 0 ? 0.5 : 1) (c_j - x_u), a pair of unknowns being met from both ends; c_j
   // is x_J, 1 on an inlet site, 0 on another held one. Each term is formed from selects rather
   // than an early return for an empty site (whose factor 0 makes the term +-0, which changes no
-  // sum): fewer unpredictable branches, 15 % off the flux at 160^3 sites.
+  // sum), which leaves fewer unpredictable branches.
   return pairMoments([&](long u, long j, std::size_t) {
     const std::int32_t J = unknown_[std::size_t(j)];
     const std::uint8_t t = state_[std::size_t(j)];

@@ -8,6 +8,23 @@
 
 namespace poresph::detail {
 
+namespace {
+
+constexpr int kOwnBlock = 13;  // the slot of a site's own block
+
+/// The block a site's neighbour at lattice offset d lies in, relative to the site's own: slot
+/// (1 + dx) + 3 (1 + dy) + 9 (1 + dz) of the 27 around it, for the site's place in its block.
+int neighbourBlock(int place, const std::array<int, 3>& d) {
+  int slot = 0;
+  for (int a = 2; a >= 0; --a) {
+    const int at = ((place >> a) & 1) + d[std::size_t(a)];  // -1 .. 2 along the block's axis
+    slot = 3 * slot + (at < 0 ? 0 : at < 2 ? 1 : 2);
+  }
+  return slot;
+}
+
+}  // namespace
+
 LatticeBlocks aggregateLatticeBlocks(const LatticeOperator& op, int threads) {
   const std::array<long, 3> dims = op.dims();
   const long nx = dims[0], ny = dims[1], nz = dims[2];
@@ -35,14 +52,8 @@ LatticeBlocks aggregateLatticeBlocks(const LatticeOperator& op, int threads) {
   const auto& offset = op.neighbourOffsets();
   std::array<std::vector<std::pair<long, double>>, 8> in_block;  // by the site's place (x, y, z lower or upper)
   for (int place = 0; place < 8; ++place)
-    for (std::size_t k = 0; k < nbr.size(); ++k) {
-      bool inside = true;
-      for (int a = 0; a < 3; ++a) {
-        const int d = offset[k][std::size_t(a)], upper = (place >> a) & 1;
-        inside = inside && (d == 0 || d == (upper ? -1 : 1));
-      }
-      if (inside) in_block[std::size_t(place)].push_back(nbr[k]);
-    }
+    for (std::size_t k = 0; k < nbr.size(); ++k)
+      if (neighbourBlock(place, offset[k]) == kOwnBlock) in_block[std::size_t(place)].push_back(nbr[k]);
   auto couple_in_block = [&](int u, auto&& fn) {
     const long s = long(sites[std::size_t(u)]);
     for (const auto& [off, w] : in_block[place[std::size_t(u)]])
@@ -84,18 +95,9 @@ RowMatrix byNeighbourBlock(const LatticeBlocks& blocks, const LatticeOperator& o
   const auto& offset = op.neighbourOffsets();
   const std::size_t nk = nbr.size();
   if (nk > 32) throw std::logic_error("multigrid: a lattice stencil of more than 32 neighbours");
-  constexpr int kOwn = 13;  // the slot of the row's own block
-  // Per place and stencil entry, the block the neighbour lies in (slot 1 + dx + 3 (1 + dy) + 9 (1 + dz)).
-  std::array<std::array<std::uint8_t, 32>, 8> slot{};
+  std::array<std::array<std::uint8_t, 32>, 8> slot{};  // per place and stencil entry: neighbourBlock
   for (int p = 0; p < 8; ++p)
-    for (std::size_t k = 0; k < nk; ++k) {
-      int t = 0;
-      for (int a = 2; a >= 0; --a) {
-        const int up = (p >> a) & 1, at = up + offset[k][std::size_t(a)];  // -1 .. 2 along the block's axis
-        t = 3 * t + (at < 0 ? 0 : at < 2 ? 1 : 2);
-      }
-      slot[std::size_t(p)][k] = std::uint8_t(t);
-    }
+    for (std::size_t k = 0; k < nk; ++k) slot[std::size_t(p)][k] = std::uint8_t(neighbourBlock(p, offset[k]));
   std::array<long, 27> block_offset{};
   for (int t = 0; t < 27; ++t)
     block_offset[std::size_t(t)] = (t % 3 - 1) + grid1[0] * ((t / 3 % 3 - 1) + grid1[1] * (t / 9 - 1));
@@ -111,12 +113,12 @@ RowMatrix byNeighbourBlock(const LatticeBlocks& blocks, const LatticeOperator& o
       [&](std::size_t I, CoarseRow& row, std::vector<int>& pos) {
         const std::int64_t q0 = ag.start[I], q1 = ag.start[I + 1];
         std::array<double, 27> sum{};  // per slot, while its block is taken as one piece
-        std::uint32_t reached = 1u << kOwn;  // slots some term landed in
+        std::uint32_t reached = 1u << kOwnBlock;  // slots some term landed in
         for (std::int64_t q = q0; q < q1; ++q) {
           const int u = ag.members[std::size_t(q)];
           const std::int64_t s = sites[std::size_t(u)];
           const auto& to = slot[place[std::size_t(u)]];
-          sum[kOwn] += dg[u];
+          sum[kOwnBlock] += dg[u];
           // Branch-free: a term without an unknown adds -w * 0 = -0, which changes no sum.
           for (std::size_t k = 0; k < nk; ++k) {
             const std::uint32_t held = std::uint32_t(unknown[std::size_t(s + nbr[k].first)] >= 0);
@@ -129,7 +131,7 @@ RowMatrix byNeighbourBlock(const LatticeBlocks& blocks, const LatticeOperator& o
           if (!((reached >> t) & 1u)) continue;
           // Unknowns of a block coupled inside it are one piece (aggregate()): the own block's
           // terms all belong to row I.
-          if (t == kOwn) {
+          if (t == kOwnBlock) {
             row.emplace_back(int(I), sum[std::size_t(t)]);
             continue;
           }

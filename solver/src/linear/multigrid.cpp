@@ -244,6 +244,8 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   /// y = gamma base + delta (a M + s K) x on the fine level, in Real (base double or Real).
   template <class Base>
   void fineApply(const Member& m, const Vec& x, Vec& y, double gamma, double delta, const Base* base) const;
+  /// lmax_estimate_ from estimateLmax on the fine level's K, in the cycle's precision; run by every member.
+  void estimateFine(const Member& m);
   /// Fine-level smoothing of x against CG's residual b; with `out`, the result goes there in double.
   void smoothFine(const Member& m, const Eigen::VectorXd& b, Vec& x, bool zero_start, double* out);
   void smoothCoarse(const Member& m, Level<Real>& L, bool zero_start);
@@ -403,14 +405,7 @@ void HierarchyOf<Real>::coarsen() {
   // periodic cell problem took one CG iteration more per axis without it. Shifted systems (the
   // implicit steps) take the estimate in either precision (smoothFine): without it BDF2 on the
   // paper's column took 187 CG iterations instead of 171.
-  if constexpr (kDouble)
-    Team(threads_).run([&](const Member& m) {
-      const double lmax = estimateLmax(m, [&](const Member& mm, const Vec& x, Vec& y) { op_.apply(mm, x, y, 0.0, 1.0, 0.0, 1.0); },
-                                       [&](std::size_t i) { return dg[long(i)]; },
-                                       [&](std::size_t i) { return dg[long(i)] > 0.0; }, r0_, d0_, 0, op_.size());
-      if (m.leader()) lmax_estimate_ = lmax;
-    });
-  estimated_ = kDouble;
+  if constexpr (kDouble) Team(threads_).run([&](const Member& m) { estimateFine(m); });
   // Coarse levels: the Gershgorin bound 2 itself (Galerkin products of this M-matrix stay weakly
   // diagonally dominant M-matrices); power iterations found 1.8 to 1.99 there, so estimating
   // would cost as much as the fine level's estimate and gain nothing.
@@ -460,24 +455,28 @@ void HierarchyOf<Real>::fineApply(const Member& m, const Vec& x, Vec& y, double 
 }
 
 template <class Real>
+void HierarchyOf<Real>::estimateFine(const Member& m) {
+  const double lmax = estimateLmax(
+      m,
+      [&](const Member& mm, const Vec& in, Vec& y) {
+        if constexpr (kDouble)
+          op_.apply(mm, in, y, 0.0, 1.0, 0.0, 1.0);
+        else
+          lattice_->applyFloat(mm, diag_f_.data(), in.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
+      },
+      [&](std::size_t i) { return fine_diag_[long(i)]; }, [&](std::size_t i) { return fine_diag_[long(i)] > 0.0; },
+      r0_, d0_, 0, op_.size());
+  if (m.leader()) {
+    lmax_estimate_ = lmax;
+    estimated_ = true;
+  }
+  m.sync();
+}
+
+template <class Real>
 void HierarchyOf<Real>::smoothFine(const Member& m, const Eigen::VectorXd& b, Vec& x, bool zero_start, double* out) {
   const double a = a_, s = s_;
-  if constexpr (!kDouble) {
-    if (a > 0.0 && !estimated_) {  // the float cycle's first shifted system (coarsen())
-      const double lmax = estimateLmax(
-          m,
-          [&](const Member& mm, const Vec& in, Vec& y) {
-            lattice_->applyFloat(mm, diag_f_.data(), in.data(), y.data(), 0.0, 1.0, 0.0, 1.0);
-          },
-          [&](std::size_t i) { return fine_diag_[long(i)]; }, [&](std::size_t i) { return fine_diag_[long(i)] > 0.0; },
-          r0_, d0_, 0, op_.size());
-      if (m.leader()) {
-        lmax_estimate_ = lmax;
-        estimated_ = true;
-      }
-      m.sync();
-    }
-  }
+  if (a > 0.0 && !estimated_) estimateFine(m);  // the float cycle's first shifted system (coarsen())
   const double lmax = a > 0.0 ? std::max(1.0, lmax_estimate_) : kDouble ? lmax_estimate_ : 2.0;
   auto apply = [&](const Vec& in, Vec& y, double g, double d, const Eigen::VectorXd* base) {
     fineApply(m, in, y, g, d, base);
