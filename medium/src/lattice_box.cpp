@@ -48,7 +48,10 @@ vdb::BoolGrid::Ptr readClipped(vdb::io::File& file, const LatticeLayout& l, cons
     lo[a] = p.lo[std::size_t(a)] + (box.lo[std::size_t(a)] + 0.75) * p.dx;
     hi[a] = p.lo[std::size_t(a)] + (box.hi[std::size_t(a)] - 0.25) * p.dx;
   }
-  const auto grid = vdb::gridPtrCast<vdb::BoolGrid>(file.readGrid(name, vdb::BBoxd(lo, hi)));
+  // The whole lattice is read unclipped: clipping every node to a box that holds them all cost
+  // as much as iterating the voxels.
+  const bool whole = box.lo == std::array<int, 3>{0, 0, 0} && box.hi == l.dims;
+  const auto grid = vdb::gridPtrCast<vdb::BoolGrid>(whole ? file.readGrid(name) : file.readGrid(name, vdb::BBoxd(lo, hi)));
   if (!grid) fail(l.path, std::string("grid '") + name + "' is not a BoolGrid");
   requireVoxelSize(*grid, p.dx, l.path);
   // The clipped read prunes the tree, so a fully fluid (or solid) leaf comes back as a tile: its
@@ -181,7 +184,10 @@ LatticeBoxSites boxOf(const LatticeLayout& l, const SiteBox& box, int halo, cons
   }
   // The copied spans, from the sites read: along each axis a copied span's sites are those at
   // (read coordinate - shift) inside the lattice, which no copied span holds.
-  for (int k = out.read.lo[2]; k < out.read.hi[2]; ++k)
+  bool any_copied = false;
+  for (const auto& axis_spans : spans)
+    for (const ReadSpan& span : axis_spans) any_copied = any_copied || span.copied;
+  for (int k = out.read.lo[2]; any_copied && k < out.read.hi[2]; ++k)
     for (int j = out.read.lo[1]; j < out.read.hi[1]; ++j)
       for (int i = out.read.lo[0]; i < out.read.hi[0]; ++i) {
         std::array<int, 3> from{i, j, k};
