@@ -108,15 +108,15 @@ std::string Engine::boxRefusal(const LatticeLayout& layout, const SteadySettings
   return latticeFileSteadyRefusal(layout, settings);  // both engines' solves from sites take the same files
 }
 
-BoxSteady Engine::steadyByBox(const std::string& path, const SteadySettings& settings) const {
+BoxSteady Engine::steadyByBox(const LatticeLayout& layout, const SteadySettings& settings) const {
 #ifdef PORESPH_WITH_PETSC
   if (petsc_) {
-    const petsc::BoxSteadyResult r = petsc::solveSteadyByBox(path, settings);
+    const petsc::BoxSteadyResult r = petsc::solveSteadyByBox(layout.path, settings);
     petsc_->absorb(r.stats);
     return {r.steady, perRankInput(r.ranks)};
   }
 #endif
-  const LatticeFileSteady r = solveSteadyFromLatticeFile(path, settings);
+  const LatticeFileSteady r = solveSteadyFromLatticeFile(layout, settings);
   return {r.steady, {{"read", "sites"}, {"voxels_read", r.voxels_read}}};
 }
 

@@ -56,9 +56,9 @@ class Engine {
   /// Why the steady solve from the sites of this lattice file does not take these settings, or ""
   /// when it does.
   std::string boxRefusal(const LatticeLayout& layout, const SteadySettings& settings) const;
-  /// The steady solve of `path` from its sites: petsc with each rank reading only its box
-  /// (collective), builtin reading the whole lattice as one box.
-  BoxSteady steadyByBox(const std::string& path, const SteadySettings& settings) const;
+  /// The steady solve of the file at layout.path from its sites: petsc with each rank reading
+  /// only its box (collective), builtin reading the whole lattice as one box.
+  BoxSteady steadyByBox(const LatticeLayout& layout, const SteadySettings& settings) const;
   /// The same for the tensor's cell problems: why the distributed tensor does not take these
   /// settings, or "" (petsc only); and the tensor with each rank reading its box and a wrapped halo.
   std::string tensorBoxRefusal(const LatticeLayout& layout, const TensorSettings& settings) const;

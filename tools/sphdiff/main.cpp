@@ -190,7 +190,7 @@ int runByBox(Options& o, const Engine& engine, const LatticeLayout& l) {
   const AnalysisSettings& s = o.analysis;
   std::optional<BoxTensor> tensor;  // first, as analyse() runs it
   if (s.tensor) tensor = engine.tensorByBox(o.medium, tensorSettings(s));
-  const BoxSteady box = engine.steadyByBox(o.medium, steadySettings(s));
+  const BoxSteady box = engine.steadyByBox(l, steadySettings(s));
   engine.requireOptionsUsed();
   if (!engine.writes()) return box.steady.connected ? kOk : kNotConnected;
   Medium m;

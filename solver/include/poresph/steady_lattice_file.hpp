@@ -45,5 +45,9 @@ std::string latticeFileSteadyRefusal(const LatticeLayout& layout, const SteadySe
 /// Throws std::invalid_argument for settings or a file it does not take (the refusal's line),
 /// MediumError for a damaged file, std::runtime_error when CG does not converge.
 LatticeFileSteady solveSteadyFromLatticeFile(const std::string& path, const SteadySettings& settings);
+/// The same on the layout of the file at layout.path that the caller has read already (the read
+/// of the metadata, a forked reader of its own, is then not made twice; steady.wall_seconds
+/// starts from the sites' read). The sites' counts are checked against it.
+LatticeFileSteady solveSteadyFromLatticeFile(const LatticeLayout& layout, const SteadySettings& settings);
 
 }  // namespace poresph

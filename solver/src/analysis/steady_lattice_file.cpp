@@ -53,16 +53,20 @@ SiteBoxOperator siteBox(const LatticeLayout& l, const LatticeBoxSites& sites, co
   g.diffusivity = 1.0;
   g.w = detail::latticePairWeights(f.dim, f.dx, s.h_factor * f.dx, g.volume, s.D_e * g.diffusivity);
   out.state.assign(g.sites(), 0);
-  const long nx = g.dims[0], ny = g.dims[1], nz = g.dims[2], n = long(l.dims[std::size_t(axis)]);
-  for (long z = 0; z < nz; ++z)
-    for (long y = 0; y < ny; ++y)
-      for (long x = 0; x < nx; ++x) {
-        const std::array<long, 3> c{x - shift[0], y - shift[1], f.dim == 3 ? z - shift[2] : 0};
-        bool inside = true;  // on the column's cross-section (and, along the axis, its layers)
-        for (int a = 0; a < f.dim; ++a)
-          if (a != axis) inside = inside && c[std::size_t(a)] >= 0 && c[std::size_t(a)] < long(l.dims[std::size_t(a)]);
+  // Only the column's sites and, along the axis, its layers hold anything: the box of them, in
+  // site order (so the outlet sites ascend).
+  std::array<long, 3> lo{0, 0, 0}, hi{1, 1, 1};
+  for (int a = 0; a < f.dim; ++a) {
+    const long extra = a == axis ? layers : 0;
+    lo[std::size_t(a)] = shift[std::size_t(a)] - extra;
+    hi[std::size_t(a)] = shift[std::size_t(a)] + long(l.dims[std::size_t(a)]) + extra;
+  }
+  const long nx = g.dims[0], ny = g.dims[1], n = long(l.dims[std::size_t(axis)]);
+  for (long z = lo[2]; z < hi[2]; ++z)
+    for (long y = lo[1]; y < hi[1]; ++y)
+      for (long x = lo[0]; x < hi[0]; ++x) {
+        const std::array<long, 3> c{x - shift[0], y - shift[1], z - shift[2]};
         const long along = c[std::size_t(axis)];
-        if (!inside || along < -layers || along >= n + layers) continue;
         const long s_box = x + nx * (y + ny * z);
         if (along < 0) {
           out.state[std::size_t(s_box)] = detail::LatticeOperator::kInlet;
@@ -105,10 +109,15 @@ std::string latticeFileSteadyRefusal(const LatticeLayout& l, const SteadySetting
 }
 
 LatticeFileSteady solveSteadyFromLatticeFile(const std::string& path, const SteadySettings& s) {
+  validateSteadySettings(s);
+  return solveSteadyFromLatticeFile(readLatticeLayout(path), s);
+}
+
+LatticeFileSteady solveSteadyFromLatticeFile(const LatticeLayout& layout, const SteadySettings& s) {
   const auto start = Clock::now();
   validateSteadySettings(s);
   LatticeFileSteady out;
-  out.layout = readLatticeLayout(path);
+  out.layout = layout;
   const LatticeLayout& l = out.layout;
   if (const std::string why = latticeFileSteadyRefusal(l, s); !why.empty()) throw std::invalid_argument(why);
   const ParticleSet& f = l.frame;
