@@ -1,12 +1,15 @@
-// Level 1 of the lattice multigrid (linear/aggregation.hpp): the Galerkin product summed by
-// neighbour block is the one that looks up each neighbour's coarse unknown, to the last bit, on
-// media whose blocks split into pieces, in 2-D and 3-D, at h = dx and below; and it is P^T K P:
-// symmetric, each coarse row summing to its members' coupling to held particles.
+// Level 1 of the lattice multigrid (linear/aggregation.hpp): its blocks' pieces read off a table of
+// occupancies are the union-find's of aggregate() over the operator's couplings, numbered alike;
+// the Galerkin product summed by neighbour block is the one that looks up each neighbour's coarse
+// unknown, to the last bit, on media whose blocks split into pieces, in 2-D and 3-D, at h = dx and
+// below; and it is P^T K P: symmetric, each coarse row summing to its members' coupling to held
+// particles.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <string>
 
 #include "discretisation/lattice_connectivity.hpp"
 #include "discretisation/lattice_detect.hpp"
@@ -49,6 +52,37 @@ std::vector<std::pair<const char*, ParticleSet>> media() {
 }
 
 }  // namespace
+
+TEST(Aggregation, LatticeBlocksArePiecesTheUnionFindFinds) {
+  for (double h : {1.0, 0.8, 0.6})
+    for (auto& [name, set] : media()) {
+      const Lattice l = lattice(set, h);
+      const detail::LatticeOperator op(l.set, l.grid, l.conn.open, 1);
+      ASSERT_FALSE(op.imageCouplings());
+      const std::array<long, 3> dims = op.dims();
+      const std::vector<std::int32_t>& unknown = op.unknownAt();
+      const std::vector<std::int64_t> sites = op.unknownSites();
+      for (int threads : {1, 2}) {
+        const detail::LatticeBlocks b = detail::aggregateLatticeBlocks(op, threads);
+        std::vector<std::int64_t> fkey(sites.size());
+        for (std::size_t u = 0; u < sites.size(); ++u) {
+          const long s = long(sites[u]), x = s % dims[0], y = (s / dims[0]) % dims[1], z = s / (dims[0] * dims[1]);
+          fkey[u] = (x - 1) / 2 + b.grid[0] * ((y - 1) / 2 + b.grid[1] * (dims[2] > 1 ? (z - 1) / 2 : 0));
+        }
+        auto couple = [&](int u, auto&& fn) {
+          for (const auto& [off, w] : op.neighbours())
+            if (const std::int32_t J = unknown[std::size_t(sites[std::size_t(u)] + off)]; J >= 0) fn(J, -w);
+        };
+        const detail::Aggregation ag =
+            detail::aggregate(fkey, std::size_t(b.grid[0] * b.grid[1] * b.grid[2]), couple, threads);
+        const std::string what = std::string(name) + ", h = " + std::to_string(h) + " dx, threads " + std::to_string(threads);
+        EXPECT_EQ(b.ag.agg, ag.agg) << what;
+        EXPECT_EQ(b.ag.start, ag.start) << what;
+        EXPECT_EQ(b.ag.members, ag.members) << what;
+        EXPECT_EQ(b.ag.key, ag.key) << what;
+      }
+    }
+}
 
 TEST(Aggregation, LatticeGalerkinByBlockIsTheLookUpToTheLastBit) {
   bool split_seen = false;

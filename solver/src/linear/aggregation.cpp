@@ -50,17 +50,64 @@ LatticeBlocks aggregateLatticeBlocks(const LatticeOperator& op, int threads) {
   // wrapped faces. The other 19 would only be skipped there.
   const auto& nbr = op.neighbours();
   const auto& offset = op.neighbourOffsets();
-  std::array<std::vector<std::pair<long, double>>, 8> in_block;  // by the site's place (x, y, z lower or upper)
-  for (int place = 0; place < 8; ++place)
+  const std::size_t nblocks = std::size_t(grid1[0] * grid1[1] * grid1[2]);
+  if (op.imageCouplings()) {
+    std::array<std::vector<std::pair<long, double>>, 8> in_block;  // by the site's place (x, y, z lower or upper)
+    for (int p = 0; p < 8; ++p)
+      for (std::size_t k = 0; k < nbr.size(); ++k)
+        if (neighbourBlock(p, offset[k]) == kOwnBlock) in_block[std::size_t(p)].push_back(nbr[k]);
+    auto couple_in_block = [&](int u, auto&& fn) {
+      const long s = long(sites[std::size_t(u)]);
+      for (const auto& [off, w] : in_block[place[std::size_t(u)]])
+        if (const std::int32_t J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
+      op.forEachImageCoupling(s, [&](std::int32_t J, double w) { fn(J, -w); });
+    };
+    out.ag = aggregate(fkey, nblocks, couple_in_block, threads);
+    return out;
+  }
+  // Without couplings across faces a block's pieces follow from which of its 8 places hold
+  // unknowns: a table over the 256 occupancies, the pieces numbered by first place (the members
+  // ascend in place order), the same pieces and numbering as the union-find of aggregate().
+  std::array<std::uint8_t, 8> joined{};  // per place, the places its in-block couplings reach
+  for (int p = 0; p < 8; ++p)
     for (std::size_t k = 0; k < nbr.size(); ++k)
-      if (neighbourBlock(place, offset[k]) == kOwnBlock) in_block[std::size_t(place)].push_back(nbr[k]);
-  auto couple_in_block = [&](int u, auto&& fn) {
-    const long s = long(sites[std::size_t(u)]);
-    for (const auto& [off, w] : in_block[place[std::size_t(u)]])
-      if (const std::int32_t J = unknown[std::size_t(s + off)]; J >= 0) fn(J, -w);
-    op.forEachImageCoupling(s, [&](std::int32_t J, double w) { fn(J, -w); });
+      if (neighbourBlock(p, offset[k]) == kOwnBlock) {
+        int q = p;
+        for (int a = 0; a < 3; ++a) q ^= (offset[k][std::size_t(a)] != 0) << a;
+        joined[std::size_t(p)] |= std::uint8_t(1u << q);
+      }
+  struct Pieces {
+    std::array<std::uint8_t, 8> of_place;  // the piece of each occupied place
+    int count;
   };
-  out.ag = aggregate(fkey, std::size_t(grid1[0] * grid1[1] * grid1[2]), couple_in_block, threads);
+  std::array<Pieces, 256> table{};
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    Pieces& t = table[mask];
+    std::uint8_t seen = 0;
+    for (int p = 0; p < 8; ++p) {
+      if (!((mask >> p) & 1u) || ((seen >> p) & 1u)) continue;
+      std::uint8_t piece = std::uint8_t(1u << p), grown = 0;
+      while (piece != grown) {  // close the piece under the couplings among occupied places
+        grown = piece;
+        for (int q = 0; q < 8; ++q)
+          if ((piece >> q) & 1u) piece |= std::uint8_t(joined[std::size_t(q)] & mask);
+      }
+      for (int q = 0; q < 8; ++q)
+        if ((piece >> q) & 1u) t.of_place[std::size_t(q)] = std::uint8_t(t.count);
+      seen |= piece;
+      ++t.count;
+    }
+  }
+  out.ag = aggregateBy(
+      fkey, nblocks,
+      [&](long, const int* m, int k, int* label) {
+        unsigned mask = 0;
+        for (int a = 0; a < k; ++a) mask |= 1u << place[std::size_t(m[a])];
+        const Pieces& t = table[mask];
+        for (int a = 0; a < k; ++a) label[a] = t.of_place[place[std::size_t(m[a])]];
+        return t.count;
+      },
+      threads);
   return out;
 }
 

@@ -32,10 +32,12 @@ struct Aggregation {
   std::vector<std::int64_t> key;    // coarse unknown -> its block on the coarse grid
 };
 
-/// Fine unknowns grouped by block (fkey), each block split into the pieces its couplings connect.
-/// couple(u, fn) calls fn(j, value) for the entries of row u (the diagonal included).
-template <class Couple>
-Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks, Couple&& couple, int threads) {
+/// Fine unknowns grouped by block (fkey), each block split into pieces by split(B, m, k, label):
+/// for the block's k members m (ascending) it writes label[a], the piece of member a, pieces
+/// numbered in the order of their first members, and returns the number of pieces. Run on
+/// `threads` threads, a block at a time.
+template <class Split>
+Aggregation aggregateBy(const std::vector<std::int64_t>& fkey, std::size_t nblocks, Split&& split, int threads) {
   const std::size_t nf = fkey.size();
   std::vector<std::int64_t> bstart(nblocks + 1, 0);
   for (std::int64_t k : fkey) ++bstart[std::size_t(k) + 1];
@@ -47,37 +49,10 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
     for (std::size_t u = 0; u < nf; ++u) ag.members[std::size_t(fill[std::size_t(fkey[u])]++)] = int(u);
   }
   std::vector<int> label(nf), ncomp(nblocks, 0);
-#pragma omp parallel num_threads(threadsFor(nf, threads))
-  {
-    std::vector<int> parent, first;
-#pragma omp for schedule(dynamic, 4096)
-    for (long B = 0; B < long(nblocks); ++B) {
-      const std::int64_t b0 = bstart[std::size_t(B)], b1 = bstart[std::size_t(B) + 1];
-      const int k = int(b1 - b0);
-      if (k == 0) continue;
-      const int* m = ag.members.data() + b0;
-      parent.resize(std::size_t(k));
-      std::iota(parent.begin(), parent.end(), 0);
-      auto find = [&](int a) {
-        while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
-        return a;
-      };
-      for (int a = 0; a < k; ++a)
-        couple(m[a], [&](int j, double v) {
-          if (j == m[a] || v == 0.0 || fkey[std::size_t(j)] != B) return;
-          const int b = int(std::lower_bound(m, m + k, j) - m);
-          const int ra = find(a), rb = find(b);
-          if (ra != rb) parent[std::size_t(std::max(ra, rb))] = std::min(ra, rb);
-        });
-      first.assign(std::size_t(k), -1);
-      int count = 0;
-      for (int a = 0; a < k; ++a) {
-        const int r = find(a);
-        if (first[std::size_t(r)] < 0) first[std::size_t(r)] = count++;
-        label[std::size_t(b0 + a)] = first[std::size_t(r)];
-      }
-      ncomp[std::size_t(B)] = count;
-    }
+#pragma omp parallel for num_threads(threadsFor(nf, threads)) schedule(dynamic, 4096)
+  for (long B = 0; B < long(nblocks); ++B) {
+    const std::int64_t b0 = bstart[std::size_t(B)], b1 = bstart[std::size_t(B) + 1];
+    if (b1 > b0) ncomp[std::size_t(B)] = split(B, ag.members.data() + b0, int(b1 - b0), label.data() + b0);
   }
   std::vector<std::int64_t> cbase(nblocks + 1, 0);
   for (std::size_t B = 0; B < nblocks; ++B) cbase[B + 1] = cbase[B] + ncomp[B];
@@ -113,6 +88,39 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
     }
   }
   return ag;
+}
+
+/// aggregateBy with each block split into the pieces its own couplings connect (union-find):
+/// couple(u, fn) calls fn(j, value) for the entries of row u (the diagonal included).
+template <class Couple>
+Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks, Couple&& couple, int threads) {
+  return aggregateBy(
+      fkey, nblocks,
+      [&](long B, const int* m, int k, int* label) {
+        thread_local std::vector<int> parent, first;
+        parent.resize(std::size_t(k));
+        std::iota(parent.begin(), parent.end(), 0);
+        auto find = [&](int a) {
+          while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
+          return a;
+        };
+        for (int a = 0; a < k; ++a)
+          couple(m[a], [&](int j, double v) {
+            if (j == m[a] || v == 0.0 || fkey[std::size_t(j)] != B) return;
+            const int b = int(std::lower_bound(m, m + k, j) - m);
+            const int ra = find(a), rb = find(b);
+            if (ra != rb) parent[std::size_t(std::max(ra, rb))] = std::min(ra, rb);
+          });
+        first.assign(std::size_t(k), -1);
+        int count = 0;
+        for (int a = 0; a < k; ++a) {
+          const int r = find(a);
+          if (first[std::size_t(r)] < 0) first[std::size_t(r)] = count++;
+          label[a] = first[std::size_t(r)];
+        }
+        return count;
+      },
+      threads);
 }
 
 using CoarseRow = std::vector<std::pair<int, double>>;
