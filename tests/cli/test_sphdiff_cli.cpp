@@ -467,6 +467,17 @@ TEST(SphdiffCli, SteadyOnlyReportsTheSteadyTauAndNoTransient) {
   const auto k = nlohmann::json::parse(slurp(dir / "kept.json"));
   EXPECT_EQ(k["input"]["read"], "whole");
   EXPECT_EQ(k["tau"].get<double>(), steady);
+  // Where the steady solve's time went, on both reads: its phases, together within its wall time.
+  for (const auto* report : {&j, &k}) {
+    const auto& st = (*report)["steady"];
+    double phases = 0.0;
+    for (const char* phase : {"discretisation", "setup", "solve", "flux"}) {
+      EXPECT_GE(st["phase_seconds"][phase].get<double>(), 0.0) << phase;
+      phases += st["phase_seconds"][phase].get<double>();
+    }
+    EXPECT_GT(phases, 0.0);
+    EXPECT_LE(phases, st["wall_seconds"].get<double>());
+  }
   EXPECT_EQ(j["estimates"], nlohmann::json::array({"steady"}));
   EXPECT_TRUE(j["series"].empty());
   EXPECT_TRUE(j["transient"].is_null());

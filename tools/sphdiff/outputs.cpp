@@ -212,6 +212,9 @@ json buildReport(const Options& o, const Medium& m, const AnalysisResult& r, con
                    {"flux_open", r.steady->flux_open},   {"porosity_open", r.steady->porosity_open},
                    {"iterations", r.steady->iterations}, {"residual", r.steady->residual},
                    {"lattice_path", r.steady->lattice_path}, {"wall_seconds", r.steady->wall_seconds},
+                   {"phase_seconds",
+                    {{"discretisation", r.steady->connectivity_seconds}, {"setup", r.steady->setup_seconds},
+                     {"solve", r.steady->solve_seconds}, {"flux", r.steady->flux_seconds}}},
                    {"flux_direction", vector(r.steady->flux_direction, p.dim)}};
   else
     j["steady"] = nullptr;
