@@ -80,16 +80,16 @@ struct Level {
 };
 
 /// Chebyshev smoothing of A x = b on [lo, hi): x <- x + p(D^{-1} A) D^{-1} (b - A x), with p of
-/// `degree` the Chebyshev polynomial for [lmax / ratio, lmax]; r and d are scratch, in x's precision;
+/// sm.degree the Chebyshev polynomial for [lmax / sm.ratio, lmax]; r and d are scratch, in x's precision;
 /// b may be double where x is float (the fine level's right-hand side is CG's residual). With
 /// `out`, the last update writes x + d there in double instead of into x (a float fine level's result).
 /// A(in, out, gamma, delta, base) computes out = gamma base + delta A in (base = out when null).
 /// Every team member runs it on its pieces (A syncs; so does each update).
 template <class Vec, class BVec, class Apply, class InvD>
 void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, Vec& r, Vec& d, bool zero_start,
-               double lmax, const MultigridSettings& ms, std::size_t lo, std::size_t hi, double* out = nullptr) {
+               double lmax, const Smoothing& sm, std::size_t lo, std::size_t hi, double* out = nullptr) {
   using T = typename Vec::Scalar;
-  const double lmin = lmax / ms.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
+  const double lmin = lmax / sm.ratio, theta = 0.5 * (lmax + lmin), delta = 0.5 * (lmax - lmin);
   const double sigma = theta / delta;
   double rho = 1.0 / sigma;
   // From x = 0 the first residual is b itself: no sweep, no copy.
@@ -117,19 +117,19 @@ void chebyshev(const Member& m, Apply&& A, InvD&& invd, const BVec& b, Vec& x, V
     };
     using Yes = std::true_type;
     using No = std::false_type;
-    const bool last = ms.degree == 1 && out;
+    const bool last = sm.degree == 1 && out;
     if (zero_start)
       last ? step(Yes(), Yes()) : step(Yes(), No());
     else
       last ? step(No(), Yes()) : step(No(), No());
     m.sync();
   }
-  for (int k = 1; k < ms.degree; ++k) {
+  for (int k = 1; k < sm.degree; ++k) {
     A(d, r, 1.0, -1.0, k == 1 && zero_start ? &b : nullptr);  // r -= A d
     const double rho_new = 1.0 / (2.0 * sigma - rho);
     const T c1 = T(rho_new * rho), c2 = T(2.0 * rho_new / delta);
     const auto [i0, i1] = m.range(lo, hi);
-    if (k == ms.degree - 1 && out) {
+    if (k == sm.degree - 1 && out) {
       for (std::size_t i = i0; i < i1; ++i) out[i] = double(x[long(i)] + (c1 * d[long(i)] + c2 * invd(i) * r[long(i)]));
     } else {
       for (std::size_t i = i0; i < i1; ++i) {
@@ -482,7 +482,7 @@ void HierarchyOf<Real>::smoothFine(const Member& m, const Eigen::VectorXd& b, Ve
     fineApply(m, in, y, g, d, base);
   };
   auto smooth = [&](auto&& invd) {
-    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_, 0, op_.size(), out);
+    chebyshev(m, apply, invd, b, x, r0_, d0_, zero_start, lmax, settings_.fine, 0, op_.size(), out);
   };
   // 1 / diag(a M + s K), 0 where it vanishes (M = I: the lattice's loop without a load).
   if constexpr (kDouble) {
@@ -511,8 +511,8 @@ template <class Real>
 void HierarchyOf<Real>::smoothCoarse(const Member& m, Level<Real>& L, bool zero_start) {
   chebyshev(m,
             [&](const Vec& in, Vec& y, double g, double d, const Vec* base) { L.apply(m, in, y, a_, s_, g, d, base); },
-            [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax, settings_, 0,
-            L.size());
+            [&](std::size_t i) { return L.invD[long(i)]; }, L.b, L.x, L.r, L.d, zero_start, L.lmax,
+            &L == coarse_.front().get() ? settings_.level1 : settings_.coarse, 0, L.size());
 }
 
 template <class Real>

@@ -14,7 +14,12 @@
 //  - Smoother: Chebyshev polynomial of D^{-1} A (Jacobi-scaled) on [lmax / ratio, lmax], lmax
 //    the Gershgorin bound 2, except on the fine level of a double cycle or of a shifted system (12
 //    power iterations times 1.1); the same polynomial before and after the coarse correction, so
-//    the cycle is symmetric and serves as a CG preconditioner.
+//    the cycle is symmetric and serves as a CG preconditioner. Degree 2 on the fine level, 1 on
+//    level 1 (Jacobi damped by 0.8) and 3 below it (MultigridSettings): level 1 holds a fifth of
+//    the fine unknowns and is visited twice a cycle, so its products cost the most after the fine
+//    level's, while the levels below are small; against degree 2 on every level this takes 5
+//    level-1 products a cycle instead of 9 and the same CG iterations on 60 x 60 x 88 to 128^3
+//    media, one more at 256^3.
 //  - Cycle: W (two coarse cycles per visit; with 2 x 2 x 2 aggregates a coarse level has 1/6 to
 //    1/8 of the unknowns, so this costs little) and the coarse correction scaled by 1.5, because
 //    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
@@ -54,9 +59,17 @@ enum class MultigridPrecision {
   Single,     ///< lattice operators only
 };
 
+/// A Chebyshev smoothing (each pre- and post-smoothing of a level): its degree and the interval
+/// [lmax / ratio, lmax] it damps.
+struct Smoothing {
+  int degree = 2;
+  double ratio = 2.5;
+};
+
 struct MultigridSettings {
-  int degree = 2;              ///< Chebyshev degree of each pre- and post-smoothing
-  double ratio = 2.5;          ///< smoothing interval [lmax / ratio, lmax]
+  Smoothing fine{2, 2.5};      ///< the fine level's
+  Smoothing level1{1, 4.0};    ///< level 1's (degree 1: Jacobi damped by 1 / theta = 0.8)
+  Smoothing coarse{3, 2.5};    ///< the levels below level 1
   std::size_t coarsest = 2000; ///< solve directly at or below this many unknowns
   double overcorrect = 1.5;    ///< coarse correction scale (< 2 keeps the cycle positive definite)
   int cycles = 2;              ///< coarse-level cycles per visit (1 = V, 2 = W)
