@@ -264,6 +264,7 @@ class HierarchyOf final : public AggregationMultigrid::Hierarchy {
   bool estimated_ = false;                      // lmax_estimate_ made (coarsen(), or smoothFine on a shifted system)
   double lmax_estimate_ = 2.0;                  // estimateLmax on the fine level
   double a_ = -1.0, s_ = -1.0;
+  double overcorrect_ = 1.0;                    // the coarse correction's scale for this shift (setShift)
   Eigen::VectorXf diag_f_;                      // float: fine_diag_ in float
   Vec x0_, r0_, d0_;                            // fine iterate (float only: in double the cycle works on z), scratch
   RowMatrix finer_;                             // while building: the last level's K in double
@@ -427,6 +428,10 @@ void HierarchyOf<Real>::setShift(double a, double s) {
   if (a == a_ && s == s_) return;
   a_ = a;
   s_ = s;
+  // A shift the mass term matters in (an implicit step), not one that only regularises a
+  // singular K (the cell problem's, 1e-12 of the diagonal).
+  const double mass = fine_mass_ ? fine_mass_->mean() : 1.0;
+  overcorrect_ = a * mass > 1e-6 * s * fine_diag_.mean() ? settings_.shifted_overcorrect : settings_.overcorrect;
   for (auto& L : coarse_) {
     for (long i = 0; i < L->invD.size(); ++i) {
       const double D = a * double(L->mass[i]) + s * double(L->kdiag[i]);
@@ -582,7 +587,7 @@ void HierarchyOf<Real>::correct(const Member& m, std::size_t l, const Vec& res, 
     for (std::size_t I = i0; I < i1; ++I) C.x[long(I)] += C.e[long(I)];
     m.sync();
   }
-  const Real w = Real(settings_.overcorrect);
+  const Real w = Real(overcorrect_);
   for (std::size_t I = i0; I < i1; ++I)
     for (std::int64_t q = C.start[I]; q < C.start[I + 1]; ++q) x[long(C.child[std::size_t(q)])] += w * C.x[long(I)];
   m.sync();

@@ -21,10 +21,12 @@
 //    level-1 products a cycle instead of 9 and the same CG iterations on 60 x 60 x 88 to 128^3
 //    media, one more at 256^3.
 //  - Cycle: W (two coarse cycles per visit; with 2 x 2 x 2 aggregates a coarse level has 1/6 to
-//    1/8 of the unknowns, so this costs little) and the coarse correction scaled by 1.5, because
-//    piecewise-constant Galerkin operators are too stiff for smooth errors (about 2x per level).
-//    Measured on porous columns: a V-cycle needs 31 CG iterations at 100^3 sites and grows with
-//    size; this W-cycle 15.
+//    1/8 of the unknowns, so this costs little) and the coarse correction scaled by 1.7 (1.5 for
+//    a shifted system), because piecewise-constant Galerkin operators are too stiff for smooth
+//    errors (about 2x per level). Measured on porous columns: a V-cycle needs 31 CG iterations at
+//    100^3 sites and grows with size; this W-cycle 14. With 1.5 for K alone: 15 at 100^3, 18
+//    instead of 17 on the paper's column, the same at 256^3; with 1.7 for shifted systems BDF2
+//    took 471 CG iterations instead of 433 (bench implicit, factor 50).
 //  - Coarsest level (at most `coarsest` unknowns): Eigen's SimplicialLDLT, in double.
 // Precision: on a lattice operator whose K is nonsingular (some unknown couples to a held
 // particle: every column solve, every implicit step) the cycle runs in float (a float copy of the
@@ -71,7 +73,12 @@ struct MultigridSettings {
   Smoothing level1{1, 4.0};    ///< level 1's (degree 1: Jacobi damped by 1 / theta = 0.8)
   Smoothing coarse{3, 2.5};    ///< the levels below level 1
   std::size_t coarsest = 2000; ///< solve directly at or below this many unknowns
-  double overcorrect = 1.5;    ///< coarse correction scale (< 2 keeps the cycle positive definite)
+  /// Coarse correction scales (< 2 keeps the cycle positive definite): for K alone (steady; the
+  /// tensor's K, whose shift of 1e-12 only regularises it) and for a M + s K with a mass term
+  /// above 1e-6 of the diagonal (implicit steps), whose coarse operators are less stiff than the
+  /// fine one's for smooth errors (P^T M P is exact on them), so they take less.
+  double overcorrect = 1.7;
+  double shifted_overcorrect = 1.5;
   int cycles = 2;              ///< coarse-level cycles per visit (1 = V, 2 = W)
   MultigridPrecision precision = MultigridPrecision::Automatic;
 };
