@@ -23,6 +23,44 @@ int neighbourBlock(int place, const std::array<int, 3>& d) {
   return slot;
 }
 
+/// A 2 x 2 x 2 block's pieces for each of the 256 occupancies of its 8 places (bit x | y << 1 |
+/// z << 2), places joined by the in-block neighbours among `offsets`: each occupied place's
+/// piece, numbered by first place (a block's members ascend in place order), which are the
+/// pieces and numbering the union-find of aggregate() gives.
+struct Pieces {
+  std::array<std::uint8_t, 8> of_place;  // the piece of each occupied place
+  int count;
+};
+std::array<Pieces, 256> blockPieces(const std::vector<std::array<int, 3>>& offsets) {
+  std::array<std::uint8_t, 8> joined{};  // per place, the places its in-block couplings reach
+  for (int p = 0; p < 8; ++p)
+    for (const std::array<int, 3>& d : offsets)
+      if (neighbourBlock(p, d) == kOwnBlock) {
+        int q = p;
+        for (int a = 0; a < 3; ++a) q ^= (d[std::size_t(a)] != 0) << a;
+        joined[std::size_t(p)] |= std::uint8_t(1u << q);
+      }
+  std::array<Pieces, 256> table{};
+  for (unsigned mask = 0; mask < 256; ++mask) {
+    Pieces& t = table[mask];
+    std::uint8_t seen = 0;
+    for (int p = 0; p < 8; ++p) {
+      if (!((mask >> p) & 1u) || ((seen >> p) & 1u)) continue;
+      std::uint8_t piece = std::uint8_t(1u << p), grown = 0;
+      while (piece != grown) {  // close the piece under the couplings among occupied places
+        grown = piece;
+        for (int q = 0; q < 8; ++q)
+          if ((piece >> q) & 1u) piece |= std::uint8_t(joined[std::size_t(q)] & mask);
+      }
+      for (int q = 0; q < 8; ++q)
+        if ((piece >> q) & 1u) t.of_place[std::size_t(q)] = std::uint8_t(t.count);
+      seen |= piece;
+      ++t.count;
+    }
+  }
+  return table;
+}
+
 }  // namespace
 
 LatticeBlocks aggregateLatticeBlocks(const LatticeOperator& op, int threads) {
@@ -66,38 +104,8 @@ LatticeBlocks aggregateLatticeBlocks(const LatticeOperator& op, int threads) {
     return out;
   }
   // Without couplings across faces a block's pieces follow from which of its 8 places hold
-  // unknowns: a table over the 256 occupancies, the pieces numbered by first place (the members
-  // ascend in place order), the same pieces and numbering as the union-find of aggregate().
-  std::array<std::uint8_t, 8> joined{};  // per place, the places its in-block couplings reach
-  for (int p = 0; p < 8; ++p)
-    for (std::size_t k = 0; k < nbr.size(); ++k)
-      if (neighbourBlock(p, offset[k]) == kOwnBlock) {
-        int q = p;
-        for (int a = 0; a < 3; ++a) q ^= (offset[k][std::size_t(a)] != 0) << a;
-        joined[std::size_t(p)] |= std::uint8_t(1u << q);
-      }
-  struct Pieces {
-    std::array<std::uint8_t, 8> of_place;  // the piece of each occupied place
-    int count;
-  };
-  std::array<Pieces, 256> table{};
-  for (unsigned mask = 0; mask < 256; ++mask) {
-    Pieces& t = table[mask];
-    std::uint8_t seen = 0;
-    for (int p = 0; p < 8; ++p) {
-      if (!((mask >> p) & 1u) || ((seen >> p) & 1u)) continue;
-      std::uint8_t piece = std::uint8_t(1u << p), grown = 0;
-      while (piece != grown) {  // close the piece under the couplings among occupied places
-        grown = piece;
-        for (int q = 0; q < 8; ++q)
-          if ((piece >> q) & 1u) piece |= std::uint8_t(joined[std::size_t(q)] & mask);
-      }
-      for (int q = 0; q < 8; ++q)
-        if ((piece >> q) & 1u) t.of_place[std::size_t(q)] = std::uint8_t(t.count);
-      seen |= piece;
-      ++t.count;
-    }
-  }
+  // unknowns (blockPieces).
+  const std::array<Pieces, 256> table = blockPieces(offset);
   out.ag = aggregateBy(
       fkey, nblocks,
       [&](long, const int* m, int k, int* label) {
