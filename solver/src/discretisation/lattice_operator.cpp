@@ -376,6 +376,7 @@ std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const 
   // is x_J, 1 on an inlet site, 0 on another held one. Each term is formed from selects rather
   // than an early return for an empty site (whose factor 0 makes the term +-0, which changes no
   // sum), which leaves fewer unpredictable branches.
+  if (!grid_->imagesAny()) return pairFluxByPlanes(x);
   return pairMoments([&](long u, long j, std::size_t) {
     const std::int32_t J = unknown_[std::size_t(j)];
     const std::uint8_t t = state_[std::size_t(j)];
@@ -384,6 +385,74 @@ std::array<double, 3> LatticeOperator::pairFlux(const Eigen::VectorXd& x) const 
     const double cj = unknown ? xj : at_one, factor = unknown ? 0.5 : t != 0 ? 1.0 : 0.0;
     return factor * (cj - x[u]);
   });
+}
+
+std::array<double, 3> LatticeOperator::pairFluxByPlanes(const Eigen::VectorXd& x) const {
+  // pairMoments' terms and sums, in its order, with each neighbour's factor and c_j read from a
+  // window of the planes z - 1 .. z + 1 filled once per plane (a plane's sites in turn), instead
+  // of through the neighbour's unknown (two dependent loads a term, which bounded the loop): the
+  // same value to the last bit.
+  const double dx = dx_;
+  const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
+  const long below = nz > 1 ? 1 : 0, planes = 2 * below + 1;  // 2-D: the plane alone
+  std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
+  for (std::size_t k = 0; k < nbr_.size(); ++k)
+    for (int b = 0; b < 3; ++b) wd[k][std::size_t(b)] = nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx;
+  std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
+#pragma omp parallel num_threads(threadsFor(size(), threads_))
+  {
+    std::vector<double> factor(std::size_t(planes * plane)), value(factor.size());
+    auto fill = [&](long z, long slot) {  // plane z into window slot `slot`
+      double* f = factor.data() + slot * plane;
+      double* c = value.data() + slot * plane;
+      if (z < 0 || z >= nz) {
+        std::fill(f, f + plane, 0.0);
+        std::fill(c, c + plane, 0.0);
+        return;
+      }
+      for (long i = 0; i < plane; ++i) {
+        const long j = z * plane + i;
+        const std::uint8_t t = state_[std::size_t(j)];
+        const bool unknown = (t & kUnknown) != 0;
+        f[i] = unknown ? 0.5 : t != 0 ? 1.0 : 0.0;
+        c[i] = unknown ? x[unknown_[std::size_t(j)]] : t == kInlet ? 1.0 : 0.0;
+      }
+    };
+    long last = -2;  // the middle plane the window holds
+#pragma omp for schedule(static)
+    for (long z = 0; z < nz; ++z) {
+      const long r0 = z * ny, r1 = (z + 1) * ny;
+      if (row_start_[std::size_t(r0)] == row_start_[std::size_t(r1)]) continue;  // no unknowns
+      if (last == z - 1 && planes == 3) {  // slide: planes z - 1 and z are there already
+        std::copy(factor.begin() + plane, factor.end(), factor.begin());
+        std::copy(value.begin() + plane, value.end(), value.begin());
+        fill(z + 1, 2);
+      } else {
+        for (long p = 0; p < planes; ++p) fill(z - below + p, p);
+      }
+      last = z;
+      const long window = (z - below) * plane;  // box site of the window's first entry
+      double s0 = 0.0, s1 = 0.0, s2 = 0.0;
+      for (long r = r0; r < r1; ++r)
+        for (std::int64_t u = row_start_[std::size_t(r)]; u < row_start_[std::size_t(r) + 1]; ++u) {
+          const long at = r * nx + xpos_[std::size_t(u)] - window;
+          const double xu = x[u];
+          for (std::size_t k = 0; k < nbr_.size(); ++k) {
+            const long j = at + nbr_[k].first;
+            const double v = factor[std::size_t(j)] * (value[std::size_t(j)] - xu);
+            s0 += wd[k][0] * v;
+            s1 += wd[k][1] * v;
+            s2 += wd[k][2] * v;
+          }
+        }
+      part[std::size_t(z)] = {s0, s1, s2};
+    }
+  }
+  std::array<double, 3> sum{0, 0, 0};
+  for (const auto& p : part)
+    for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += p[std::size_t(b)];
+  for (double& v : sum) v *= grid_->volume;
+  return sum;
 }
 
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {

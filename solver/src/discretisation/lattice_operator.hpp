@@ -128,6 +128,8 @@ class LatticeOperator final : public Operator {
   /// weight(u, j, k) w_k d_k V: the lattice form of the general operator's pair moments.
   template <class Weight>
   std::array<double, 3> pairMoments(Weight&& weight) const;
+  /// pairFlux where no face wraps, from a window of three planes of neighbour values (below).
+  std::array<double, 3> pairFluxByPlanes(const Eigen::VectorXd& x) const;
   /// Box site s holds a held particle at 1 (an inlet one not an unknown).
   bool heldAtOne(long s) const { return state_[std::size_t(s)] == kInlet; }
   /// Box site s holds a held particle (at 0 unless heldAtOne).
