@@ -341,11 +341,8 @@ template <class Weight>
 std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
   // Each plane's sum over its unknowns in order, in any thread, then the planes in order: the same
   // value whatever the thread count.
-  const double dx = dx_;
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2];
-  std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
-  for (std::size_t k = 0; k < nbr_.size(); ++k)
-    for (int b = 0; b < 3; ++b) wd[k][std::size_t(b)] = nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx;
+  const std::vector<std::array<double, 3>> wd = pairWeights();
   std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
 #pragma omp parallel for num_threads(threadsFor(size(), threads_)) schedule(static)
   for (long z = 0; z < nz; ++z) {
@@ -364,6 +361,17 @@ std::array<double, 3> LatticeOperator::pairMoments(Weight&& weight) const {
       }
     part[std::size_t(z)] = {s0, s1, s2};
   }
+  return planeTotal(part);
+}
+
+std::vector<std::array<double, 3>> LatticeOperator::pairWeights() const {
+  std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
+  for (std::size_t k = 0; k < nbr_.size(); ++k)
+    for (int b = 0; b < 3; ++b) wd[k][std::size_t(b)] = nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx_;
+  return wd;
+}
+
+std::array<double, 3> LatticeOperator::planeTotal(const std::vector<std::array<double, 3>>& part) const {
   std::array<double, 3> sum{0, 0, 0};
   for (const auto& p : part)
     for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += p[std::size_t(b)];
@@ -392,12 +400,9 @@ std::array<double, 3> LatticeOperator::pairFluxByPlanes(const Eigen::VectorXd& x
   // window of the planes z - 1 .. z + 1 filled once per plane (a plane's sites in turn), instead
   // of through the neighbour's unknown (two dependent loads a term, which bounded the loop): the
   // same value to the last bit.
-  const double dx = dx_;
   const long nx = dims_[0], ny = dims_[1], nz = dims_[2], plane = nx * ny;
   const long below = nz > 1 ? 1 : 0, planes = 2 * below + 1;  // 2-D: the plane alone
-  std::vector<std::array<double, 3>> wd(nbr_.size());  // w_k d_k dx, as each term multiplied them
-  for (std::size_t k = 0; k < nbr_.size(); ++k)
-    for (int b = 0; b < 3; ++b) wd[k][std::size_t(b)] = nbr_[k].second * nbr_d_[k][std::size_t(b)] * dx;
+  const std::vector<std::array<double, 3>> wd = pairWeights();
   std::vector<std::array<double, 3>> part(std::size_t(nz), {0, 0, 0});
 #pragma omp parallel num_threads(threadsFor(size(), threads_))
   {
@@ -448,11 +453,7 @@ std::array<double, 3> LatticeOperator::pairFluxByPlanes(const Eigen::VectorXd& x
       part[std::size_t(z)] = {s0, s1, s2};
     }
   }
-  std::array<double, 3> sum{0, 0, 0};
-  for (const auto& p : part)
-    for (int b = 0; b < 3; ++b) sum[std::size_t(b)] += p[std::size_t(b)];
-  for (double& v : sum) v *= grid_->volume;
-  return sum;
+  return planeTotal(part);
 }
 
 Eigen::VectorXd LatticeOperator::cellSource(int axis) const {

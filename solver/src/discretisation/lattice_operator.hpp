@@ -130,6 +130,10 @@ class LatticeOperator final : public Operator {
   std::array<double, 3> pairMoments(Weight&& weight) const;
   /// pairFlux where no face wraps, from a window of three planes of neighbour values (below).
   std::array<double, 3> pairFluxByPlanes(const Eigen::VectorXd& x) const;
+  /// Per neighbour k, w_k d_k dx: what multiplies each pair term of pairMoments.
+  std::vector<std::array<double, 3>> pairWeights() const;
+  /// The planes' moment sums added in plane order, times the site volume.
+  std::array<double, 3> planeTotal(const std::vector<std::array<double, 3>>& part) const;
   /// Box site s holds a held particle at 1 (an inlet one not an unknown).
   bool heldAtOne(long s) const { return state_[std::size_t(s)] == kInlet; }
   /// Box site s holds a held particle (at 0 unless heldAtOne).
