@@ -76,6 +76,10 @@ Pair solveBoth(const poresph::ParticleSet& p) {
   std::printf("tau lattice %.12f (%d CG iterations), general %.12f (%d), relative difference %.2e\n", r.lattice.tau,
               r.lattice.iterations, r.general.tau, r.general.iterations,
               (r.lattice.tau - r.general.tau) / r.general.tau);
+  // The flux direction from each operator's own pair moments (the lattice's from its window of
+  // planes where no face wraps): the same vector to the solves' tolerance.
+  for (int b = 0; b < 3; ++b)
+    EXPECT_NEAR(r.lattice.flux_direction[std::size_t(b)], r.general.flux_direction[std::size_t(b)], 1e-7) << "axis " << b;
   return r;
 }
 
