@@ -7,38 +7,23 @@
 
 #include <array>
 #include <cmath>
-#include <numeric>
 
 #include "common/validate.hpp"
 #include "discretisation/lattice_connectivity.hpp"
 #include "discretisation/neighbours.hpp"
+#include "common/disjoint_sets.hpp"
 #include "poresph/discretisation.hpp"
 #include "poresph/pair_aperture.hpp"
 
 namespace poresph {
 
-namespace {
-struct DisjointSets {
-  explicit DisjointSets(std::size_t n) : parent(n) { std::iota(parent.begin(), parent.end(), std::size_t(0)); }
-  std::size_t find(std::size_t i) {
-    while (parent[i] != i) i = parent[i] = parent[parent[i]];  // path halving
-    return i;
-  }
-  void unite(std::size_t a, std::size_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::max(a, b)] = std::min(a, b);
-  }
-  std::vector<std::size_t> parent;
-};
-}  // namespace
 
 namespace detail {
 
 Connectivity unionFindConnectivity(const ParticleSet& particles, double h, const Wrap& wrap) {
   const std::size_t n = particles.size();
   detail::CellList cells(particles.position, particles.dim, 2.0 * h, wrap);
-  DisjointSets sets(n);
+  DisjointSets<> sets(n);
   // A sub-voxel pair whose box holds no fluid (aperture 0) has no conductance: it joins nothing,
   // or a cut cell walled in by such pairs would count as open and make the system singular.
   const bool apertures = !particles.aperture.empty();

@@ -7,6 +7,7 @@
 #include <numeric>
 #include <vector>
 
+#include "common/disjoint_sets.hpp"
 #include "common/parallel.hpp"
 #include "poresph/stencil.hpp"
 
@@ -81,8 +82,8 @@ bool joinRuns(const LatticeGrid& g, const std::array<std::array<int, 3>, 3>& rea
   });
   std::partial_sum(start.begin(), start.end(), start.begin());
   const std::size_t runs = std::size_t(start.back());
-  std::vector<std::int32_t> x0(runs), x1(runs), parent(runs);
-  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<std::int32_t> x0(runs), x1(runs);
+  DisjointSets<std::int32_t> sets(runs);
   forRange(0, std::size_t(rows), threads, [&](std::size_t r0, std::size_t r1) {
     for (std::size_t r = r0; r < r1; ++r) {
       std::int64_t q = start[r];
@@ -93,15 +94,6 @@ bool joinRuns(const LatticeGrid& g, const std::array<std::array<int, 3>, 3>& rea
       });
     }
   });
-  auto find = [&](std::int32_t a) {
-    while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
-    return a;
-  };
-  auto unite = [&](std::int32_t a, std::int32_t b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent[std::size_t(std::max(a, b))] = std::min(a, b);
-  };
   // Row r's runs joined to those of the rows ahead of it (dz > 0, or dz = 0 and dy > 0) that they
   // reach: the two rows' runs merged in x order.
   auto joinRow = [&](long r, long z_end) {
@@ -118,7 +110,7 @@ bool joinRuns(const LatticeGrid& g, const std::array<std::array<int, 3>, 3>& rea
           // The runs of row rn over [x0 - ext, x1 + ext) of run a; b: the first that ends past x0 - ext.
           while (b < b_end && x1[std::size_t(b)] <= x0[std::size_t(a)] - ext) ++b;
           for (std::int64_t c = b; c < b_end && x0[std::size_t(c)] < x1[std::size_t(a)] + ext; ++c)
-            unite(std::int32_t(a), std::int32_t(c));
+            sets.unite(std::int32_t(a), std::int32_t(c));
         }
       }
   };
@@ -148,15 +140,14 @@ bool joinRuns(const LatticeGrid& g, const std::array<std::array<int, 3>, 3>& rea
   for (std::size_t r = 0; r < std::size_t(rows); ++r)
     forRunSites(r, r + 1, [&](std::int64_t q, long s) {
       const std::uint8_t t = state[std::size_t(s)];
-      kinds[std::size_t(find(std::int32_t(q)))] |= std::uint8_t((t & (kInlet | kOutlet)) | (t == kPresent ? kFluid : 0));
+      kinds[std::size_t(sets.find(std::int32_t(q)))] |= std::uint8_t((t & (kInlet | kOutlet)) | (t == kPresent ? kFluid : 0));
     });
   bool spans = false;
   for (std::size_t q = 0; q < runs; ++q)
     spans = spans || (kinds[q] & (kInlet | kOutlet | kFluid)) == (kInlet | kOutlet | kFluid);
   forRange(0, std::size_t(rows), threads, [&](std::size_t r0, std::size_t r1) {
     forRunSites(r0, r1, [&](std::int64_t q, long s) {
-      std::int32_t a = std::int32_t(q);
-      while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)];  // no writes: other threads read too
+      const std::int32_t a = sets.root(std::int32_t(q));  // no writes: other threads read too
       if (kinds[std::size_t(a)] & (kInlet | kOutlet)) state[std::size_t(s)] |= kFromInlet;
     });
   });

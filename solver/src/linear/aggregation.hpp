@@ -18,6 +18,7 @@
 
 #include <omp.h>
 
+#include "common/disjoint_sets.hpp"
 #include "common/parallel.hpp"
 #include "linear/shifted_product.hpp"
 
@@ -97,24 +98,18 @@ Aggregation aggregate(const std::vector<std::int64_t>& fkey, std::size_t nblocks
   return aggregateBy(
       fkey, nblocks,
       [&](long B, const int* m, int k, int* label) {
-        thread_local std::vector<int> parent, first;
-        parent.resize(std::size_t(k));
-        std::iota(parent.begin(), parent.end(), 0);
-        auto find = [&](int a) {
-          while (parent[std::size_t(a)] != a) a = parent[std::size_t(a)] = parent[std::size_t(parent[std::size_t(a)])];
-          return a;
-        };
+        thread_local DisjointSets<int> sets;
+        thread_local std::vector<int> first;
+        sets.reset(std::size_t(k));
         for (int a = 0; a < k; ++a)
           couple(m[a], [&](int j, double v) {
             if (j == m[a] || v == 0.0 || fkey[std::size_t(j)] != B) return;
-            const int b = int(std::lower_bound(m, m + k, j) - m);
-            const int ra = find(a), rb = find(b);
-            if (ra != rb) parent[std::size_t(std::max(ra, rb))] = std::min(ra, rb);
+            sets.unite(a, int(std::lower_bound(m, m + k, j) - m));
           });
         first.assign(std::size_t(k), -1);
         int count = 0;
         for (int a = 0; a < k; ++a) {
-          const int r = find(a);
+          const int r = sets.find(a);
           if (first[std::size_t(r)] < 0) first[std::size_t(r)] = count++;
           label[a] = first[std::size_t(r)];
         }
